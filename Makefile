@@ -31,7 +31,7 @@ bench: build
 # The paper's section 6.4 figures and a summary from a bag: make report BAG=run.bag [OUT=dir] [MAP=maps/x.yaml]
 report: build
 	@test -n "$(BAG)" || { echo "usage: make report BAG=run.bag [OUT=dir] [MAP=maps/analogue.yaml]"; exit 2; }
-	@$(ENV); python3 -m mailbot_agent.report "$(BAG)" $(if $(OUT),-o "$(OUT)",) $(if $(MAP),--map "$(MAP)",)
+	@$(ENV); python3 -m mailbot_report.report "$(BAG)" $(if $(OUT),-o "$(OUT)",) $(if $(MAP),--map "$(MAP)",)
 
 # Regenerate the golden bags of the replay tests (test/bags/*.bag) from simulator missions: make bags [BAGS="name ..."]
 bags: build

@@ -13,7 +13,11 @@ from typing import Iterator
 
 import pytest
 
-from mailbot_sim.processes import NodeLauncher, RosMaster, free_port, stop_process, wait_for  # noqa: F401 (re-exported)
+import sys
+sys.path.insert(0, str(Path(__file__).resolve().parent / "test" / "support"))  # also without env.bash
+
+from mailbot_sim.processes import free_port, stop_process, wait_for  # noqa: F401 (re-exported)
+from mailbot_testing.ros_graph import NodeLauncher, RosMaster  # noqa: F401 (re-exported)
 
 REPO = Path(__file__).resolve().parent
 

@@ -15,6 +15,8 @@ if [ -f "$_mailbot_root/catkin_ws/devel/setup.bash" ]; then
   [ -n "$_mailbot_u" ] && set -u
   unset _mailbot_u
 fi
+# test-only code (toy world, QR scenes, a roscore of one's own) for the tests, benches and make bags
+export PYTHONPATH="$_mailbot_root/test/support${PYTHONPATH:+:$PYTHONPATH}"
 # roscd/rosls (P6)
 [ -f /usr/share/bash-completion/completions/rosbash ] && [ -n "${PS1:-}" ] && . /usr/share/bash-completion/completions/rosbash
 unset _mailbot_root

@@ -13,9 +13,9 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from mailbot_sim.processes import RosMaster  # noqa: E402  (the project's one master helper)
+from mailbot_testing.ros_graph import RosMaster  # noqa: E402  (the project's one master helper)
 from mailbot_perception.qr_camera import QrDecoder  # noqa: E402
-from mailbot_perception.qr_scene import draw_qr_frame  # noqa: E402
+from mailbot_testing.qr_scene import draw_qr_frame  # noqa: E402
 
 
 def bench_decode(width: int, height: int, rounds: int = 5):

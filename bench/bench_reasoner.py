@@ -15,7 +15,7 @@ sys.path.insert(0, str(REPO / "catkin_ws" / "src" / "mailbot_agent" / "src"))
 sys.path.insert(0, str(REPO))
 
 from conftest import find_shared_dir  # noqa: E402
-from mailbot_agent.agentspeak import Agent, ScriptedArchitecture  # noqa: E402
+from jasonpy import Agent, ScriptedArchitecture  # noqa: E402
 
 SCENARIO = "a_full_mission_L"
 RECURSION_CYCLES = int(os.environ.get("BENCH_RECURSION_CYCLES", "1000000"))
@@ -55,7 +55,7 @@ def fresh_process_ms(asl: Path, percepts: Path, inbox: Path, runs: int = 5) -> f
     out = []
     for _ in range(runs):
         t0 = time.perf_counter()
-        r = subprocess.run([sys.executable, "-m", "mailbot_agent.asl_debug", str(asl), str(percepts),
+        r = subprocess.run([sys.executable, "-m", "jasonpy.asl_debug", str(asl), str(percepts),
                             "--inbox", str(inbox)], capture_output=True, env=env)
         out.append((time.perf_counter() - t0) * 1000.0)
         if r.returncode != 0:
@@ -83,8 +83,8 @@ def memory_growth(cycles: int):
 
 
 def add_load(ag: Agent) -> None:
-    from mailbot_agent.agentspeak.syntax.parser import parse_plan
-    from mailbot_agent.agentspeak.syntax.terms import Num, SOURCE_SELF, Struct
+    from jasonpy.syntax.parser import parse_plan
+    from jasonpy.syntax.terms import Num, SOURCE_SELF, Struct
     for k in range(10000):
         ag.pl.add(parse_plan(f"+!other{k}(X) : other{k}(X) <- act{k}(X)."))
     for k in range(100000):

@@ -137,7 +137,7 @@ def backlog(label: str, t: Target) -> bool:
 
 
 def main() -> int:
-    from mailbot_sim.processes import NodeLauncher, RosMaster
+    from mailbot_testing.ros_graph import NodeLauncher, RosMaster
 
     logs = Path(tempfile.mkdtemp(prefix="bench_reasoner_node_"))
     master = RosMaster(logs)

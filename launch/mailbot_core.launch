@@ -13,7 +13,7 @@
   <!-- Checked while roslaunch reads this file, so a missing or broken map or program stops the
        launch with file:line: reason before any node starts (the same pattern as xacro). -->
   <param name="mailbot/map_summary" command="rosrun mailbot_perception check_map '$(arg map)'"/>
-  <param name="mailbot/asl_summary" command="rosrun mailbot_agent check_asl '$(arg asl)'"/>
+  <param name="mailbot/asl_summary" command="rosrun jasonpy check_asl '$(arg asl)'"/>
 
   <node pkg="mailbot_perception" type="battery_translator" name="battery_translator" respawn="true"/>
   <node pkg="mailbot_perception" type="navigator" name="navigator" respawn="true">

@@ -50,7 +50,7 @@ def main(argv=None) -> int:
     for line in summary_lines(result):
         print(line)
     if result.bag is not None:
-        from mailbot_agent.report import write_report
+        from mailbot_report.report import write_report
         _, figures, summary = write_report(result.bag, out / "report", map_path=spec.map)
         print(f"report: {summary} ({len(figures)} figures)")
     return 0 if result.delivered else 1

@@ -23,7 +23,8 @@ from typing import Callable, List
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
-from mailbot_sim.processes import RosMaster, stop_process as _stop  # noqa: E402  (the tests' master helper)
+from mailbot_sim.processes import stop_process as _stop  # noqa: E402
+from mailbot_testing.ros_graph import RosMaster  # noqa: E402  (the tests' master helper)
 
 BAG_DIR = REPO / "test" / "bags"
 MAX_BAG_BYTES = 5 * 1024 * 1024

@@ -15,6 +15,9 @@
   <exec_depend>tf2_ros</exec_depend>
   <exec_depend>mailbot_perception</exec_depend>
   <exec_depend>create_driver</exec_depend>
+  <!-- the mission runner follows the agent's progress and summarises the run -->
+  <exec_depend>mailbot_agent</exec_depend>
+  <exec_depend>mailbot_report</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <!-- cv2 with QR decoding and segno come from requirements.txt (PyPI), not Debian (P10) -->

@@ -3,9 +3,9 @@ from pathlib import Path
 
 import pytest
 
-from mailbot_agent.agentspeak import parse_message
+from jasonpy import parse_message
 from mailbot_agent.savi import PerceptionQueue, SaviLoop, build_agent
-from mailbot_agent.toy_world import ToyWorld, run_closed_loop
+from mailbot_testing.toy_world import ToyWorld, run_closed_loop
 from mailbot_perception.maps import load_map
 
 REPO = Path(__file__).resolve().parents[4]

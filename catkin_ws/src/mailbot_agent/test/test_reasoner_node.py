@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 from std_msgs.msg import String
 
-from mailbot_agent.agentspeak import ScriptedArchitecture
+from jasonpy import ScriptedArchitecture
 
 REPO = Path(__file__).resolve().parents[4]
 MAILBOT_ASL = REPO / "asl" / "mailbot.asl"

@@ -4,7 +4,7 @@ import time
 
 import pytest
 
-from mailbot_agent.agentspeak import AslSyntaxError
+from jasonpy import AslSyntaxError
 from mailbot_agent.savi import Inbox, PerceptionQueue, SaviLoop, build_agent
 
 

@@ -9,10 +9,10 @@ from pathlib import Path
 import pytest
 from std_msgs.msg import String
 
-from mailbot_agent.agentspeak import parse_term
+from jasonpy import parse_term
 from mailbot_agent.progress import (DETAIL, MILESTONE, STEP, MissionWatch, describe, describe_message,
                                     format_line, mission_messages, shown, sim_stamp)
-from mailbot_agent.toy_world import ToyWorld
+from mailbot_testing.toy_world import ToyWorld
 from mailbot_perception.maps import load_map
 
 REPO = Path(__file__).resolve().parents[4]

@@ -6,7 +6,7 @@ import uuid
 import cv2
 import pytest
 
-from mailbot_perception.qr_scene import draw_qr_frame
+from mailbot_testing.qr_scene import draw_qr_frame
 
 REPO_MAPS = __import__("pathlib").Path(__file__).resolve().parents[4] / "maps"
 

@@ -8,7 +8,7 @@ import pytest
 
 from mailbot_perception.qr_camera import (Backoff, BadFrame, LogOnce, QrDecoder, V4l2Camera, device_arg,
                                           frame_from_image, to_grey)
-from mailbot_perception.qr_scene import draw_qr_frame
+from mailbot_testing.qr_scene import draw_qr_frame
 
 
 @pytest.fixture(scope="module")

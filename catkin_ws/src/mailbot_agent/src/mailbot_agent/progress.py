@@ -11,8 +11,8 @@ import time
 from dataclasses import dataclass
 from typing import Optional, Tuple
 
-from .agentspeak import Message, MessageError, Struct, parse_message
-from .agentspeak.syntax.terms import Term
+from jasonpy import Message, MessageError, Struct, parse_message
+from jasonpy.syntax.terms import Term
 
 MILESTONE, STEP, DETAIL = "milestone", "step", "detail"
 LEVELS = (MILESTONE, STEP, DETAIL)

@@ -24,7 +24,7 @@ from collections import deque
 from dataclasses import dataclass
 from typing import Callable, Deque, Iterable, List, Optional, Sequence, Tuple
 
-from .agentspeak import Agent, AgentArchitecture, Message, MessageError, parse_message
+from jasonpy import Agent, AgentArchitecture, Message, MessageError, parse_message
 
 _log = logging.getLogger("mailbot_agent.savi")
 

@@ -4,10 +4,10 @@ This is what `make demo` and the end-to-end tests share. It starts `launch/sim.l
 master (its own on a free port, or the caller's), records a rosbag of the agent's and the sensors'
 topics, sends each mission as the user interface does (tell dockStation, then achieve
 collectAndDeliverMail, as sender `user`), prints progress lines stamped with simulated time, and
-returns a `MissionResult` with the measured summary (`mailbot_agent.mission_log`).
+returns a `MissionResult` with the measured summary (`mailbot_report.mission_log`).
 
 Everything that decides what a line says or what counts lives in the pure modules it uses
-(`mailbot_agent.progress`, `mailbot_agent.mission_log`); this module only wires processes and topics.
+(`mailbot_agent.progress`, `mailbot_report.mission_log`); this module only wires processes and topics.
 """
 from __future__ import annotations
 
@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, List, Optional, Sequence, Tuple
 
-from mailbot_agent.mission_log import MissionLog, MissionSummary
+from mailbot_report.mission_log import MissionLog, MissionSummary
 from mailbot_agent.progress import MILESTONE, STEP, MissionWatch, describe_message, mission_messages, shown
 
 from .processes import free_port, master_is_up, stop_process, wait_for

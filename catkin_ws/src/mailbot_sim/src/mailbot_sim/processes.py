@@ -1,7 +1,7 @@
-"""Starting and stopping ROS processes: a roscore on a free port, nodes, and clean shutdown of process groups.
+"""Process primitives for the mission runner (`make demo`) and the test support: free ports, polling,
+a master's liveness, and clean shutdown of process groups.
 
-One implementation for the test fixtures (conftest.py), `make demo`, `make bags` and the benchmarks:
-never port 11311, never a fixed port, every process in its own session so that a SIGINT to its
+Never port 11311, never a fixed port, every process in its own session so that a SIGINT to its
 group stops it and its children the way Ctrl-C does, and harder signals only when it lingers.
 """
 from __future__ import annotations
@@ -12,11 +12,7 @@ import socket
 import subprocess
 import time
 import xmlrpc.client
-from pathlib import Path
 from typing import Callable, List, Optional
-
-REPO_ROOT = Path(__file__).resolve().parents[5]
-
 
 def wait_for(predicate: Callable[[], bool], timeout: float = 10.0, period: float = 0.02) -> bool:
     """Poll until predicate() is true; False on timeout (the caller says what it waited for)."""
@@ -60,74 +56,3 @@ def stop_process(proc: subprocess.Popen, grace: float = 5.0) -> None:
             return
         except subprocess.TimeoutExpired:
             continue
-
-
-class RosMaster:
-    """A roscore of this test session's own, on a free port."""
-
-    def __init__(self, log_dir: Path) -> None:
-        self.port = free_port()
-        self.uri = f"http://localhost:{self.port}/"
-        self.log_dir = log_dir
-        self.env = dict(os.environ, ROS_MASTER_URI=self.uri, ROS_HOSTNAME="localhost",
-                        ROS_HOME=os.environ.get("ROS_HOME", str(REPO_ROOT / ".ros_home")))
-        self.env.pop("ROS_IP", None)
-        self._log = open(log_dir / f"roscore-{self.port}.log", "wb")
-        self.proc = subprocess.Popen(["roscore", "-p", str(self.port)], env=self.env,
-                                     stdout=self._log, stderr=subprocess.STDOUT,
-                                     start_new_session=True)
-        self._wait_up()
-
-    def _wait_up(self, timeout: float = 20.0) -> None:
-        deadline = time.monotonic() + timeout
-        proxy = xmlrpc.client.ServerProxy(self.uri)
-        while time.monotonic() < deadline:
-            if self.proc.poll() is not None:
-                raise RuntimeError(f"roscore on port {self.port} exited with {self.proc.returncode}; "
-                                   f"see {self._log.name}")
-            try:
-                code, _, _ = proxy.getPid("/pytest")
-                if code == 1:
-                    return
-            except OSError:
-                pass
-            time.sleep(0.1)
-        raise RuntimeError(f"roscore on port {self.port} did not answer within {timeout} s")
-
-    def stop(self) -> None:
-        stop_process(self.proc)
-        self._log.close()
-
-
-class NodeLauncher:
-    """Starts real nodes (`rosrun`, `roslaunch` or any command) against a master; stops them all."""
-
-    def __init__(self, master: RosMaster, log_dir: Path) -> None:
-        self.master = master
-        self.log_dir = log_dir
-        self.procs: List[subprocess.Popen] = []
-
-    def run(self, *cmd: str, name: Optional[str] = None, env: Optional[dict] = None,
-            stdin=None) -> subprocess.Popen:
-        label = name or Path(cmd[1] if cmd[0] in ("rosrun", "roslaunch") and len(cmd) > 2 else cmd[0]).name
-        log = open(self.log_dir / f"{label}-{len(self.procs)}.log", "wb")
-        full_env = dict(self.master.env, **(env or {}))
-        proc = subprocess.Popen(list(cmd), env=full_env, stdout=log, stderr=subprocess.STDOUT,
-                                stdin=stdin, start_new_session=True)
-        proc.log_path = Path(log.name)  # type: ignore[attr-defined]
-        log.close()
-        self.procs.append(proc)
-        return proc
-
-    def rosrun(self, pkg: str, node: str, *args: str, **params) -> subprocess.Popen:
-        """`rosrun pkg node args _param:=value ...`; params are private (~name)."""
-        param_args = [f"_{k}:={v}" for k, v in params.items()]
-        return self.run("rosrun", pkg, node, *args, *param_args, name=node)
-
-    def stop(self, proc: subprocess.Popen) -> int:
-        stop_process(proc)
-        return proc.returncode
-
-    def stop_all(self) -> None:
-        for proc in reversed(self.procs):
-            stop_process(proc)

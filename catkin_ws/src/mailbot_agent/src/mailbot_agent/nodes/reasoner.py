@@ -34,7 +34,7 @@ import warnings
 import rospy
 from std_msgs.msg import String
 
-from mailbot_agent.agentspeak import AslSyntaxError
+from jasonpy import AslSyntaxError
 from mailbot_agent.savi import CycleReport, LatchedPerceptions, PerceptionQueue, SaviLoop, build_agent
 
 

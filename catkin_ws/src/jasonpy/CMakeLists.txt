@@ -1,0 +1,6 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(jasonpy)
+find_package(catkin REQUIRED)
+catkin_python_setup()
+catkin_package()
+catkin_install_python(PROGRAMS nodes/asl_debug nodes/check_asl DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})

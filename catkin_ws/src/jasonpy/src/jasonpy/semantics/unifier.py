@@ -1,0 +1,357 @@
+"""Unification over a plain dict unifier (var name -> term), substitution (capply) and arithmetic."""
+from __future__ import annotations
+
+import logging
+import math
+from typing import Dict, Iterator, Optional
+
+from ..syntax.terms import (Arith, Cons, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term, Var,
+                            compare, fresh_var, list_items)
+
+Unifier = Dict[str, Term]
+log = logging.getLogger("jasonpy")
+
+# arithmetic functions: (name, arity) -> python function over evaluated terms; filled by stdlib
+ARITH_FUNCS: Dict[tuple, object] = {}
+
+
+class NoValue(Exception):
+    pass
+
+
+def deref(t: Term, u: Unifier) -> Term:
+    while type(t) is Var:
+        v = u.get(t.name)
+        if v is None:
+            return t
+        t = v
+    return t
+
+
+def unify(a: Term, b: Term, u: Unifier) -> bool:
+    """Unify a with b, extending u in place (callers copy u first if they must undo).
+
+    For literals, a's annotations must be a subset of b's (Jason's rule: query/plan side first).
+    """
+    while type(a) is Var:
+        v = u.get(a.name)
+        if v is None:
+            break
+        a = v
+    while type(b) is Var:
+        v = u.get(b.name)
+        if v is None:
+            break
+        b = v
+    ta = type(a)
+    tb = type(b)
+    if ta is Var:
+        if tb is Var and b.name == a.name:
+            return True
+        if tb is Arith:
+            b = capply(b, u)
+        u[a.name] = b
+        return True
+    if tb is Var:
+        if ta is Arith:
+            a = capply(a, u)
+        u[b.name] = a
+        return True
+    if ta is Struct:
+        if tb is not Struct:
+            if tb is Arith:
+                b2 = capply(b, u)
+                return type(b2) is not Arith and unify(a, b2, u)
+            return False
+        if a.functor != b.functor or a.neg != b.neg:
+            return False
+        aa, ba = a.args, b.args
+        if len(aa) != len(ba):
+            return False
+        for x, y in zip(aa, ba):
+            if not unify(x, y, u):
+                return False
+        if a.annots:
+            return annots_subset(a.annots, b.annots, u)
+        return True
+    if ta is Num:
+        if tb is Num:
+            return a.val == b.val
+        if tb is Arith or tb is Struct:
+            b2 = capply(b, u)
+            return type(b2) is Num and b2.val == a.val
+        return False
+    if ta is Cons:
+        while type(a) is Cons and type(b) is Cons:
+            if not unify(a.head, b.head, u):
+                return False
+            a = deref(a.tail, u)
+            b = deref(b.tail, u)
+        if (type(a) is Cons and type(b) is not Var) or (type(b) is Cons and type(a) is not Var):
+            return False
+        return unify(a, b, u)
+    if a is NIL:
+        return b is NIL
+    if ta is Str:
+        return tb is Str and a.val == b.val
+    if ta is Arith:
+        a2 = capply(a, u)
+        if type(a2) is not Arith:
+            return unify(a2, b, u)
+        if tb is Arith:
+            b2 = capply(b, u)
+            if type(b2) is not Arith:
+                return False
+            return a.op == b.op and unify(a.a, b.a, u) and (
+                (a.b is None and b.b is None) or (a.b is not None and b.b is not None and unify(a.b, b.b, u)))
+        return False
+    if ta is Rel or ta is Log:
+        return (tb is ta and a.op == b.op and unify(a.a, b.a, u)
+                and ((a.b is None and b.b is None) or (a.b is not None and b.b is not None and unify(a.b, b.b, u))))
+    return a == b
+
+
+def annots_subset(aa, ba, u: Unifier) -> bool:
+    """Deterministic subset test (first matching annotation for each)."""
+    for x in aa:
+        if x.is_ground() and type(x) is Struct:
+            if x in ba:
+                continue
+            return False
+        for y in ba:
+            u2 = dict(u)
+            if unify(x, y, u2):
+                u.clear()
+                u.update(u2)
+                break
+        else:
+            return False
+    return True
+
+
+def unify_gen(a: Struct, b: Struct, u: Unifier) -> Iterator[Unifier]:
+    """All unifiers of literal a with literal b, backtracking over a's annotations (queries)."""
+    if not a.annots:
+        u2 = dict(u)
+        if unify(a, b, u2):
+            yield u2
+        return
+    if a.functor != b.functor or a.neg != b.neg or len(a.args) != len(b.args):
+        return
+    u2 = dict(u)
+    for x, y in zip(a.args, b.args):
+        if not unify(x, y, u2):
+            return
+    yield from _annots_gen(a.annots, 0, b.annots, u2)
+
+
+def _annots_gen(aa, i, ba, u):
+    if i == len(aa):
+        yield u
+        return
+    x = aa[i]
+    if type(x) is Struct and x.is_ground():
+        if x in ba:
+            yield from _annots_gen(aa, i + 1, ba, u)
+        return
+    for y in ba:
+        u2 = dict(u)
+        if unify(x, y, u2):
+            yield from _annots_gen(aa, i + 1, ba, u2)
+
+
+# ---------------------------------------------------------------------------------------------
+
+def capply(t: Term, u: Unifier) -> Term:
+    """The term with u applied; ground arithmetic is evaluated (Jason's capply)."""
+    tt = type(t)
+    if tt is Var:
+        v = u.get(t.name)
+        if v is None:
+            return t
+        return capply(v, u)
+    if tt is Struct:
+        if not t.args and not t.annots:
+            return t
+        args = tuple([capply(a, u) for a in t.args]) if t.args else ()
+        f = ARITH_FUNCS.get((t.functor, len(args))) if args else None
+        if f is not None and all(x.is_ground() for x in args):
+            return evaluate_func(t.functor, f, args)
+        annots = t.annots
+        if annots and not all(a.is_ground() for a in annots):
+            from ..syntax.terms import merge_annots
+            annots = merge_annots((), [capply(a, u) for a in annots])
+        return Struct(t.functor, args, annots, t.neg)
+    if tt is Cons:
+        items = []
+        while type(t) is Cons:
+            items.append(capply(t.head, u))
+            t = t.tail
+            if type(t) is Var:
+                t = deref(t, u)
+        tail = capply(t, u) if t is not NIL else NIL
+        for x in reversed(items):
+            tail = Cons(x, tail)
+        return tail
+    if tt is Arith:
+        a = capply(t.a, u)
+        b = capply(t.b, u) if t.b is not None else None
+        if a.is_ground() and (b is None or b.is_ground()):
+            return Num(arith_eval(t.op, a, b))
+        return Arith(t.op, a, b)
+    if tt is Rel:
+        return Rel(t.op, capply(t.a, u), capply(t.b, u))
+    if tt is Log:
+        return Log(t.op, capply(t.a, u), capply(t.b, u) if t.b is not None else None)
+    return t
+
+
+def evaluate_func(name, f, args) -> Term:
+    try:
+        r = f(*args)
+    except (TypeError, ValueError, ZeroDivisionError, OverflowError) as e:
+        log.warning("arithmetic function %s%s failed: %s", name, tuple(map(str, args)), e)
+        return Num(math.nan)
+    return r if isinstance(r, Term) else Num(r)
+
+
+def _num(t: Term) -> float:
+    if type(t) is Num:
+        return t.val
+    log.warning("ArithExpr: operand '%s' is not numeric", t)
+    return math.nan
+
+
+def arith_eval(op: str, a: Term, b: Optional[Term]) -> float:
+    x = _num(a)
+    if b is None:
+        return -x
+    y = _num(b)
+    try:
+        if op == "+":
+            return x + y
+        if op == "-":
+            return x - y
+        if op == "*":
+            return x * y
+        if op == "/":
+            if y == 0:
+                return math.nan if x == 0 or x != x else math.copysign(math.inf, x) * math.copysign(1, y)
+            return x / y
+        if op == "div":
+            if y == 0:
+                raise ZeroDivisionError
+            return float(math.trunc(x / y)) if abs(x) < 2 ** 52 else float(int(x) // int(y))
+        if op == "mod":
+            if y == 0:
+                return math.nan
+            return math.fmod(x, y)
+        if op == "**":
+            return math.pow(x, y)
+    except (OverflowError, ValueError, ZeroDivisionError):
+        return math.nan
+    raise ValueError(op)
+
+
+# ---------------------------------------------------------------------------------------------
+
+def rename_vars(t: Term, mapping: Dict[str, Var]) -> Term:
+    """Copy of t whose variables are fresh (Jason's makeVarsAnnon); mapping is filled in."""
+    tt = type(t)
+    if tt is Var:
+        v = mapping.get(t.name)
+        if v is None:
+            v = mapping[t.name] = fresh_var(t.name.lstrip("_0123456789") if not t.name.startswith("_") else "")
+        return v
+    if tt is Struct:
+        if t.is_ground():
+            return t
+        return Struct(t.functor, tuple(rename_vars(a, mapping) for a in t.args),
+                      tuple(rename_vars(a, mapping) for a in t.annots), t.neg)
+    if tt is Cons:
+        return Cons(rename_vars(t.head, mapping), rename_vars(t.tail, mapping))
+    if tt is Arith:
+        return Arith(t.op, rename_vars(t.a, mapping), rename_vars(t.b, mapping) if t.b is not None else None)
+    if tt is Rel:
+        return Rel(t.op, rename_vars(t.a, mapping), rename_vars(t.b, mapping))
+    if tt is Log:
+        return Log(t.op, rename_vars(t.a, mapping), rename_vars(t.b, mapping) if t.b is not None else None)
+    return t
+
+
+def term_vars(t: Term, out: list) -> list:
+    tt = type(t)
+    if tt is Var:
+        if t.name not in out:
+            out.append(t.name)
+    elif tt is Struct:
+        for a in t.args:
+            term_vars(a, out)
+        for a in t.annots:
+            term_vars(a, out)
+    elif tt is Cons:
+        term_vars(t.head, out)
+        term_vars(t.tail, out)
+    elif tt in (Arith, Rel, Log):
+        term_vars(t.a, out)
+        if t.b is not None:
+            term_vars(t.b, out)
+    return out
+
+
+def rel_holds(op: str, a: Term, b: Term) -> bool:
+    if op == "==":
+        return a == b
+    if op == "\\==":
+        return a != b
+    if type(a) is Num and type(b) is Num:
+        x, y = a.val, b.val
+        if op == "<":
+            return x < y
+        if op == "<=":
+            return x <= y
+        if op == ">":
+            return x > y
+        return x >= y
+    c = compare(a, b)
+    if op == "<":
+        return c < 0
+    if op == "<=":
+        return c <= 0
+    if op == ">":
+        return c > 0
+    return c >= 0
+
+
+def univ_list(t: Term) -> Optional[Term]:
+    from ..syntax.terms import make_list
+    if type(t) is Struct:
+        return make_list([Struct("default"), Struct(t.functor), make_list(t.args), make_list(t.annots)])
+    if type(t) in (Num, Str):
+        return make_list([t, NIL, NIL])
+    return None
+
+
+def univ_build(lst: Term) -> Optional[Term]:
+    from ..syntax.terms import merge_annots
+    items = list_items(lst)
+    if items is None:
+        return None
+    if len(items) == 4:
+        items = items[1:]
+    if len(items) == 2:
+        items = items + [NIL]
+    if len(items) != 3 or type(items[0]) is not Struct:
+        return None
+    args = list_items(items[1])
+    annots = list_items(items[2])
+    if args is None or annots is None:
+        return None
+    return Struct(items[0].functor, tuple(args), merge_annots((), annots))
+
+
+def is_list(t: Term) -> bool:
+    return type(t) is Cons or t is NIL
+
+
+_ = (PlanTerm,)

@@ -1,0 +1,241 @@
+"""Goal and intention internal actions: .drop_*, .desire, .intend, .succeed_goal, .fail_goal, .suspend, .resume, .wait."""
+from __future__ import annotations
+
+import logging
+
+from ..semantics.circumstance import Event
+from ..semantics.reasoning_cycle import IAError, SuspendIntention, error_annots
+from ..semantics.unifier import unify
+from ..syntax.plans import Trigger
+from ..syntax.terms import Num, PlanTerm, Struct, Var
+from . import internal_action
+
+log = logging.getLogger("jasonpy")
+
+
+def _goal_matches(pattern, lit) -> bool:
+    return unify(pattern, lit, {})
+
+
+def _im_goal(im):
+    t = im.trigger
+    return t.lit if t.kind == "!" and t.op == "+" else None
+
+
+def _intends(C, pattern):
+    for i in C.all_intentions():
+        for im in i:
+            g = _im_goal(im)
+            if g is not None and _goal_matches(pattern, g):
+                yield i, im
+
+
+@internal_action(".intend")
+def intend(ag, args, u):
+    pat = args[0]
+    seen = []
+    for i, im in _intends(ag.C, pat):
+        u2 = dict(u)
+        if unify(pat, im.trigger.lit, u2) and im.trigger.lit not in seen:
+            seen.append(im.trigger.lit)
+            yield u2
+
+
+@internal_action(".desire")
+def desire(ag, args, u):
+    pat = args[0]
+    C = ag.C
+    for ev in list(C.E) + ([C.AE] if C.AE else []):
+        t = ev.trigger
+        if t.kind == "!" and t.op == "+":
+            u2 = dict(u)
+            if unify(pat, t.lit, u2):
+                yield u2
+    yield from intend(ag, args, u)
+
+
+def _drop_intention(ag, i) -> None:
+    C = ag.C
+    C.drop_running(i)
+    if C.SI is i:
+        C.SI = None
+        i.stack.clear()
+    C.PA.pop(i.id, None)
+    for k in [k for k, v in C.PI.items() if v is i]:
+        del C.PI[k]
+    C.E = type(C.E)(e for e in C.E if e.intention is not i)
+    if C.AE is not None and C.AE.intention is i:
+        C.AE = None
+
+
+@internal_action(".drop_intention")
+def drop_intention(ag, args, u):
+    C = ag.C
+    if not args:
+        i = C.SI
+        if i is not None:
+            i.stack.clear()
+        return True
+    pat = args[0]
+    for i in list(C.all_intentions()):
+        if any(_im_goal(im) is not None and _goal_matches(pat, _im_goal(im)) for im in i):
+            if i is C.SI:
+                i.stack.clear()
+                continue
+            _drop_intention(ag, i)
+    return True
+
+
+@internal_action(".drop_desire")
+def drop_desire(ag, args, u):
+    pat = args[0]
+    C = ag.C
+    keep = []
+    for e in C.E:
+        t = e.trigger
+        if t.kind == "!" and t.op == "+" and _goal_matches(pat, t.lit):
+            continue
+        keep.append(e)
+    C.E = type(C.E)(keep)
+    return drop_intention(ag, args, u)
+
+
+@internal_action(".drop_all_desires")
+def drop_all_desires(ag, args, u):
+    C = ag.C
+    C.E = type(C.E)(e for e in C.E if not (e.trigger.kind == "!" and e.trigger.op == "+"))
+    return drop_all_intentions(ag, args, u)
+
+
+@internal_action(".drop_all_intentions")
+def drop_all_intentions(ag, args, u):
+    C = ag.C
+    C.I.clear()
+    C.AI = None
+    C.PI.clear()
+    C.PA.clear()
+    C.E = type(C.E)(e for e in C.E if e.intention is None)
+    C.AE = None
+    C.PE.clear()
+    ag.timers = []
+    return True
+
+
+@internal_action(".drop_all_events")
+def drop_all_events(ag, args, u):
+    ag.C.E.clear()
+    return True
+
+
+def _finish_goal(ag, pat, fail: bool):
+    """Shared by .succeed_goal/.fail_goal: act on the first intention with a matching goal."""
+    C = ag.C
+    for i in list(C.all_intentions()):
+        ims = list(i)
+        for depth, im in enumerate(ims):
+            g = _im_goal(im)
+            if g is None or not _goal_matches(pat, g):
+                continue
+            if fail:
+                while i.peek() is not im:
+                    i.pop()
+                ag.C.drop_running(i)
+                if C.SI is not i:
+                    ag.generate_goal_deletion(i, error_annots("fail_goal", ".fail_goal"))
+                else:
+                    ag.generate_goal_deletion(i, error_annots("fail_goal", ".fail_goal"))
+                    i.stack.clear()
+                    i.stack.extend([])
+            else:
+                while i.peek() is not im:
+                    i.pop()
+                i.pop()
+                if i.stack:
+                    i.peek().remove_current()
+                if C.SI is not i:
+                    C.drop_running(i)
+                    C.PA.pop(i.id, None)
+                    if i.stack:
+                        C.add_running(i)
+            break
+    return True
+
+
+@internal_action(".succeed_goal")
+def succeed_goal(ag, args, u):
+    return _finish_goal(ag, args[0], fail=False)
+
+
+@internal_action(".fail_goal")
+def fail_goal(ag, args, u):
+    return _finish_goal(ag, args[0], fail=True)
+
+
+@internal_action(".suspend")
+def suspend(ag, args, u):
+    C = ag.C
+    if not args:
+        i = C.SI
+        C.PI[f"suspended-{i.id}"] = i
+        i.peek().remove_current()
+        raise SuspendIntention()
+    pat = args[0]
+    for i in list(C.I):
+        if any(_im_goal(im) is not None and _goal_matches(pat, _im_goal(im)) for im in i):
+            C.drop_running(i)
+            C.PI[f"suspended-{i.id}"] = i
+    return True
+
+
+@internal_action(".resume")
+def resume(ag, args, u):
+    C = ag.C
+    pat = args[0]
+    for k, i in list(C.PI.items()):
+        if k.startswith("suspended-") and any(
+                _im_goal(im) is not None and _goal_matches(pat, _im_goal(im)) for im in i):
+            del C.PI[k]
+            C.add_running(i)
+    return True
+
+
+@internal_action(".wait")
+def wait(ag, args, u):
+    """`.wait(MS)`, `.wait(Condition)`, `.wait(Condition, MS)`, `.wait({+event}, MS)`."""
+    C = ag.C
+    i = C.SI
+    timeout = None
+    cond = None
+    for a in args:
+        if type(a) is Num:
+            timeout = a.val / 1000.0
+        elif type(a) is not Var:
+            cond = a
+    if cond is not None and not isinstance(cond, PlanTerm):
+        from ..semantics.logic import first
+        s = first(cond, ag, u)
+        if s is not None:
+            u.update(s)
+            return True
+    key = f"wait-{i.id}-{ag.cycle}"
+    C.PI[key] = i
+
+    def resume_now(k, ok=True):
+        intention = C.PI.pop(k, None)
+        if intention is None:
+            return
+        if ok:
+            intention.peek().remove_current()
+            C.add_running(intention)
+        else:
+            ag.generate_goal_deletion(intention, error_annots("wait_timeout", "timeout in .wait"))
+
+    if timeout is not None:
+        ag.timers.append((ag.clock() + timeout, key,
+                          lambda k: resume_now(k, ok=cond is None)))
+    if cond is not None:
+        ag.waiters.append((cond, key, resume_now))
+    raise SuspendIntention()
+
+
+_ = (Event, Trigger, Struct, IAError)

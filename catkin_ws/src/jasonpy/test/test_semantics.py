@@ -1,0 +1,295 @@
+"""Unit tests of AgentSpeak language and semantic rules, written from Jason's documented behaviour."""
+import logging
+
+import pytest
+from hypothesis import given, settings, strategies as st
+
+from jasonpy import (Agent, AgentArchitecture, AslSyntaxError, Message,
+                                      ScriptedArchitecture, parse_literal, parse_program)
+
+
+def run(src, cycles=30, percepts=None, inbox=None, **kw):
+    lines = percepts if percepts is not None else [""] * cycles
+    arch = ScriptedArchitecture(lines + [""] * (cycles - len(lines)), inbox or {})
+    ag = Agent.from_text(src, arch=arch, **kw)
+    for _ in range(cycles):
+        ag.reasoning_cycle()
+    return [t.split(" ", 3)[3] for t in arch.trace], ag
+
+
+# -- parser -------------------------------------------------------------------------------------
+
+def test_syntax_error_has_file_line_column():
+    with pytest.raises(AslSyntaxError) as e:
+        parse_program("b(1).\n+!g <- act(1) ; .\n+!h <- x(.\n", "prog.asl")
+    assert str(e.value).startswith("prog.asl:3:")
+    assert e.value.line == 3
+
+
+def test_double_bang_initial_goal_rejected_like_jason():
+    with pytest.raises(AslSyntaxError):
+        parse_program("!!g.\n")
+
+
+def test_parse_literal_rejects_what_jason_rejects():
+    for tok in ["line(", "42", "Battery(low)", "[a,b]", "3.5"]:
+        with pytest.raises(AslSyntaxError):
+            parse_literal(tok)
+    assert str(parse_literal("postPoint(post1,unknown)")) == "postPoint(post1,unknown)"
+    assert str(parse_literal("~door(open)[a,b]")) == "~door(open)[a,b]"
+
+
+@settings(max_examples=400, deadline=None)
+@given(st.text(alphabet=st.sampled_from(list("abXY_(){}[]|&~!?@+-*/<>=.,;:\"' \n0123456789\\")), max_size=60))
+def test_parser_raises_only_its_own_error(text):
+    try:
+        parse_program(text, "fuzz.asl")
+    except AslSyntaxError as e:
+        assert str(e).startswith("fuzz.asl:")
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.text(max_size=40))
+def test_literal_parser_raises_only_its_own_error(text):
+    try:
+        parse_literal(text)
+    except AslSyntaxError:
+        pass
+
+
+# -- plans, failure, goals ----------------------------------------------------------------------
+
+def test_failure_plan_gets_error_annotation_and_execution_resumes():
+    acts, _ = run("""!s.
+        +!s <- !g(1); done.
+        +!g(X) : X > 5 <- never.
+        -!g(X)[error(E)] <- failed(X, E).""", 10)
+    assert acts == ["failed(1,no_applicable)", "done"]
+
+
+def test_no_failure_plan_drops_the_intention_with_warnings(caplog):
+    with caplog.at_level(logging.WARNING, logger="jasonpy"):
+        acts, ag = run("!s.\n+!s <- a; !g(1); b.\n", 10)
+    assert acts == ["a"]
+    assert "No fail event was generated for +!g(1)[source(self)]" in caplog.text
+    assert "Found a goal for which there is no relevant plan: +!g(1)[source(self)]" in caplog.text
+    assert ag.intentions() == []
+
+
+def test_action_failure_feedback_later_triggers_failure_plan():
+    class SlowArch(AgentArchitecture):
+        def __init__(self):
+            self.pending = []
+            self.done = []
+
+        def act(self, action):
+            self.pending.append(action)
+            self.done.append(str(action.term))
+
+    arch = SlowArch()
+    ag = Agent.from_text("!s.\n+!s <- move; after.\n-!s[error(E)] <- recover(E).\n", arch=arch)
+    for _ in range(5):
+        ag.reasoning_cycle()
+    assert arch.done == ["move"]          # waits for feedback, nothing else runs
+    ag.action_feedback(arch.pending.pop(), False, "blocked")
+    for _ in range(3):
+        ag.reasoning_cycle()
+    assert arch.done == ["move", "recover(action_failed)"]
+
+
+def test_succeed_goal_finishes_a_looping_goal_and_caller_continues():
+    acts, _ = run("""!s. !stopper.
+        +!s <- !loop; after_loop.
+        +!loop <- tick; !loop.
+        +!stopper <- w1; w2; w3; .succeed_goal(loop).""", 20)
+    assert "after_loop" in acts
+    assert acts.index("after_loop") > acts.index("w3")
+    assert "tick" not in acts[acts.index("after_loop"):]
+
+
+def test_fail_goal_runs_the_failure_plan():
+    acts, _ = run("""!s. !stopper.
+        +!s <- !loop; after_loop.
+        +!loop <- tick; !loop.
+        -!loop <- loop_failed.
+        +!stopper <- w1; w2; .fail_goal(loop).""", 20)
+    assert "loop_failed" in acts and "after_loop" in acts
+    assert acts.index("loop_failed") < acts.index("after_loop")
+
+
+def test_if_while_for():
+    acts, _ = run("""!s.
+        +!s <- if (3 > 5) { a } elif (2 > 1) { b } else { c };
+               X = 0;
+               while (X < 0) { never };
+               for (.member(Y, [p, q, r])) { seen(Y) };
+               .findall(Z, .member(Z, [1, 2]), L); total(L).""", 30)
+    assert acts == ["b", "seen(p)", "seen(q)", "seen(r)", "total([1,2])"]
+
+
+def test_rules_with_recursion_and_not():
+    acts, _ = run("""edge(a,b). edge(b,c). edge(c,d).
+        reach(X,Y) :- edge(X,Y).
+        reach(X,Y) :- edge(X,Z) & reach(Z,Y).
+        !s.
+        +!s : reach(a,d) & not reach(d,a) <- .findall(T, reach(a,T), L); ok(L).""", 5)
+    assert acts == ["ok([b,c,d])"]
+
+
+def test_test_goal_binds_and_test_plan_used_when_no_belief():
+    acts, _ = run("""v(3).
+        !s.
+        +!s <- ?v(X); got(X); ?w(Y); got(Y).
+        +?w(7) <- in_plan.""", 10)
+    assert acts == ["got(3)", "in_plan", "got(7)"]
+
+
+def test_strong_negation_and_annotations():
+    acts, _ = run("""~rain. b(1)[source(alice)].
+        !s.
+        +!s : ~rain & not rain & b(X)[source(S)] <- r(X, S).""", 5)
+    assert acts == ["r(1,alice)"]
+
+
+def test_new_focus_goal_runs_as_separate_intention():
+    acts, ag = run("!s.\n+!s <- !!side; m1; m2.\n+!side <- s1; s2.\n", 10)
+    assert acts[0] == "m1"
+    assert sorted(acts) == ["m1", "m2", "s1", "s2"]
+
+
+def test_atomic_intention_runs_before_others():
+    acts, _ = run("""!a. !b.
+        +!a <- a1; a2; a3.
+        @at[atomic] +!b <- b1; b2; b3.""", 12)
+    assert acts[:1] == ["a1"]
+    b_pos = [acts.index(x) for x in ("b1", "b2", "b3")]
+    assert b_pos == sorted(b_pos) and b_pos[2] - b_pos[0] == 2   # no interleaving while atomic
+
+
+def test_tro_keeps_the_stack_flat_and_off_lets_it_grow():
+    src = "!count(0).\n+!count(N) : N < 50 <- !count(N + 1).\n+!count(N) <- .wait(100000).\n"
+    _, ag = run(src, 60)
+    assert max(len(i) for i in ag.intentions()) <= 2
+    _, ag = run(src, 60, tro=False)
+    assert max(len(i) for i in ag.intentions()) > 40
+
+
+def test_wait_with_timeout_uses_the_clock():
+    now = [0.0]
+    arch = ScriptedArchitecture([""] * 20)
+    ag = Agent.from_text("!s.\n+!s <- .wait(500); woke.\n", arch=arch, clock=lambda: now[0])
+    for _ in range(5):
+        ag.reasoning_cycle()
+    assert arch.trace == []
+    now[0] = 0.6
+    for _ in range(2):
+        ag.reasoning_cycle()
+    assert [t.split()[-1] for t in arch.trace] == ["woke"]
+
+
+def test_wait_for_condition_with_timeout_fails_when_it_expires():
+    now = [0.0]
+    arch = ScriptedArchitecture([""] * 20)
+    ag = Agent.from_text("!s.\n+!s <- .wait(ready, 200); go.\n-!s[error(E)] <- gave_up(E).\n",
+                         arch=arch, clock=lambda: now[0])
+    for _ in range(3):
+        ag.reasoning_cycle()
+    now[0] = 1.0
+    for _ in range(3):
+        ag.reasoning_cycle()
+    assert [t.split()[-1] for t in arch.trace] == ["gave_up(wait_timeout)"]
+
+
+def test_error_inside_internal_action_fails_only_that_intention():
+    acts, _ = run("!a. !b.\n+!a <- .nth(9, [x], E); never.\n+!b <- b1; b2.\n", 10)
+    assert acts == ["b1", "b2"]
+
+
+# -- messages -----------------------------------------------------------------------------------
+
+def test_incoming_ask_one_is_answered_with_in_reply_to():
+    trace, _ = run("price(5).\n", 6, inbox={2: ["<m1,bob,askOne,0,price(X)>"]})
+    assert trace == ["<mid1->m1,0,tell,bob,price(5)>"]
+
+
+def test_incoming_ask_one_unknown_gets_untell():
+    trace, _ = run("", 8, inbox={2: ["<m1,bob,askOne,0,price(X)>"]})
+    assert trace == ["<mid1->m1,0,untell,bob,price(X)>"]
+
+
+def test_tell_how_refused_unless_accepted(caplog):
+    inbox = {1: ['<m1,bob,tellHow,0,"+!greet<-hello.">'], 3: ["<m2,bob,achieve,0,greet>"]}
+    with caplog.at_level(logging.WARNING, logger="jasonpy"):
+        acts, _ = run("", 10, inbox=inbox)
+    assert acts == []
+    assert "refused tellHow from bob" in caplog.text
+    acts, _ = run("", 10, inbox=inbox, accept_plans=True)
+    assert acts == ["hello"]
+
+
+def test_malformed_message_dropped_with_warning_and_cycle_goes_on(caplog):
+    inbox = ScriptedArchitecture.read_inbox("1 <m1,bob,tell>\n1 <m2,bob,tell,0,b(1)>\n")
+    with caplog.at_level(logging.WARNING, logger="jasonpy"):
+        acts, ag = run("+b(X)[source(S)] <- got(X, S).\n", 6, inbox=inbox)
+    assert acts == ["got(1,bob)"]
+    assert "malformed message" in caplog.text
+
+
+def test_bad_percept_tokens_dropped_with_one_warning_each(caplog):
+    lines = ["ok(1) line( 42 Battery(low)"] * 5
+    with caplog.at_level(logging.WARNING, logger="jasonpy"):
+        acts, ag = run("+ok(X) <- seen(X).\n", 5, percepts=lines)
+    assert acts == ["seen(1)"]
+    warnings = [r.getMessage() for r in caplog.records if "dropping percept" in r.getMessage()]
+    assert len(warnings) == 3
+    assert any(str(b) == "ok(1)[source(percept)]" for b in ag.beliefs())
+
+
+def test_outgoing_send_goes_through_the_architecture():
+    sent = []
+
+    class Arch(AgentArchitecture):
+        def send(self, m: Message):
+            sent.append(str(m))
+
+    ag = Agent.from_text("!s.\n+!s <- .send(bob, tell, hi(1)); .broadcast(achieve, go).\n",
+                         name="r1", arch=Arch())
+    for _ in range(4):
+        ag.reasoning_cycle()
+    assert sent == ["<mid1,r1,tell,bob,hi(1)>", "<mid2,r1,achieve,BROADCAST,go>"]
+
+
+# -- customisation ------------------------------------------------------------------------------
+
+def test_select_intention_override_changes_order():
+    class LastFirst(Agent):
+        def select_intention(self, intentions):
+            return intentions.pop() if intentions else None
+
+    arch = ScriptedArchitecture([""] * 12)
+    ag = LastFirst.from_text("!a. !b.\n+!a <- a1; a2; a3.\n+!b <- b1; b2; b3.\n", arch=arch)
+    for _ in range(12):
+        ag.reasoning_cycle()
+    acts = [t.split()[-1] for t in arch.trace]
+    assert acts != ["a1", "b1", "a2", "b2", "a3", "b3"]
+    assert sorted(acts) == ["a1", "a2", "a3", "b1", "b2", "b3"]
+
+
+def test_select_option_override_sees_all_applicable_plans():
+    class LastOption(Agent):
+        def select_option(self, options):
+            return options[-1]
+
+    arch = ScriptedArchitecture([""] * 4)
+    ag = LastOption.from_text("!g.\n+!g <- first.\n+!g <- second.\n", arch=arch)
+    for _ in range(4):
+        ag.reasoning_cycle()
+    assert [t.split()[-1] for t in arch.trace] == ["second"]
+
+
+def test_inspection_of_beliefs_events_intentions():
+    ag = Agent.from_text("b(1).\n!g.\n+!g <- act.\n")
+    assert [str(b) for b in ag.beliefs()] == ["b(1)[source(self)]"]
+    assert [str(e.trigger) for e in ag.events()] == ["+b(1)[source(self)]", "+!g[source(self)]"]
+    ag.reasoning_cycle()
+    assert len(ag.intentions()) == 1
