@@ -50,6 +50,15 @@ def shared_dir() -> Path:
     return find_shared_dir()
 
 
+# Jason's own traces of the paper's program, kept beside the interpreter's tests
+CONFORMANCE = REPO / "catkin_ws" / "src" / "jasonpy" / "test" / "conformance"
+
+
+@pytest.fixture(scope="session")
+def conformance_dir() -> Path:
+    return CONFORMANCE
+
+
 @pytest.fixture(scope="session")
 def ros_log_dir(tmp_path_factory) -> Path:
     return tmp_path_factory.mktemp("ros_logs")

@@ -11,10 +11,9 @@ import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
-sys.path.insert(0, str(REPO / "catkin_ws" / "src" / "mailbot_agent" / "src"))
 sys.path.insert(0, str(REPO))
 
-from conftest import find_shared_dir  # noqa: E402
+from conftest import CONFORMANCE  # noqa: E402
 from jasonpy import Agent, ScriptedArchitecture  # noqa: E402
 
 SCENARIO = "a_full_mission_L"
@@ -22,7 +21,7 @@ RECURSION_CYCLES = int(os.environ.get("BENCH_RECURSION_CYCLES", "1000000"))
 
 
 def scenario_files():
-    conf = find_shared_dir() / "conformance"
+    conf = CONFORMANCE
     return (conf / "listings.asl", conf / "scenarios" / f"{SCENARIO}.percepts",
             conf / "scenarios" / f"{SCENARIO}.inbox")
 

@@ -70,8 +70,8 @@ def start_reasoner(nodes, wait, graph, asl, *args, **params):
 
 
 @pytest.mark.parametrize("name", SCENARIOS)
-def test_conformance_scenario_through_ros(shared_dir, nodes, wait, graph, name):
-    conf = shared_dir / "conformance"
+def test_conformance_scenario_through_ros(conformance_dir, nodes, wait, graph, name):
+    conf = conformance_dir
     lines = (conf / "scenarios" / f"{name}.percepts").read_text().split("\n")
     if lines[-1] == "":
         lines.pop()
