@@ -293,3 +293,20 @@ def test_inspection_of_beliefs_events_intentions():
     assert [str(e.trigger) for e in ag.events()] == ["+b(1)[source(self)]", "+!g[source(self)]"]
     ag.reasoning_cycle()
     assert len(ag.intentions()) == 1
+
+
+# -- terms --------------------------------------------------------------------------------------
+
+def test_operator_nodes_compare_by_kind_and_keep_it_through_capply_and_renaming():
+    from jasonpy.semantics.unifier import capply, rename_vars
+    from jasonpy.syntax.terms import Arith, Log, Num, Rel, Var
+    x, one = Var("X"), Num(1)
+    assert Arith("+", x, one) == Arith("+", x, one)
+    assert Arith("+", x, one) != Rel("+", x, one)
+    assert Log("not", x) != Log("not", one)
+    renamed = rename_vars(Rel("<", x, one), {})
+    assert type(renamed) is Rel and renamed.a != x and renamed.b == one
+    assert capply(Log("&", x, Var("Y")), {"X": one}) == Log("&", one, Var("Y"))
+    assert capply(Arith("+", x, one), {"X": Num(2)}) == Num(3)
+    plan = parse_program("+!g : not (X > 1 & Y) <- a(X - 1).\n").plans[0]
+    assert str(plan) == "+!g : not (((X>1) & Y)) <- a((X-1))."

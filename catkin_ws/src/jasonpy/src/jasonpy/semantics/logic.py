@@ -50,29 +50,25 @@ def solve(f: Term, ag, u: Unifier) -> Iterator[Unifier]:
 
 def _rel(f: Rel, ag, u: Unifier) -> Iterator[Unifier]:
     op = f.op
-    if op == "=":
-        u2 = dict(u)
-        if unify(capply(f.a, u), capply(f.b, u), u2):
-            yield u2
-        return
     a = capply(f.a, u)
     b = capply(f.b, u)
-    if op == "=..":
+    if op == "=":
+        yield from _unified(a, b, u)
+    elif op == "=..":
         if type(a) is Var:
-            built = univ_build(b)
-            if built is not None:
-                u2 = dict(u)
-                if unify(a, built, u2):
-                    yield u2
-            return
-        lst = univ_list(a)
-        if lst is not None:
-            u2 = dict(u)
-            if unify(b, lst, u2):
-                yield u2
-        return
-    if rel_holds(op, a, b):
+            yield from _unified(a, univ_build(b), u)
+        else:
+            yield from _unified(b, univ_list(a), u)
+    elif rel_holds(op, a, b):
         yield u
+
+
+def _unified(x, y, u: Unifier) -> Iterator[Unifier]:
+    """The one solution of `x = y` under u (u itself untouched), or none; y None has none."""
+    if y is not None:
+        u2 = dict(u)
+        if unify(x, y, u2):
+            yield u2
 
 
 def query(lit: Struct, ag, u: Unifier) -> Iterator[Unifier]:

@@ -377,6 +377,28 @@ class Agent:
             i.peek().remove_current()
             self.C.add_running(i)
 
+    def _go_on_if_solved(self, i: Intention, im: IntendedMeans, formula, u: Unifier) -> bool:
+        """`?F` or a constraint: with a solution, bind the first one and go on; False without."""
+        s = first(formula, self, u)
+        if s is None:
+            return False
+        im.unif = s
+        self.remove_action_requeue(i)
+        return True
+
+    def _belief_changed(self, sign: str, lit: Optional[Struct], i: Intention, same_focus: bool) -> None:
+        """After `+b`/`-b` (same focus) or `++b`/`--b`: the event, and where the intention goes.
+
+        With same focus the intention waits inside the event (Jason's sameFocus); with a new
+        focus, or when the belief base did not change (no event), it goes on at once.
+        """
+        if lit is not None:
+            self._note("belief", sign + str(lit))
+            self.C.add_event(Event(Trigger(sign, "", lit), i if same_focus else None))
+            if same_focus:
+                return
+        self.remove_action_requeue(i)
+
     # -- ExecInt ----------------------------------------------------------------------------------
     def exec_int(self, i: Intention) -> bool:
         """Run one deed of intention i; False when ClrInt must be skipped (a subgoal was posted)."""
@@ -416,10 +438,7 @@ class Agent:
             self.remove_action_requeue(i)
             return True
         if kind == TEST:
-            s = first(term, self, u)
-            if s is not None:
-                im.unif = s
-                self.remove_action_requeue(i)
+            if self._go_on_if_solved(i, im, term, u):
                 return True
             if type(capply(term, u)) is Struct:
                 lit = self.prepare_event_literal(term, u)
@@ -430,11 +449,7 @@ class Agent:
             self.generate_goal_deletion(i, error_annots("test_goal_failed", f"Failed to test '{term}'"))
             return True
         if kind == CONSTRAINT:
-            s = first(term, self, u)
-            if s is not None:
-                im.unif = s
-                self.remove_action_requeue(i)
-            else:
+            if not self._go_on_if_solved(i, im, term, u):
                 self.generate_goal_deletion(i, error_annots("constraint_failed",
                                                             f"Constraint {h} was not satisfied"))
             return True
@@ -447,27 +462,13 @@ class Agent:
                 dl = self.brf_del(anon, dict(u))
                 if dl is not None:
                     C.add_event(Event(Trigger("-", "", dl)))
-            same = kind != ADD_BEL_NF
             lit = self.prepare_event_literal(term, u)
-            if self.bb.add(lit, end=(kind == ADD_BEL_END)):
-                self._note("belief", "+" + str(lit))
-                C.add_event(Event(Trigger("+", "", lit), i if same else None))
-                if not same:
-                    self.remove_action_requeue(i)
-            else:
-                self.remove_action_requeue(i)
+            added = lit if self.bb.add(lit, end=(kind == ADD_BEL_END)) else None
+            self._belief_changed("+", added, i, same_focus=kind != ADD_BEL_NF)
             return True
         if kind in (DEL_BEL, DEL_BEL_NF):
-            same = kind == DEL_BEL
             lit = self.prepare_event_literal(term, u)
-            dl = self.brf_del(lit, dict(u))
-            if dl is not None:
-                self._note("belief", "-" + str(dl))
-                C.add_event(Event(Trigger("-", "", dl), i if same else None))
-                if not same:
-                    self.remove_action_requeue(i)
-            else:
-                self.remove_action_requeue(i)
+            self._belief_changed("-", self.brf_del(lit, dict(u)), i, same_focus=kind == DEL_BEL)
             return True
         if kind == IF:
             then, els = h.extra

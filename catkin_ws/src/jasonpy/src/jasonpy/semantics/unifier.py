@@ -5,8 +5,8 @@ import logging
 import math
 from typing import Dict, Iterator, Optional
 
-from ..syntax.terms import (Arith, Cons, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term, Var,
-                            compare, fresh_var, list_items)
+from ..syntax.terms import (Arith, Cons, Log, NIL, Num, OpNode, PlanTerm, Rel, Str, Struct, Term,
+                            Var, compare, fresh_var, list_items)
 
 Unifier = Dict[str, Term]
 log = logging.getLogger("jasonpy")
@@ -102,13 +102,20 @@ def unify(a: Term, b: Term, u: Unifier) -> bool:
             b2 = capply(b, u)
             if type(b2) is not Arith:
                 return False
-            return a.op == b.op and unify(a.a, b.a, u) and (
-                (a.b is None and b.b is None) or (a.b is not None and b.b is not None and unify(a.b, b.b, u)))
+            return _unify_operands(a, b, u)
         return False
     if ta is Rel or ta is Log:
-        return (tb is ta and a.op == b.op and unify(a.a, b.a, u)
-                and ((a.b is None and b.b is None) or (a.b is not None and b.b is not None and unify(a.b, b.b, u))))
+        return tb is ta and _unify_operands(a, b, u)
     return a == b
+
+
+def _unify_operands(a: OpNode, b: OpNode, u: Unifier) -> bool:
+    """Two operator nodes of one kind: same operator, operands unify pairwise."""
+    if a.op != b.op or not unify(a.a, b.a, u):
+        return False
+    if a.b is None or b.b is None:
+        return a.b is None and b.b is None
+    return unify(a.b, b.b, u)
 
 
 def annots_subset(aa, ba, u: Unifier) -> bool:
@@ -199,10 +206,8 @@ def capply(t: Term, u: Unifier) -> Term:
         if a.is_ground() and (b is None or b.is_ground()):
             return Num(arith_eval(t.op, a, b))
         return Arith(t.op, a, b)
-    if tt is Rel:
-        return Rel(t.op, capply(t.a, u), capply(t.b, u))
-    if tt is Log:
-        return Log(t.op, capply(t.a, u), capply(t.b, u) if t.b is not None else None)
+    if tt is Rel or tt is Log:
+        return t.map(capply, u)
     return t
 
 
@@ -270,12 +275,8 @@ def rename_vars(t: Term, mapping: Dict[str, Var]) -> Term:
                       tuple(rename_vars(a, mapping) for a in t.annots), t.neg)
     if tt is Cons:
         return Cons(rename_vars(t.head, mapping), rename_vars(t.tail, mapping))
-    if tt is Arith:
-        return Arith(t.op, rename_vars(t.a, mapping), rename_vars(t.b, mapping) if t.b is not None else None)
-    if tt is Rel:
-        return Rel(t.op, rename_vars(t.a, mapping), rename_vars(t.b, mapping))
-    if tt is Log:
-        return Log(t.op, rename_vars(t.a, mapping), rename_vars(t.b, mapping) if t.b is not None else None)
+    if tt is Arith or tt is Rel or tt is Log:
+        return t.map(rename_vars, mapping)
     return t
 
 

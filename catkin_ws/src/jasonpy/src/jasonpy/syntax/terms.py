@@ -207,17 +207,22 @@ def list_items(t: Term):
     return out if t is NIL else None
 
 
-class Arith(Term):
-    """Arithmetic expression (binary op, or unary `-` with b None) or function call like math.abs."""
+class OpNode(Term):
+    """An operator applied to operands: `a op b`, or a prefix operator (`-X`, `not F`) with b None.
+
+    Arith, Rel and Log differ only in which operators they hold and how Jason prints and evaluates
+    them, so equality, hashing, groundness and rebuilding live here once.
+    """
     __slots__ = ("op", "a", "b")
 
-    def __init__(self, op: str, a: Term, b: Optional[Term]) -> None:
+    def __init__(self, op: str, a: Term, b: Optional[Term] = None) -> None:
         self.op = op
         self.a = a
         self.b = b
 
     def __eq__(self, other) -> bool:
-        return type(other) is Arith and other.op == self.op and other.a == self.a and other.b == self.b
+        return (type(other) is type(self) and other.op == self.op and other.a == self.a
+                and other.b == self.b)
 
     def __hash__(self) -> int:
         return hash((self.op, self.a, self.b))
@@ -225,28 +230,10 @@ class Arith(Term):
     def is_ground(self) -> bool:
         return self.a.is_ground() and (self.b is None or self.b.is_ground())
 
-    def __repr__(self) -> str:
-        return term_str(self)
-
-    __str__ = __repr__
-
-
-class Func(Term):
-    """An arithmetic function application (math.abs(X), .length(L)) evaluated inside expressions."""
-    __slots__ = ("name", "args")
-
-    def __init__(self, name: str, args: Tuple[Term, ...]) -> None:
-        self.name = name
-        self.args = args
-
-    def __eq__(self, other) -> bool:
-        return type(other) is Func and other.name == self.name and other.args == self.args
-
-    def __hash__(self) -> int:
-        return hash((self.name, self.args))
-
-    def is_ground(self) -> bool:
-        return all(a.is_ground() for a in self.args)
+    def map(self, fn, *extra) -> "OpNode":
+        """The same node over `fn(operand, *extra)` (capply, variable renaming)."""
+        b = self.b
+        return type(self)(self.op, fn(self.a, *extra), fn(b, *extra) if b is not None else None)
 
     def __repr__(self) -> str:
         return term_str(self)
@@ -254,52 +241,19 @@ class Func(Term):
     __str__ = __repr__
 
 
-class Rel(Term):
+class Arith(OpNode):
+    """Arithmetic expression: + - * / div mod **, or unary `-` (b None)."""
+    __slots__ = ()
+
+
+class Rel(OpNode):
     """Relational expression: = == \\== < <= > >= =.."""
-    __slots__ = ("op", "a", "b")
-
-    def __init__(self, op: str, a: Term, b: Term) -> None:
-        self.op = op
-        self.a = a
-        self.b = b
-
-    def __eq__(self, other) -> bool:
-        return type(other) is Rel and other.op == self.op and other.a == self.a and other.b == self.b
-
-    def __hash__(self) -> int:
-        return hash((self.op, self.a, self.b))
-
-    def is_ground(self) -> bool:
-        return self.a.is_ground() and self.b.is_ground()
-
-    def __repr__(self) -> str:
-        return term_str(self)
-
-    __str__ = __repr__
+    __slots__ = ()
 
 
-class Log(Term):
+class Log(OpNode):
     """Logical formula: op is '&', '|' or 'not' (b None)."""
-    __slots__ = ("op", "a", "b")
-
-    def __init__(self, op: str, a: Term, b: Optional[Term]) -> None:
-        self.op = op
-        self.a = a
-        self.b = b
-
-    def __eq__(self, other) -> bool:
-        return type(other) is Log and other.op == self.op and other.a == self.a and other.b == self.b
-
-    def __hash__(self) -> int:
-        return hash((self.op, self.a, self.b))
-
-    def is_ground(self) -> bool:
-        return self.a.is_ground() and (self.b is None or self.b.is_ground())
-
-    def __repr__(self) -> str:
-        return term_str(self)
-
-    __str__ = __repr__
+    __slots__ = ()
 
 
 class PlanTerm(Term):
@@ -451,14 +405,6 @@ def _write(t: Term, out: list) -> None:
             _write(t.a, out)
             out.append(" " + t.op + " " if t.op[0].isalpha() else t.op)
             _write(t.b, out)
-        out.append(")")
-    elif tt is Func:
-        out.append(t.name)
-        out.append("(")
-        for i, a in enumerate(t.args):
-            if i:
-                out.append(",")
-            _write(a, out)
         out.append(")")
     elif tt is Rel:
         out.append("(")
