@@ -1,28 +1,100 @@
-"""`rosrun jasonpy check_asl PROGRAM.asl`: load an agent program as the reasoner will; exit 1 if it cannot.
+"""`check_asl PROGRAM.asl`: load an agent program as the reasoner will; exit 1 if it cannot.
 
 Used by the launch files (`<param command=...>`) so a missing program or a syntax error stops roslaunch
-with `file:line:column: message` before any node starts; on success it prints a one-line summary.
+with `file:line:column: message` before any node starts; on success it prints a one-line summary on
+stdout (the parameter's value) and, on stderr, a warning with file:line:column for every internal
+action that jasonpy does not have (the program loads, but a plan step running it fails and a context
+using it never holds).
 """
+from __future__ import annotations
+
+import argparse
+import difflib
 import sys
-from typing import List, Optional
+from dataclasses import dataclass
+from pathlib import Path
+from typing import FrozenSet, Iterator, List, Optional, Set, Tuple
 
 from . import Agent, AgentArchitecture, AslSyntaxError
+from .semantics.unifier import ARITH_FUNCS
+from .stdlib import REGISTRY
+from .syntax.lexer import Token, line_col, tokenize
+
+
+@dataclass(frozen=True)
+class Finding:
+    file: str
+    line: int
+    column: int
+    message: str
+
+    def __str__(self) -> str:
+        return f"{self.file}:{self.line}:{self.column}: warning: {self.message}"
+
+
+def known_internal_actions() -> FrozenSet[str]:
+    """Internal actions and the dotted arithmetic functions (`.length(L)` in an expression)."""
+    return frozenset(REGISTRY) | {name for name, _ in ARITH_FUNCS if name.startswith(".")}
+
+
+def unknown_internal_actions(path: Path) -> List[Finding]:
+    """Every `.name` in the program (and the files it includes) that is not a known action."""
+    known = known_internal_actions()
+    out = []
+    for file, text, tok in _tokens(path, set()):
+        if tok.kind == "ia" and tok.text not in known:
+            line, col = line_col(text, tok.pos)
+            out.append(Finding(file, line, col, _unknown_message(tok.text, known)))
+    return out
+
+
+def _unknown_message(name: str, known: FrozenSet[str]) -> str:
+    close = difflib.get_close_matches(name, sorted(known), n=1)
+    hint = f" (did you mean '{close[0]}'?)" if close else ""
+    return f"unknown internal action '{name}'{hint}: not in jasonpy's standard library"
+
+
+def _tokens(path: Path, seen: Set[Path]) -> Iterator[Tuple[str, str, Token]]:
+    """(file, text, token) over path and, where `{ include("f") }` stands, over f (once each)."""
+    if path.resolve() in seen:
+        return
+    seen.add(path.resolve())
+    text = path.read_text()
+    toks = tokenize(text, str(path))
+    for k, tok in enumerate(toks):
+        yield str(path), text, tok
+        included = _included_file(toks, k)
+        if included is not None:
+            yield from _tokens(path.parent / included, seen)
+
+
+def _included_file(toks: List[Token], k: int) -> Optional[str]:
+    """The file name when toks[k:] starts with `{ include ( "f" )`, as the parser reads it."""
+    shape = [("op", "{"), ("atom", "include"), ("op", "("), ("str", None)]
+    window = toks[k:k + len(shape)]
+    if len(window) < len(shape):
+        return None
+    for tok, (kind, text) in zip(window, shape):
+        if tok.kind != kind or (text is not None and tok.text != text):
+            return None
+    return window[-1].text
 
 
 def main(argv: Optional[List[str]] = None) -> int:
-    args = sys.argv[1:] if argv is None else argv
-    if len(args) != 1:
-        print("usage: check_asl PROGRAM.asl", file=sys.stderr)
-        return 2
+    ap = argparse.ArgumentParser(prog="check_asl", description=__doc__.split("\n")[0])
+    ap.add_argument("program")
+    a = ap.parse_args(argv)
     try:
-        agent = Agent.from_file(args[0], arch=AgentArchitecture())
+        agent = Agent.from_file(a.program, arch=AgentArchitecture())
     except AslSyntaxError as err:
         print(f"agent program error: {err}", file=sys.stderr)
         return 1
     except OSError as err:
-        print(f"agent program error: {args[0]}: cannot read: {err.strerror or err}", file=sys.stderr)
+        print(f"agent program error: {a.program}: cannot read: {err.strerror or err}", file=sys.stderr)
         return 1
-    print(f"{args[0]}: {len(list(agent.pl))} plans")
+    for w in unknown_internal_actions(Path(a.program)):
+        print(w, file=sys.stderr)
+    print(f"{a.program}: {len(list(agent.pl))} plans")
     return 0
 
 

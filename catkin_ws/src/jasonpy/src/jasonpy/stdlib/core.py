@@ -64,11 +64,6 @@ def fail(ag, args, u):
     return False
 
 
-@internal_action(".fail_goal_placeholder")
-def _unused(ag, args, u):  # pragma: no cover - keeps the name space tidy
-    return False
-
-
 @internal_action(".ground")
 def ground(ag, args, u):
     return args[0].is_ground()

@@ -14,6 +14,8 @@ from .terms import (Arith, Cons, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term
 _anon = itertools.count(1)
 _REL_OPS = ("==", "\\==", "=..", "=", "<=", ">=", "<", ">")
 _KEYWORDS_EXPR = {"div", "mod", "not"}
+# the paper (and much of the literature) typesets the connectives as words; Jason does not read them
+_TYPESET_CONNECTIVES = {"and": "&", "or": "|"}
 
 
 class Parser:
@@ -45,13 +47,21 @@ class Parser:
         t = self.peek()
         if t.kind == "op" and t.text == text:
             return self.next()
-        raise self.err(t, f"expected '{text}' but found {self.describe(t)}")
+        raise self.err(t, f"expected '{text}' but found {self.describe(t)}{self.typeset_hint(t)}")
+
+    def typeset_hint(self, t: Token) -> str:
+        sym = _TYPESET_CONNECTIVES.get(t.text) if t.kind == "atom" else None
+        return f" (AgentSpeak writes the connective '{t.text}' as '{sym}')" if sym else ""
 
     def describe(self, t: Token) -> str:
         return "end of input" if t.kind == "eof" else f"'{t.text}'"
 
     def err(self, t: Token, msg: str) -> AslSyntaxError:
         return error_at(self.text, t.pos, msg, self.file)
+
+    def namespace_error(self, t: Token) -> AslSyntaxError:
+        return self.err(t, f"namespace '{t.text}::' is not supported: jasonpy has only the default "
+                           f"namespace (write the literal without '{t.text}::')")
 
     def line_of(self, t: Token) -> int:
         return self.text.count("\n", 0, t.pos) + 1
@@ -94,6 +104,12 @@ class Parser:
         name = self.next()
         if name.kind != "atom":
             raise self.err(name, "expected a directive name")
+        if name.text in ("begin", "end"):
+            # ignoring them would load the plans inside in the wrong namespace, or without the
+            # goal pattern's extra plans
+            inner = self.peek()
+            what = "namespaces" if inner.text == "namespace" else "directive blocks (goal patterns)"
+            raise self.err(name, f"directive '{name.text}' is not supported: jasonpy has no {what}")
         args = []
         if self.is_op("("):
             self.next()
@@ -113,8 +129,6 @@ class Parser:
             except OSError as e:
                 raise self.err(start, f"cannot include {path}: {e.strerror}")
             Parser(text, str(path)).program(prog)
-        elif name.text in ("begin", "end"):
-            pass
         else:
             raise self.err(name, f"unknown directive '{name.text}'")
 
@@ -388,6 +402,8 @@ class Parser:
         if t.kind == "var":
             if neg:
                 raise self.err(t, "strong negation of a variable is not supported")
+            if self.is_op("::"):
+                raise self.namespace_error(t)
             v = Var(f"_{next(_anon)}") if t.text == "_" else Var(t.text)
             if self.is_op("["):
                 raise self.err(self.peek(), "annotations on a variable are not supported")
@@ -398,7 +414,9 @@ class Parser:
         if t.kind == "atom" and functor in _KEYWORDS_EXPR and not self.is_op("("):
             raise self.err(t, f"unexpected keyword '{functor}'")
         if self.is_op("::"):
-            # namespaces: only the default one exists here, so `ns::p` is read as `p`
+            # only the default namespace exists here: `default::p` is `p`, any other is refused
+            if functor != "default":
+                raise self.namespace_error(t)
             self.next()
             return self.literal()
         args: Tuple[Term, ...] = ()
