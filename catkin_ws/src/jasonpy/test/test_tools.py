@@ -115,7 +115,7 @@ def test_typeset_connective_suggests_the_symbol(tmp_path, capsys, text, line, co
                    f"'{word}' (AgentSpeak writes the connective '{word}' as '{sym}')\n")
 
 
-def test_an_atom_named_and_elsewhere_gets_no_hint(tmp_path, capsys):
+def test_other_syntax_errors_get_no_hint_and_the_atom_and_is_still_an_atom(tmp_path, capsys):
     path, code, _, err = _check(tmp_path, capsys, "+!g <- x(1 2).\n")
     assert code == 1
     assert "connective" not in err
