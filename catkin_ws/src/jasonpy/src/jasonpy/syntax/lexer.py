@@ -27,8 +27,31 @@ _OPS = ("\\==", "=..", ":-", "<-", "::", "**", "<=", ">=", "==", "!!",
         "+", "-", "*", "/", "<", ">", "=", "^")
 
 
+# Jason's grammar is ASCII: CHAR is [a-zA-Z0-9_], an atom starts with [a-z], a variable with [A-Z_]
+_LOWER = frozenset("abcdefghijklmnopqrstuvwxyz")
+_UPPER = frozenset("ABCDEFGHIJKLMNOPQRSTUVWXYZ")
+_DIGITS = frozenset("0123456789")
+_LETTERS = _LOWER | _UPPER
+_ID = _LETTERS | _DIGITS | {"_"}
+# After a backslash in a string (anything else is a lexical error in Jason); octal digits too
+_STRING_ESCAPES = frozenset("ntbrf\\'\"01234567")
+
+
 def _is_id(c: str) -> bool:
-    return c.isalnum() or c == "_"
+    return c in _ID
+
+
+def _is_digit(c: str) -> bool:
+    return c in _DIGITS
+
+
+def _is_lower(c: str) -> bool:
+    return c in _LOWER
+
+
+def jason_string_value(body: str) -> str:
+    """A string token's value as Jason's parser makes it: only `\\n` and `\\"` are unescaped."""
+    return body.replace("\\n", "\n").replace('\\"', '"')
 
 
 def tokenize(text: str, file: str = "<text>") -> List[Token]:
@@ -50,64 +73,65 @@ def tokenize(text: str, file: str = "<text>") -> List[Token]:
             i = j + 2
             continue
         start = i
-        if c.isdigit():
-            while i < n and text[i].isdigit():
+        # Jason's NUMBER: 12, 1.5, .5, 1.5e3, 1e-3 (not `5.`: that is 5 and the end of a clause)
+        if _is_digit(c) or (c == "." and i + 1 < n and _is_digit(text[i + 1])):
+            while i < n and _is_digit(text[i]):
                 i += 1
-            if i + 1 < n and text[i] == "." and text[i + 1].isdigit():
+            if i + 1 < n and text[i] == "." and _is_digit(text[i + 1]):
                 i += 1
-                while i < n and text[i].isdigit():
+                while i < n and _is_digit(text[i]):
                     i += 1
             if i < n and text[i] in "eE":
                 j = i + 1
                 if j < n and text[j] in "+-":
                     j += 1
-                if j < n and text[j].isdigit():
+                if j < n and _is_digit(text[j]):
                     i = j
-                    while i < n and text[i].isdigit():
+                    while i < n and _is_digit(text[i]):
                         i += 1
             toks.append(Token("num", text[start:i], start, i))
             continue
-        if c.isalpha() or c == "_":
+        if c in _LOWER or c in _UPPER or c == "_":
             while i < n and _is_id(text[i]):
                 i += 1
             # dotted names (math.abs, .my_name inside them) are one atom when the dot is glued
-            if c.islower():
-                while i + 1 < n and text[i] == "." and text[i + 1].isalpha() and text[i + 1].islower():
+            if _is_lower(c):
+                while i + 1 < n and text[i] == "." and _is_lower(text[i + 1]):
                     i += 1
                     while i < n and _is_id(text[i]):
                         i += 1
-            kind = "var" if (c.isupper() or c == "_") else "atom"
+            kind = "atom" if _is_lower(c) else "var"
             toks.append(Token(kind, text[start:i], start, i))
             continue
         if c == '"':
             i += 1
-            buf = []
             while i < n and text[i] != '"':
-                if text[i] == "\\" and i + 1 < n:
-                    nx = text[i + 1]
-                    buf.append({"n": "\n", "t": "\t", '"': '"', "\\": "\\"}.get(nx, "\\" + nx))
+                if text[i] == "\\":
+                    if i + 1 >= n or text[i + 1] not in _STRING_ESCAPES:
+                        raise error_at(text, i, "bad escape in a string: Jason knows \\n \\t \\b \\r \\f "
+                                                "\\\\ \\' \\\" and octal \\NNN", file)
                     i += 2
                     continue
-                if text[i] == "\n":
+                if text[i] in "\r\n":
                     raise error_at(text, start, "unterminated string", file)
-                buf.append(text[i])
                 i += 1
             if i >= n:
                 raise error_at(text, start, "unterminated string", file)
             i += 1
-            toks.append(Token("str", "".join(buf), start, i))
+            toks.append(Token("str", jason_string_value(text[start + 1:i - 1]), start, i))
             continue
         if c == "'":
+            # Jason keeps the quotes in the functor: 'Lab' is the atom 'Lab', not a, nor the variable Lab
             j = text.find("'", i + 1)
-            if j < 0 or "\n" in text[i:j]:
+            if j < 0:
                 raise error_at(text, start, "unterminated quoted atom", file)
-            toks.append(Token("atom", text[i + 1:j], start, j + 1))
+            toks.append(Token("atom", text[i:j + 1], start, j + 1))
             i = j + 1
             continue
-        if c == "." and i + 1 < n and text[i + 1].isalpha() and text[i + 1].islower() and \
+        if c == "." and i + 1 < n and _is_lower(text[i + 1]) and \
                 (not toks or toks[-1].end != i or toks[-1].kind == "op"):
             i += 1
-            while i < n and (_is_id(text[i]) or (text[i] == "." and i + 1 < n and text[i + 1].isalpha())):
+            while i < n and (_is_id(text[i]) or (text[i] == "." and i + 1 < n and text[i + 1] in _LETTERS)):
                 i += 1
             toks.append(Token("ia", text[start:i], start, i))
             continue

@@ -9,7 +9,7 @@ from .lexer import AslSyntaxError, Token, error_at, tokenize
 from .plans import (ACHIEVE, ACHIEVE_NF, ACTION, ADD_BEL, ADD_BEL_BEGIN, ADD_BEL_END, ADD_BEL_NF,
                     BodyStep, CONSTRAINT, DEL_ADD_BEL, DEL_BEL, DEL_BEL_NF, FOR, IF, INTERNAL, Plan,
                     Program, Rule, TEST, Trigger, VAR_STEP, WHILE)
-from .terms import (Arith, Cons, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term, Var, merge_annots)
+from .terms import (Arith, Cons, Func, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term, Var, merge_annots)
 
 _anon = itertools.count(1)
 _REL_OPS = ("==", "\\==", "=..", "=", "<=", ">=", "<", ">")
@@ -282,7 +282,7 @@ class Parser:
             if t.kind == "op" and t.text in "+-" and not (self.peek(1).kind == "op" and self.glued()
                                                           and (t.text, self.peek(1).text) in (("-", "+"), ("+", "<"), ("+", ">"))):
                 self.next()
-                a = Arith(t.text, a, self.mul())
+                a = self.arith_op(t, a, self.mul())
             else:
                 return a
 
@@ -292,27 +292,40 @@ class Parser:
             t = self.peek()
             if (t.kind == "op" and t.text in ("*", "/")) or (t.kind == "atom" and t.text in ("div", "mod")):
                 self.next()
-                a = Arith(t.text, a, self.power())
+                a = self.arith_op(t, a, self.power())
             else:
                 return a
 
     def power(self) -> Term:
         a = self.unary()
         if self.is_op("**"):
-            self.next()
-            return Arith("**", a, self.power())
+            t = self.next()
+            return self.arith_op(t, a, self.power())
         return a
 
     def unary(self) -> Term:
         if self.is_op("-"):
-            self.next()
+            op = self.next()
             if self.peek().kind == "num":
+                # Jason keeps (-1) as an expression until it is evaluated, which every use of it
+                # does (unification, arithmetic, actions, messages): folding it gives the same terms
                 return Num(-float(self.next().text))
-            return Arith("-", self.unary(), None)
+            arg = self.peek()
+            return Arith("-", self.numeric(op, arg, self.unary()), None)
         if self.is_op("+"):
-            self.next()
-            return self.unary()
+            op = self.next()
+            arg = self.peek()
+            return self.numeric(op, arg, self.unary())
         return self.primary()
+
+    def arith_op(self, op: Token, a: Term, b: Term) -> Term:
+        return Arith(op.text, self.numeric(op, op, a), self.numeric(op, op, b))
+
+    def numeric(self, op: Token, where: Token, t: Term) -> Term:
+        """`t` as an operand of `op`; Jason refuses anything that cannot evaluate to a number (`-x`)."""
+        if type(t) in (Num, Var, Arith, Func) or (type(t) is Struct and "." in t.functor):
+            return t
+        raise self.err(where, f"the argument '{t}' of operator '{op.text}' is not numeric or variable")
 
     def primary(self) -> Term:
         t = self.peek()
