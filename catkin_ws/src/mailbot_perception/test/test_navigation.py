@@ -1,12 +1,14 @@
 """The navigator's rule: A* routes and the heading -> direction answer, on both maps."""
 import math
+import re
 from pathlib import Path
 
 import pytest
+from jasonpy.wire import WireError
 
 from mailbot_perception.maps import default_map_path, load_map, parse_map
 from mailbot_perception.navigation import (NO_DESTINATION, Navigator, UnknownPost, direction_for_turn,
-                                           plan_route, route_points)
+                                           parse_destination, parse_post_point, plan_route, route_points)
 
 REPO = Path(__file__).resolve().parents[4]
 
@@ -121,3 +123,34 @@ def _dijkstra(m, start, goal):
                 best[nb] = nd
                 heapq.heappush(queue, (nd, nb))
     return math.inf
+
+
+# -- the navigator's wire: postPoint and setDestination messages ------------------------------------
+
+@pytest.mark.parametrize("text, expected", [
+    ("postPoint(post3,post2)", ("post3", "post2")),
+    ("postPoint(post3, unknown)", ("post3", "unknown")),
+    ('postPoint("post3",post2)', ("post3", "post2")),
+])
+def test_post_point_messages_are_read_with_the_agent_parser(text, expected):
+    assert parse_post_point(text) == expected
+
+
+@pytest.mark.parametrize("text, why", [
+    ("postPoint(post3)", "expected postPoint"),
+    ("direction(post3,left)", "expected postPoint"),
+    ("postPoint(Post3,post2)", "the variable Post3"),
+    ("postPoint(post3,f(x))", "argument 2 must be an atom"),
+    ("postPoint(post3,post2", "does not parse"),
+])
+def test_malformed_post_points_are_refused_with_the_reason(text, why):
+    with pytest.raises(WireError, match=re.escape(why)):
+        parse_post_point(text)
+
+
+def test_destination_is_a_post_name_bare_or_quoted_and_nothing_else():
+    assert parse_destination("post4") == "post4"
+    assert parse_destination(' "post4" ') == "post4"
+    for bad in ("Post4", "post 4", "setDestination(post4)", ""):
+        with pytest.raises(WireError):
+            parse_destination(bad)

@@ -5,6 +5,8 @@ import math
 from dataclasses import dataclass
 from typing import Tuple
 
+from jasonpy import wire
+
 
 class BadCharge(ValueError):
     """A charge ratio that is not a number in [0, 1]; it must not become a perception."""
@@ -25,7 +27,9 @@ def battery_literals(ratio: float, thresholds: BatteryThresholds = BatteryThresh
     if not isinstance(ratio, (int, float)) or math.isnan(ratio) or ratio < 0.0 or ratio > 1.0:
         raise BadCharge(f"charge ratio {ratio!r} is not in [0, 1]")
     if ratio < thresholds.low:
-        return ("battery(low)",)
-    if ratio > thresholds.full:
-        return ("battery(ok)", "battery(full)")
-    return ("battery(ok)",)
+        states = ("low",)
+    elif ratio > thresholds.full:
+        states = ("ok", "full")
+    else:
+        states = ("ok",)
+    return tuple(str(wire.literal("battery", s)) for s in states)

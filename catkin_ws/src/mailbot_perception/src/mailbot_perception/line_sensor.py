@@ -8,6 +8,8 @@ from __future__ import annotations
 
 from typing import Optional, Sequence, Tuple
 
+from jasonpy import wire
+
 Reading = Tuple[int, int, int]
 
 LINE_STATES = ("center", "left", "right", "across", "lost")
@@ -42,7 +44,7 @@ def interpret(reading: Reading) -> str:
 
 
 def line_literal(reading: Reading) -> str:
-    return f"line({interpret(reading)})"
+    return str(wire.literal("line", interpret(reading)))
 
 
 class GpioUnavailable(RuntimeError):

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from typing import List, Optional, Tuple
 
 import astar
+from jasonpy import wire
 
 from .maps import Map, Point, bearing
 from .post_tracker import UNKNOWN
@@ -87,10 +88,23 @@ class Direction:
 
     @property
     def literal(self) -> str:
-        return f"direction({self.destination},{self.direction})"
+        return str(wire.literal("direction", self.destination, self.direction))
 
 
 NO_DESTINATION = Direction(UNKNOWN, UNKNOWN)
+
+
+def parse_post_point(text: str) -> Tuple[str, str]:
+    """(current, previous) from a `postPoint` message, ``postPoint(C,P)``; WireError for anything else."""
+    lit = wire.parse_literal(text)
+    if lit.functor != "postPoint" or len(lit.args) != 2 or lit.neg:
+        raise wire.WireError(f"expected postPoint(CURRENT,PREVIOUS), got {text!r}")
+    return wire.atom_arg(lit, 0), wire.atom_arg(lit, 1)
+
+
+def parse_destination(text: str) -> str:
+    """The post name of a `setDestination` message: ``post4`` (or ``"post4"``); WireError otherwise."""
+    return wire.parse_atom(text)
 
 
 class Navigator:

@@ -8,6 +8,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Optional
 
+from jasonpy import wire
+
 from .maps import Map
 
 UNKNOWN = "unknown"
@@ -20,7 +22,8 @@ class PostPoint:
 
     @property
     def literal(self) -> str:
-        return f"postPoint({self.current},{self.previous})"
+        """`postPoint(CURRENT,PREVIOUS)`; WireError for a post name that is not an atom."""
+        return str(wire.literal("postPoint", self.current, self.previous))
 
 
 class PostTracker:

@@ -9,6 +9,7 @@
     perceptions (std_msgs/String): one message per charge reading, e.g. ``battery(ok) battery(full)``.
 """
 import rospy
+from jasonpy import wire
 from std_msgs.msg import Float32, String
 
 from mailbot_perception.battery import BadCharge, BatteryThresholds, battery_literals
@@ -27,7 +28,7 @@ class BatteryTranslator:
         except BadCharge as exc:
             rospy.logwarn_throttle(10.0, f"battery/charge_ratio: {exc}; no perception made")
             return
-        self.pub.publish(String(" ".join(literals)))
+        self.pub.publish(String(wire.line(literals)))
 
 
 def main() -> None:

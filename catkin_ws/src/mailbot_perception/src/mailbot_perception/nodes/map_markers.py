@@ -20,11 +20,10 @@ from nav_msgs.msg import Path
 from std_msgs.msg import ColorRGBA, String
 from visualization_msgs.msg import Marker, MarkerArray
 
-from mailbot_perception.literals import LiteralError
+from jasonpy.wire import WireError
 from mailbot_perception.maps import MapError, default_map_path, load_map
 from mailbot_perception.markers import CUBE, LINE_LIST, SPHERE, TEXT_VIEW_FACING, MarkerSpec, map_markers
-from mailbot_perception.navigation import plan_route, route_points
-from mailbot_perception.nodes.navigator import parse_destination, parse_post_point
+from mailbot_perception.navigation import parse_destination, parse_post_point, plan_route, route_points
 
 _TYPES = {SPHERE: Marker.SPHERE, CUBE: Marker.CUBE, LINE_LIST: Marker.LINE_LIST,
           TEXT_VIEW_FACING: Marker.TEXT_VIEW_FACING}
@@ -60,7 +59,7 @@ class MapMarkersNode:
     def on_post_point(self, msg: String) -> None:
         try:
             current, _ = parse_post_point(msg.data)
-        except LiteralError as exc:
+        except WireError as exc:
             rospy.logwarn(f"postPoint: {exc}")
             return
         if current not in self.map.posts:
@@ -72,7 +71,11 @@ class MapMarkersNode:
             self.publish()
 
     def on_destination(self, msg: String) -> None:
-        name = parse_destination(msg.data)
+        try:
+            name = parse_destination(msg.data)
+        except WireError as exc:
+            rospy.logwarn(f"setDestination: {exc}; not shown")
+            return
         if name not in self.map.posts:
             rospy.logwarn(f"setDestination: '{name}' is not a post of map '{self.map.name}'; not shown")
             return

@@ -4,8 +4,8 @@
     ~map (str, maps/analogue.yaml): the map to plan on.
 :Subscribes:
     postPoint (std_msgs/String): ``postPoint(CURRENT,PREVIOUS)`` from sensor_node.
-    setDestination (std_msgs/String): a post name, e.g. ``post4``; one that is not a post is logged and
-        the old destination stays.
+    setDestination (std_msgs/String): a post name, e.g. ``post4``; one that is not a post (or not a
+        name) is logged and the old destination stays.
 :Publishes:
     perceptions (std_msgs/String): ``direction(DEST,DIR)`` for every post point,
         ``direction(unknown,unknown)`` before a destination is set.
@@ -15,25 +15,9 @@ import threading
 import rospy
 from std_msgs.msg import String
 
-from mailbot_perception.literals import LiteralError, parse_literal
+from jasonpy.wire import WireError
 from mailbot_perception.maps import MapError, default_map_path, load_map
-from mailbot_perception.navigation import Navigator, UnknownPost
-
-
-def parse_post_point(text: str):
-    """(current, previous) from ``postPoint(C,P)``; LiteralError for anything else."""
-    lit = parse_literal(text)
-    if lit.functor != "postPoint" or len(lit.args) != 2:
-        raise LiteralError(f"expected postPoint(CURRENT,PREVIOUS), got {text!r}")
-    return lit.arg_atom(0), lit.arg_atom(1)
-
-
-def parse_destination(text: str) -> str:
-    """A bare post name (``post4``); a quoted one is accepted too."""
-    text = text.strip()
-    if len(text) >= 2 and text[0] == text[-1] == '"':
-        text = text[1:-1]
-    return text
+from mailbot_perception.navigation import Navigator, UnknownPost, parse_destination, parse_post_point
 
 
 class NavigatorNode:
@@ -46,11 +30,11 @@ class NavigatorNode:
         rospy.loginfo(f"navigator: map '{self.nav.map.name}' with {len(self.nav.map.posts)} posts")
 
     def on_destination(self, msg: String) -> None:
-        name = parse_destination(msg.data)
         with self.lock:
             try:
+                name = parse_destination(msg.data)
                 self.nav.set_destination(name)
-            except UnknownPost as exc:
+            except (WireError, UnknownPost) as exc:
                 rospy.logwarn(f"setDestination: {exc}; keeping {self.nav.destination or 'no destination'}")
                 return
         rospy.loginfo(f"destination: {name}")
@@ -60,12 +44,13 @@ class NavigatorNode:
             current, previous = parse_post_point(msg.data)
             with self.lock:
                 answer = self.nav.direction(current, previous)
-        except (LiteralError, UnknownPost) as exc:
+            text = answer.literal
+        except (WireError, UnknownPost) as exc:
             rospy.logwarn(f"postPoint: {exc}; no direction")
             return
         if answer.route:
             rospy.logdebug(f"route {' -> '.join(answer.route)}")
-        self.pub.publish(String(answer.literal))
+        self.pub.publish(String(text))
 
 
 def main() -> None:

@@ -30,6 +30,7 @@ import time
 from typing import Optional, Tuple
 
 import rospy
+from jasonpy import wire
 from sensor_msgs.msg import Image
 from std_msgs.msg import String, UInt8MultiArray
 
@@ -156,10 +157,16 @@ class SensorNode:
                 if self.once.first(f"qr:{code}"):
                     rospy.loginfo(f"QR code {code!r} marks no post of map '{self.map.name}'; ignored")
             else:
-                literals.append(point.literal)
-                self.post_point.publish(String(point.literal))
+                try:
+                    text = point.literal
+                except wire.WireError as exc:   # a map whose post names the agent cannot read
+                    if self.once.first(f"post:{point}"):
+                        rospy.logerr(f"postPoint not sent: {exc} (logged once)")
+                else:
+                    literals.append(text)
+                    self.post_point.publish(String(text))
         if literals:
-            self.perceptions.publish(String(" ".join(literals)))
+            self.perceptions.publish(String(wire.line(literals)))
 
     def spin(self) -> None:
         rate = rospy.Rate(self.rate)
