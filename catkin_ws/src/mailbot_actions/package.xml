@@ -9,7 +9,7 @@
   <depend>rospy</depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
-  <!-- the literal reader (mailbot_perception.literals) -->
-  <exec_depend>mailbot_perception</exec_depend>
+  <!-- the wire format: actions and perceptions read with the agent's parser (jasonpy.wire) -->
+  <exec_depend>jasonpy</exec_depend>
   <test_depend>python3-pytest</test_depend>
 </package>

@@ -12,6 +12,8 @@
   <depend>sensor_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>visualization_msgs</depend>
+  <!-- the wire format: perceptions written and read with the agent's parser (jasonpy.wire) -->
+  <exec_depend>jasonpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <!-- QR decoding needs an OpenCV with QUIRC: the venv's opencv-python-headless (requirements.txt);

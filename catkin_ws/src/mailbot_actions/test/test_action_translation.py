@@ -1,7 +1,10 @@
 """The action translator's rule: drive for a short while, turn until centred, ignore during a turn, stop on junk."""
 import pytest
 
-from mailbot_actions.translation import (STOP, Dock, SetDestination, Speeds, Translator, Undock, Velocity)
+from jasonpy.wire import WireError
+
+from mailbot_actions.translation import (STOP, Dock, SetDestination, Speeds, Translator, Undock, Velocity,
+                                         line_states)
 
 S = Speeds(drive_time=0.5, turn_timeout=3.0)
 
@@ -147,7 +150,7 @@ def test_station_and_destination():
 
 @pytest.mark.parametrize("action", [
     "fly(up)", "drive(sideways)", "drive", "drive(forward,fast)", "turn(forward)", "station(park)",
-    "drive(forward", "setDestination(at(x))", "", "Drive(forward)",
+    "drive(forward", "setDestination(at(x))", "", "Drive(forward)", "drive(X)", "drive(-x)", "setDestination(_)",
 ])
 def test_unknown_or_malformed_actions_stop_the_robot(action):
     t, logs = make()
@@ -163,3 +166,33 @@ def test_unknown_action_aborts_a_turn_too():
     t.on_action("turn(left)", 0.0)
     assert t.on_action("jump(high)", 0.1) == [STOP]
     assert not t.turning and "aborting turn(left)" in logs[-1][1]
+
+
+def test_non_ground_actions_are_refused_naming_the_variable():
+    t, logs = make()
+    assert t.on_action("drive(Dir)", 0.0) == [STOP]
+    assert "the variable Dir" in logs[-1][1]
+
+
+def test_line_states_are_read_from_perception_messages_with_the_agent_parser():
+    assert line_states("line(center) postPoint(post3, post2)") == ["center"]
+    assert line_states("battery(ok) direction(post4,left)") == []
+    assert line_states("line(3) line(left)") == ["left"]     # not a state: as if absent
+
+
+@pytest.mark.parametrize("text", ["line(center", "line(X)", "line(center)battery(ok)"])
+def test_a_malformed_perception_message_is_refused_whole_and_changes_nothing(text):
+    t, _ = make()
+    t.on_line("lost", 0.0)
+    t.on_action("turn(left)", 0.0)
+    with pytest.raises(WireError):
+        t.on_perceptions(text, 0.1)
+    assert t.line == "lost" and t.turning
+
+
+def test_perceptions_drive_the_turn_as_line_states_do():
+    t, _ = make()
+    t.on_line("center", 0.0)
+    t.on_action("turn(left)", 0.0)
+    assert t.on_perceptions("line(left) battery(ok)", 0.1) == []
+    assert t.on_perceptions("battery(ok) line(center)", 0.2) == [Velocity(S.forward, 0.0)]

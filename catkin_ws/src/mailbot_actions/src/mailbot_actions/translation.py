@@ -16,9 +16,11 @@ its turn still on the post is told to turn again, as the navigator only knows wh
 meanwhile the motion actions the agent keeps sending
 (drive/turn/station) are ignored, as the paper's translator did, and listed in the log when the turn
 ends. An unknown or malformed action stops the robot: it is never left driving on a stale command.
+Actions and perceptions are read with the agent's own parser (`jasonpy.wire`); a perception message
+that is not a line of ground literals is refused as a whole (`on_perceptions` raises WireError).
 
-The core is clock-driven and ROS-free: the node calls `on_action`, `on_line` and `tick(now)` and
-publishes the commands they return.
+The core is clock-driven and ROS-free: the node calls `on_action`, `on_perceptions` (or `on_line`)
+and `tick(now)` and publishes the commands they return.
 """
 from __future__ import annotations
 
@@ -27,7 +29,19 @@ from collections import Counter
 from dataclasses import dataclass
 from typing import Callable, List, Optional, Union
 
-from mailbot_perception.literals import Literal, LiteralError, parse_literal
+from jasonpy.wire import Struct, WireError, atom_arg, parse_line, parse_literal
+
+
+def line_states(text: str) -> List[str]:
+    """X of each `line(X)` (X an atom) in a perception message; WireError if the message is malformed."""
+    out = []
+    for lit in parse_line(text):
+        if lit.functor == "line" and len(lit.args) == 1 and not lit.neg:
+            try:
+                out.append(atom_arg(lit, 0))
+            except WireError:
+                continue   # line(3) is not a state this translator knows: as if absent
+    return out
 
 
 @dataclass(frozen=True)
@@ -135,10 +149,17 @@ class Translator:
         turn.velocity = Velocity(self.speeds.forward, 0.0)
         return [turn.velocity]
 
+    def on_perceptions(self, text: str, now: float) -> List[Command]:
+        """A `perceptions` message: each `line(X)` in it is `on_line(X)`; WireError for a malformed one."""
+        out: List[Command] = []
+        for state in line_states(text):
+            out += self.on_line(state, now)
+        return out
+
     def on_action(self, text: str, now: float) -> List[Command]:
         try:
             lit = parse_literal(text)
-        except LiteralError as exc:
+        except WireError as exc:
             return self._refuse(f"malformed action: {exc}")
         handler = {"drive": self._drive_action, "turn": self._turn_action,
                    "station": self._station_action, "setDestination": self._destination_action}.get(lit.functor)
@@ -150,7 +171,7 @@ class Translator:
             return []
         try:
             return handler(lit, now)
-        except LiteralError as exc:
+        except WireError as exc:
             return self._refuse(f"malformed action: {exc}")
 
     def tick(self, now: float) -> List[Command]:
@@ -172,8 +193,8 @@ class Translator:
         return []
 
     # -- actions ------------------------------------------------------------------------------
-    def _drive_action(self, lit: Literal, now: float) -> List[Command]:
-        how = lit.arg_atom(0)
+    def _drive_action(self, lit: Struct, now: float) -> List[Command]:
+        how = atom_arg(lit, 0)
         s = self.speeds
         if how == "stop":
             if self._drive is not None and now < self._drive_until:
@@ -192,15 +213,15 @@ class Translator:
                         "left": Velocity(s.correct_linear, s.correct_angular),
                         "right": Velocity(s.correct_linear, -s.correct_angular)}.get(how)
             if velocity is None:
-                raise LiteralError(f"{lit}: drive direction must be forward, left, right, stop or spiral")
+                raise WireError(f"{lit}: drive direction must be forward, left, right, stop or spiral")
             self.search_started = None
         self._drive, self._drive_until = velocity, now + s.drive_time
         return [velocity]
 
-    def _turn_action(self, lit: Literal, now: float) -> List[Command]:
-        how = lit.arg_atom(0)
+    def _turn_action(self, lit: Struct, now: float) -> List[Command]:
+        how = atom_arg(lit, 0)
         if how not in ("left", "right"):
-            raise LiteralError(f"{lit}: turn direction must be left or right")
+            raise WireError(f"{lit}: turn direction must be left or right")
         rate = self.speeds.turn_angular if how == "left" else -self.speeds.turn_angular
         self._drive = None
         self.search_started = None
@@ -208,18 +229,18 @@ class Translator:
                            seen_off_centre=self.line not in (None, "center"), ignored=Counter())
         return [self._turn.velocity]
 
-    def _station_action(self, lit: Literal, now: float) -> List[Command]:
-        how = lit.arg_atom(0)
+    def _station_action(self, lit: Struct, now: float) -> List[Command]:
+        how = atom_arg(lit, 0)
         if how == "dock":
             self._drive = None
             return [STOP, Dock()]  # the Create's own docking behaviour must not fight a cmd_vel
         if how == "undock":
             self._drive = None
             return [Undock()]
-        raise LiteralError(f"{lit}: station takes dock or undock")
+        raise WireError(f"{lit}: station takes dock or undock")
 
-    def _destination_action(self, lit: Literal, now: float) -> List[Command]:
-        return [SetDestination(lit.arg_atom(0))]
+    def _destination_action(self, lit: Struct, now: float) -> List[Command]:
+        return [SetDestination(atom_arg(lit, 0))]
 
     # -- endings ------------------------------------------------------------------------------
     def _end_turn(self, now: float, why: str, level: str = "info") -> List[Command]:

@@ -29,8 +29,8 @@ import rospy
 from geometry_msgs.msg import Twist
 from std_msgs.msg import Empty, String
 
+from jasonpy.wire import WireError
 from mailbot_actions.translation import Dock, SetDestination, Speeds, Translator, Undock, Velocity
-from mailbot_perception.literals import LiteralError, parse_literals
 
 _LOG = {"debug": rospy.logdebug, "info": rospy.loginfo, "warn": rospy.logwarn, "error": rospy.logerr}
 
@@ -63,19 +63,13 @@ class ActionTranslatorNode:
             self.send(self.translator.on_action(msg.data, time.monotonic()))
 
     def on_perceptions(self, msg: String) -> None:
-        try:
-            literals = parse_literals(msg.data)
-        except LiteralError as exc:
-            rospy.logwarn_throttle(10.0, f"perceptions: {exc}")
-            return
-        for lit in literals:
-            if lit.functor == "line" and len(lit.args) == 1:
-                try:
-                    state = lit.arg_atom(0)
-                except LiteralError:
-                    continue
-                with self.lock:
-                    self.send(self.translator.on_line(state, time.monotonic()))
+        with self.lock:
+            try:
+                commands = self.translator.on_perceptions(msg.data, time.monotonic())
+            except WireError as exc:
+                rospy.logwarn_throttle(10.0, f"perceptions: {exc}; message ignored")
+                return
+            self.send(commands)
 
     def on_tick(self, _event) -> None:
         with self.lock:
