@@ -164,6 +164,27 @@ def test_cycle_percepts_are_the_literals_of_all_messages_since_the_last_cycle(tm
     assert {str(b) for b in loop.agent.beliefs()} == {"line(left)[source(percept)]"}
 
 
+def test_spaces_inside_arguments_are_one_percept_as_the_nodes_mean_it(tmp_path):
+    loop, q, actions, _, _ = make(tmp_path, "+postPoint(C, P) <- at(C, P).\n")
+    q.put('line(center) postPoint(post3, post2) say("a b, (c)")')
+    r = loop.step(timeout=1)
+    assert r.percepts == ("line(center)", "postPoint(post3,post2)", 'say("a b, (c)")')
+    assert actions == ["at(post3,post2)"]
+
+
+@pytest.mark.parametrize("bad, why", [("line(center", "does not parse"), ("direction(X,left)", "the variable X"),
+                                      ("line(center)battery(ok)", "separated by whitespace")])
+def test_a_malformed_perception_message_is_refused_whole_with_one_warning(tmp_path, bad, why):
+    loop, q, _, _, warnings = make(tmp_path, "")
+    for _ in range(3):
+        q.put(bad)
+        q.put("battery(ok)")
+        r = loop.step(timeout=1)
+        assert r.percepts == ("battery(ok)",) and r.messages == 2
+    assert len(warnings) == 1 and why in warnings[0] and repr(bad) in warnings[0]
+    assert loop.reader.refused == 3
+
+
 def test_messages_are_published_on_the_outbox(tmp_path):
     loop, q, _, outbox, _ = make(tmp_path, "+!hello(X) <- .broadcast(tell, hi(X)); .send(user, tell, done(X)).\n")
     loop.agent.arch.inbox.put("<m1,user,achieve,BROADCAST,hello(7)>")

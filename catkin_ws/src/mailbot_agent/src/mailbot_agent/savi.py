@@ -9,6 +9,8 @@ what the agent sees and what leaves it is here and unit-tested without a master:
   sensor that did not publish since the last cycle is not perceived: SAVI's semantics, which the
   paper's section 8.2 discusses). With nothing arrived, `take` blocks until something does or the
   queue is closed: no spinning.
+* `PerceptionReader`: a perception message is a line of ground literals (`jasonpy.wire`, the
+  agent's own parser); one that is not is refused whole, with a warning saying why.
 * `Inbox`: messages for `BROADCAST` or the agent's name, from trusted senders, parsed; the rest is
   dropped (untrusted senders and malformed strings with a warning).
 * `SaviArchitecture`: an action is published and reported successful at once; `.send` and
@@ -22,9 +24,10 @@ import threading
 import time
 from collections import deque
 from dataclasses import dataclass
-from typing import Callable, Deque, Iterable, List, Optional, Sequence, Tuple
+from typing import Callable, Deque, Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
-from jasonpy import Agent, AgentArchitecture, Message, MessageError, parse_message
+from jasonpy import Agent, AgentArchitecture, Message, MessageError, Struct, parse_message
+from jasonpy import wire
 
 _log = logging.getLogger("mailbot_agent.savi")
 
@@ -32,9 +35,41 @@ Warn = Callable[[str], None]
 BROADCAST = "BROADCAST"
 
 
-def split_literals(text: str) -> List[str]:
-    """The literals of one perception message: space-separated, as the perception nodes write them."""
-    return text.split()
+class PerceptionReader:
+    """Perception messages -> their literals, each distinct text read once (sensors repeat themselves).
+
+    A message that is not a line of ground literals gives none, and is warned about once per text:
+    a sensor that keeps sending the same bad line at 10 Hz must not flood the log.
+    """
+
+    MAX_CACHED = 10000
+
+    def __init__(self, warn: Warn = _log.warning) -> None:
+        self.warn = warn
+        self._cache: Dict[str, Tuple[Tuple[Struct, ...], Tuple[str, ...]]] = {}
+        self._warned: Set[str] = set()
+        self.refused = 0
+
+    def literals(self, text: str) -> Tuple[Struct, ...]:
+        return self.read(text)[0]
+
+    def read(self, text: str) -> Tuple[Tuple[Struct, ...], Tuple[str, ...]]:
+        """The message's literals and each one's text as the agent prints it (for CycleReport)."""
+        got = self._cache.get(text)
+        if got is not None:
+            return got
+        try:
+            lits = wire.parse_line(text)
+        except wire.WireError as err:
+            self.refused += 1
+            if len(self._warned) < self.MAX_CACHED and text not in self._warned:
+                self._warned.add(text)
+                self.warn(f"perceptions: message refused: {err} (warned once per message)")
+            return (), ()
+        got = (lits, tuple(str(lit) for lit in lits))
+        if len(self._cache) < self.MAX_CACHED:
+            self._cache[text] = got
+        return got
 
 
 class PerceptionQueue:
@@ -174,7 +209,7 @@ class SaviArchitecture(AgentArchitecture):
         self.publish_action = publish_action
         self.publish_outbox = publish_outbox
         self.info = info
-        self.percepts: Optional[List[str]] = None
+        self.percepts: Optional[List[Struct]] = None
         self.mail: List[Message] = []
         self.acted: List[str] = []     # this cycle's actions and messages out, for its CycleReport
         self.sent: List[str] = []
@@ -218,12 +253,14 @@ class SaviLoop:
 
     def __init__(self, agent: Agent, perceptions: PerceptionQueue,
                  on_cycle: Optional[Callable[[CycleReport], None]] = None,
-                 clock: Callable[[], float] = time.perf_counter, cycle_while_busy: bool = False) -> None:
+                 clock: Callable[[], float] = time.perf_counter, cycle_while_busy: bool = False,
+                 reader: Optional[PerceptionReader] = None) -> None:
         if not isinstance(agent.arch, SaviArchitecture):
             raise TypeError("SaviLoop needs an agent built with a SaviArchitecture")
         self.agent = agent
         self.arch: SaviArchitecture = agent.arch
         self.perceptions = perceptions
+        self.reader = reader if reader is not None else PerceptionReader(self.arch.inbox.warn)
         self.on_cycle = on_cycle
         self.clock = clock
         # Off (SAVI): a cycle runs only when perceptions arrive, so two triggering percepts taken by
@@ -247,14 +284,21 @@ class SaviLoop:
 
     def cycle(self, messages: Optional[Sequence[str]]) -> CycleReport:
         """One reasoning cycle on these perception messages (None: no belief update, as Jason's null)."""
-        literals = None if messages is None else [lit for text in messages for lit in split_literals(text)]
+        literals: Optional[List[Struct]] = None
+        printed: List[str] = []
+        if messages is not None:
+            literals = []
+            for text in messages:
+                lits, texts = self.reader.read(text)
+                literals += lits
+                printed += texts
         self.arch.percepts = literals
         # Wall time on purpose: under /use_sim_time this is still the reasoning's own cost.
         start = self.clock()
         self.agent.reasoning_cycle()
         ms = (self.clock() - start) * 1000.0
         arch = self.arch
-        report = CycleReport(self.agent.cycle, len(messages or ()), tuple(literals or ()),
+        report = CycleReport(self.agent.cycle, len(messages or ()), tuple(printed),
                              tuple(str(m) for m in arch.mail),
                              tuple(arch.acted), tuple(arch.sent), ms)
         arch.mail, arch.acted, arch.sent = [], [], []

@@ -16,7 +16,8 @@
         publisher younger than ~latch_max_age (see mailbot_agent.savi.LatchedPerceptions).
     ~latch_max_age (float, 0.25): s, in ROS time (simulated under /use_sim_time).
 :Subscribes:
-    perceptions (std_msgs/String): space-separated literals; every message that arrived since the
+    perceptions (std_msgs/String): ground literals separated by whitespace (jasonpy.wire; a message
+        that is not is refused whole, with a warning); every message that arrived since the
         previous cycle is that cycle's percepts (SAVI's semantics). The loop waits while none has.
     inbox (std_msgs/String): Jason messages ``<mid,sender,ilf,receiver,content>``.
 :Publishes:
