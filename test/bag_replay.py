@@ -1,7 +1,9 @@
 """Golden-bag replay support: read a bag with rosbags, replay it through the pure cores, diff the results.
 
 Used by test/test_bag_replay_tier1.py (no master) and test/test_bag_replay_tier2.py (real nodes). What
-each replay compares, and why that much and no more, is written in test/bags/README.md.
+each replay compares, and why that much and no more, is written in test/bags/README.md. Messages are
+read as the nodes read them: literals with jasonpy.wire, mail with jasonpy's parse_message, the
+navigator's messages with its core's parsers. Nothing here imports rospy (tier 1 runs without ROS).
 """
 from __future__ import annotations
 
@@ -145,7 +147,20 @@ def format_difference(what: str, expected: Sequence[Item], actual: Sequence[Item
 # ---------------------------------------------------------------- tier 1: the cores
 
 def literals_of(text: str, functor: str) -> List[str]:
-    return [lit for lit in text.split() if lit.startswith(functor + "(")]
+    """The literals with this functor in a perception message, as the agent prints them."""
+    from jasonpy import wire
+    return [str(lit) for lit in wire.parse_line(text) if lit.functor == functor]
+
+
+def mail_update(text: str) -> Optional[str]:
+    """`sender,ilf,receiver,content` of an outbox message whose content is mailUpdate(...), else None.
+
+    Without the message id: it counts every broadcast, path-following progress included."""
+    from jasonpy import Struct, parse_message
+    m = parse_message(text)
+    if type(m.content) is not Struct or m.content.functor != "mailUpdate":
+        return None
+    return f"{m.sender},{m.ilf},{m.receiver},{m.content}"
 
 
 def sensor_lines_recorded(bag: Bag) -> List[Item]:
@@ -212,8 +227,7 @@ def directions_derived(bag: Bag, map_path: Path = MAP, race: float = 0.1) -> Lis
     and the item is the set of both (`Item.text` the one the navigator would give first).
     """
     from mailbot_perception.maps import load_map
-    from mailbot_perception.navigation import Navigator
-    from mailbot_perception.nodes.navigator import parse_destination, parse_post_point
+    from mailbot_perception.navigation import Navigator, parse_destination, parse_post_point
     nav = Navigator(load_map(str(map_path)))
     out = []
     msgs = bag.messages
@@ -256,7 +270,7 @@ def close_velocities(recorded: Sequence[Item], derived: Sequence[Item], angular_
     out = list(derived)
     for i, (r, d) in enumerate(zip(recorded, derived)):
         if r.text.startswith("cmd_vel(") and d.text.startswith("cmd_vel(") and r.text != d.text:
-            (rl, ra), (dl, da) = (tuple(float(v) for v in x.text[8:-1].split(",")) for x in (r, d))
+            (rl, ra), (dl, da) = (velocity_of(x.text) for x in (r, d))
             if abs(rl - dl) < 0.005 and abs(ra - da) <= angular_tol:
                 out[i] = Item(d.t, r.text)
     return out
@@ -306,6 +320,13 @@ def velocity_text(linear: float, angular: float) -> str:
     return f"cmd_vel({linear:+.2f},{angular:+.2f})"
 
 
+def velocity_of(text: str) -> Tuple[float, float]:
+    """(linear, angular) back from velocity_text's `cmd_vel(+0.20,-0.50)`."""
+    from jasonpy import wire
+    lit = wire.parse_literal(text)
+    return tuple(a.val for a in lit.args)
+
+
 def commands_recorded(bag: Bag) -> List[Item]:
     """cmd_vel, setDestination, dock and undock as the action translator published them."""
     out = []
@@ -352,8 +373,7 @@ def commands_derived(bag: Bag, rate: float = 20.0) -> List[Item]:
         if m.topic == "/actions":
             emit(m.t, tr.on_action(m.value, m.t))
         else:
-            for lit in literals_of(m.value, "line"):
-                emit(m.t, tr.on_line(lit[len("line("):-1], m.t))
+            emit(m.t, tr.on_perceptions(m.value, m.t))
     end = bag.messages[-1].t
     while next_tick <= end:
         emit(next_tick, tr.tick(next_tick))

@@ -3,7 +3,9 @@
 What must match, and why exactly that much, is in test/bags/README.md; each failure message is the
 readable difference (first differing message, its time, the messages around it).
 """
+import subprocess
 import sys
+import textwrap
 from pathlib import Path
 
 import pytest
@@ -15,6 +17,29 @@ BAGS = br.golden_bags()
 SAMPLE = 0.05          # the sim's line-sensor period (20 Hz); sensor_node ticks at 10 Hz
 FRAME_TIMEOUT = 0.5    # sensor_node's ~frame_timeout: a code stays "in view" this long after its frame
 LAG = 0.05             # most a translator's output may lag its input in the bag (both stamped by the recorder)
+
+
+def test_tier1_replay_imports_no_rospy():
+    # Every core the replay drives is imported (an empty bag runs each derivation's imports), in a
+    # fresh interpreter where rospy is importable: none of them may pull it in.
+    code = textwrap.dedent(f"""
+        import importlib.util, sys
+        sys.path.insert(0, {str(Path(__file__).resolve().parent)!r})
+        assert importlib.util.find_spec("rospy") is not None, "rospy must be importable for this check to mean anything"
+        import bag_replay as br
+        import test_bag_replay_tier1
+        from pathlib import Path
+        empty = br.Bag(Path("empty.bag"), 0.0, ())
+        br.sensor_lines_derived(empty); br.decoded_codes(empty); br.post_points_derived([])
+        br.battery_derived(empty); br.directions_derived(empty); br.commands_derived(empty)
+        br.cycles_replayed([]); br.literals_of("line(center)", "line"); br.velocity_of("cmd_vel(+0.20,-0.50)")
+        loaded = sorted(m for m in sys.modules if m == "rospy" or m.startswith("rospy."))
+        print("rospy modules:", loaded)
+        sys.exit(1 if loaded else 0)
+    """)
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "rospy modules: []" in r.stdout
 
 
 def test_there_are_golden_bags():
@@ -40,7 +65,8 @@ def test_bag_is_small_and_holds_a_completed_mission(bag):
     for topic in br.SENSOR_TOPICS + ("/perceptions", "/postPoint", "/actions", "/outbox", "/cmd_vel",
                                      "/reasoner/cycles"):
         assert bag.on(topic), f"{bag.path.name} has no {topic}"
-    assert any("missionComplete" in m.value for m in bag.on("/outbox")), "the recorded mission did not complete"
+    assert any("mailUpdate(missionComplete," in (br.mail_update(m.value) or "") for m in bag.on("/outbox")), \
+        "the recorded mission did not complete"
 
 
 def test_line_perceptions_are_the_raw_readings_interpreted(bag):

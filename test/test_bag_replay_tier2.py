@@ -139,9 +139,8 @@ def test_replayed_sensors_make_the_real_nodes_act_as_recorded(bag_path, ros_mast
              br.collapse(br.milestones(recorded_actions)), br.collapse(br.milestones(replayed)), golden.start, failures, expected_name="golden bag", actual_name="replay")
     # The plans' milestones, in order (the path-following drives depend on how perceptions were
     # batched into cycles in real time, so they are not compared one by one).
-    # Without the message id: it counts every broadcast, path-following progress included.
-    updates = lambda items: [br.Item(it.t, it.text.split(",", 1)[1]) for it in items  # noqa: E731
-                             if "mailUpdate(" in it.text]
+    updates = lambda items: [br.Item(it.t, br.mail_update(it.text)) for it in items  # noqa: E731
+                             if br.mail_update(it.text) is not None]
     br.check("outbox mailUpdate milestones", updates(br.actions_of(golden.on("/outbox"))),
              updates(listener.items("/outbox")), golden.start, failures, expected_name="golden bag",
              actual_name="replay", width=80)
@@ -154,8 +153,8 @@ def test_replayed_sensors_make_the_real_nodes_act_as_recorded(bag_path, ros_mast
         br.check(f"{functor} perceptions, consecutive repeats collapsed", pick(br.actions_of(golden.on("/perceptions"))),
                  pick(listener.items("/perceptions")), golden.start, failures, expected_name="golden bag",
                  actual_name="replay")
-    delivered = [m.value for m in golden.on("/outbox") if "mailUpdate(delivered" in m.value]
-    if delivered and not any("mailUpdate(delivered" in m for m in outbox):
+    delivered = [m.value for m in golden.on("/outbox") if "mailUpdate(delivered," in (br.mail_update(m.value) or "")]
+    if delivered and not any("mailUpdate(delivered," in (br.mail_update(m) or "") for m in outbox):
         failures.append(f"the golden run reported {delivered[0]}; the replay never did "
                         f"(last outbox: {outbox[-3:]})")
     assert not failures, "\n\n".join(failures)

@@ -12,9 +12,14 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import List, Optional
 
+from jasonpy import wire
 from mailbot_perception.battery import battery_literals
+from mailbot_perception.line_sensor import line_literal
 from mailbot_perception.maps import Map, bearing
 from mailbot_perception.navigation import Navigator, direction_for_turn
+from mailbot_perception.post_tracker import PostPoint
+
+ON_THE_LINE = line_literal((1, 0, 1))
 
 UNKNOWN = "unknown"
 
@@ -33,6 +38,7 @@ class ToyWorld:
     edge_step: int = 0
     docked: bool = False
     log: List[str] = field(default_factory=list)
+    refused: List[str] = field(default_factory=list)   # actions that are not ground literals, and why
 
     def __post_init__(self) -> None:
         self.navigator = Navigator(self.map)
@@ -43,9 +49,9 @@ class ToyWorld:
         literals = list(battery_literals(max(0.0, min(1.0, self.battery))))
         if self.edge_to is None:
             d = self.navigator.direction(self.position, self.previous)
-            literals = ["line(center)", f"postPoint({self.position},{self.previous})", d.literal] + literals
+            literals = [ON_THE_LINE, PostPoint(self.position, self.previous).literal, d.literal] + literals
         else:
-            literals = ["line(center)"] + literals
+            literals = [ON_THE_LINE] + literals
         return literals
 
     @property
@@ -55,8 +61,12 @@ class ToyWorld:
     # -- what the agent's actions do -------------------------------------------------------------
     def act(self, action: str) -> None:
         self.log.append(action)
-        name, _, arg = action.partition("(")
-        arg = arg.rstrip(")")
+        try:
+            lit = wire.parse_literal(action)
+            name, arg = lit.functor, wire.atom_arg(lit, 0) if lit.args else ""
+        except wire.WireError as err:   # as the action translator: refused, the world unchanged
+            self.refused.append(str(err))
+            return
         if name == "setDestination":
             self.navigator.set_destination(arg)
         elif name == "drive" and arg in ("forward", "left", "right", "spiral"):
