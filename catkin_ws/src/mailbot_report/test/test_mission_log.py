@@ -141,12 +141,18 @@ def test_malformed_messages_are_counted_not_raised():
     log.add(0.6, "reasoningPerformance", "fast")
     log.add(0.7, "battery/charge_ratio", "nan")
     log.add(0.8, "actions", "drive(forward)")
+    log.add(0.9, "actions", "drive(Dir)")     # not ground: no node would act on it
+    log.add(1.0, "perceptions", "line(center")
+    log.add(1.1, "perceptions", "line(center) postPoint(post3, post2)")
     s = log.summary()
     assert s.actions == 1
     assert s.plan_executions == 0
     assert [m.topic for m in s.malformed] == ["actions", "actions", "actions", "outbox", "outbox",
-                                              "inbox", "reasoningPerformance", "battery/charge_ratio"]
-    assert s.malformed[0].text == "drive(" and s.malformed[0].reason
+                                              "inbox", "reasoningPerformance", "battery/charge_ratio",
+                                              "actions", "perceptions"]
+    assert s.malformed[0].text == "drive(" and "does not parse" in s.malformed[0].reason
+    assert "the variable Dir" in s.malformed[8].reason
+    assert s.perceptions == 2   # the malformed one reached the reasoner all the same
 
 
 def test_path_distance_and_missing_topics():

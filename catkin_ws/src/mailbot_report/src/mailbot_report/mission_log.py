@@ -14,6 +14,8 @@ the same way::
 
 Topic names may carry a leading slash. Messages that cannot be parsed are counted in
 `summary().malformed` (with the reason) and otherwise ignored; `add` never raises for bad content.
+Perceptions and actions are read as the nodes read them (`jasonpy.wire`: ground literals); a
+malformed perception message still counts for the perception period (it reached the reasoner).
 
 Definitions (what the report's numbers mean):
 - perception period: time between consecutive `perceptions` messages;
@@ -37,9 +39,9 @@ import math
 import statistics
 from collections import Counter
 from dataclasses import dataclass, field
-from typing import Dict, List, Optional, Sequence, Tuple, Union
+from typing import Dict, List, Optional, Sequence, Set, Tuple, Union
 
-from jasonpy import AslSyntaxError, MessageError, Struct, parse_message, parse_term
+from jasonpy import MessageError, Struct, parse_message, wire
 from jasonpy.syntax.terms import Str, Term
 
 OUTLIER_K = 3.0
@@ -198,6 +200,7 @@ class MissionLog:
     _battery: List[Tuple[float, float]] = field(default_factory=list)
     _path: List[Tuple[float, float, float]] = field(default_factory=list)
     _malformed: List[Malformed] = field(default_factory=list)
+    _good_lines: Set[str] = field(default_factory=set)
 
     def add(self, t: float, topic: str, value: Value) -> None:
         """One message of `topic` at time t (seconds): a String's text, or a number for numeric topics."""
@@ -228,6 +231,15 @@ class MissionLog:
 
     def _perception(self, t: float, topic: str, value: Value) -> None:
         self._perception_times.append(t)
+        text = str(value)
+        if text in self._good_lines:
+            return
+        try:
+            wire.parse_line(text)
+        except wire.WireError as e:
+            return self._bad(t, topic, value, str(e))
+        if len(self._good_lines) < 10000:   # sensors repeat themselves: read each text once
+            self._good_lines.add(text)
 
     def _cycle(self, t: float, topic: str, value: Value) -> None:
         try:
@@ -248,14 +260,10 @@ class MissionLog:
 
     def _term(self, t: float, topic: str, value: Value) -> Optional[Struct]:
         try:
-            term = parse_term(str(value).strip())
-        except AslSyntaxError as e:
-            self._bad(t, topic, value, e.message)
+            return wire.parse_literal(str(value))
+        except wire.WireError as e:
+            self._bad(t, topic, value, str(e))
             return None
-        if not isinstance(term, Struct):
-            self._bad(t, topic, value, "not a literal")
-            return None
-        return term
 
     def _message(self, t: float, topic: str, value: Value) -> Optional[Struct]:
         try:
