@@ -11,7 +11,7 @@ import time
 from dataclasses import dataclass
 from typing import Optional, Tuple
 
-from jasonpy import Message, MessageError, Struct, parse_message
+from jasonpy import Message, MessageError, Struct, parse_message, wire
 from jasonpy.syntax.terms import Term
 
 MILESTONE, STEP, DETAIL = "milestone", "step", "detail"
@@ -124,10 +124,12 @@ class MissionWatch:
 
 
 def mission_messages(sender: str, receiver: str, dock: str, first_id: int = 1) -> Tuple[str, str]:
-    """What the user interface sends, as sender `user` (paper section 5.5): the dock, then the mission."""
-    tell = Message("tell", "user", "BROADCAST", Struct("dockStation", (Struct(dock),)), f"m{first_id}")
-    achieve = Message("achieve", "user", "BROADCAST",
-                      Struct("collectAndDeliverMail", (Struct(sender), Struct(receiver))), f"m{first_id + 1}")
+    """What the user interface sends, as sender `user` (paper section 5.5): the dock, then the mission.
+
+    WireError for a post name the agent would not read as that atom (`Lab` would be a variable)."""
+    tell = Message("tell", "user", "BROADCAST", wire.literal("dockStation", dock), f"m{first_id}")
+    achieve = Message("achieve", "user", "BROADCAST", wire.literal("collectAndDeliverMail", sender, receiver),
+                      f"m{first_id + 1}")
     return str(tell), str(achieve)
 
 
