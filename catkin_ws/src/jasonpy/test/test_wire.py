@@ -7,6 +7,7 @@ arithm_expr_simple; ASSyntax.parseLiteral).
 import pytest
 from hypothesis import given, settings, strategies as st
 
+from jasonpy import Agent, AslSyntaxError, ScriptedArchitecture
 from jasonpy import parse_literal as jason_parse_literal
 from jasonpy import wire
 from jasonpy.syntax.terms import Num, Str, Struct, make_list
@@ -46,6 +47,16 @@ def test_minus_before_a_name_is_refused_as_jason_does():
         wire.parse_literal("-x")
     with pytest.raises(wire.WireError, match="expected a literal"):
         wire.parse_literal("-1")
+
+
+def test_programs_read_numbers_and_minus_as_the_wire_does():
+    arch = ScriptedArchitecture([""] * 3)
+    ag = Agent.from_text('!g.\n+!g <- act(.5 * 2, -(3), 1.5e3, "a\\tb").\n', arch=arch)
+    for _ in range(3):
+        ag.reasoning_cycle()
+    assert arch.trace == ['cycle 1 action act(1,-3,1500,"a\\tb")']
+    with pytest.raises(AslSyntaxError, match="prog.asl:2:.*'x' of operator '-' is not numeric"):
+        Agent.from_text("!g.\n+!g <- act(-x).\n", file="prog.asl")
 
 
 # -- what is not ground -------------------------------------------------------------------------
