@@ -26,7 +26,7 @@ from typing import Iterable, Tuple, Union
 
 from .syntax.lexer import AslSyntaxError
 from .syntax.parser import Parser
-from .syntax.terms import Arith, Cons, Func, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term, Var
+from .syntax.terms import Arith, Cons, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term, Var
 
 __all__ = ["WireError", "parse_literal", "parse_line", "parse_atom", "check_ground", "is_atom_name",
            "atom", "number", "string", "literal", "line", "atom_arg", "Struct", "Num", "Str"]
@@ -217,7 +217,7 @@ def _describe(t: Term) -> str:
     tt = type(t)
     if tt is Var:
         return "an anonymous variable '_'" if _ANONYMOUS.match(t.name) else f"the variable {t.name}"
-    if tt in (Arith, Func):
+    if tt is Arith:
         return f"the expression {t}, not a value"
     if tt in (Rel, Log):
         return f"the formula {t}, not a value"

@@ -9,7 +9,7 @@ from .lexer import AslSyntaxError, Token, error_at, tokenize
 from .plans import (ACHIEVE, ACHIEVE_NF, ACTION, ADD_BEL, ADD_BEL_BEGIN, ADD_BEL_END, ADD_BEL_NF,
                     BodyStep, CONSTRAINT, DEL_ADD_BEL, DEL_BEL, DEL_BEL_NF, FOR, IF, INTERNAL, Plan,
                     Program, Rule, TEST, Trigger, VAR_STEP, WHILE)
-from .terms import (Arith, Cons, Func, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term, Var, merge_annots)
+from .terms import (Arith, Cons, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term, Var, merge_annots)
 
 _anon = itertools.count(1)
 _REL_OPS = ("==", "\\==", "=..", "=", "<=", ">=", "<", ">")
@@ -337,7 +337,7 @@ class Parser:
 
     def numeric(self, op: Token, where: Token, t: Term) -> Term:
         """`t` as an operand of `op`; Jason refuses anything that cannot evaluate to a number (`-x`)."""
-        if type(t) in (Num, Var, Arith, Func) or (type(t) is Struct and "." in t.functor):
+        if type(t) in (Num, Var, Arith) or (type(t) is Struct and "." in t.functor):
             return t
         raise self.err(where, f"the argument '{t}' of operator '{op.text}' is not numeric or variable")
 
