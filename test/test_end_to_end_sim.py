@@ -11,6 +11,7 @@ from pathlib import Path
 
 import pytest
 
+from mailbot_report.report import parse_key_values
 from mailbot_sim.mission import MissionSpec, run
 
 REPO = Path(__file__).resolve().parents[1]
@@ -51,8 +52,11 @@ def test_make_demo_runs_figure_6_and_its_summary_says_delivered(tmp_path):
     positions = [text.find(s) for s in story]
     assert all(p >= 0 for p in positions) and positions == sorted(positions), text[-4000:]
     assert (out / "mission.bag").stat().st_size > 100_000
-    summary = (out / "report" / "summary.md").read_text()
-    assert "delivered: true" in summary and "battery_lows: 0" not in summary
+    summary = parse_key_values((out / "report" / "summary.md").read_text())
+    # the keys must be there: a summary that lost them would pass any "not in" check
+    assert summary["delivered"] == "true", summary
+    assert int(summary["battery_lows"]) >= 1, summary     # Figure 6's story has its battery low
+    assert int(summary["deliveries"]) == 1 and int(summary["missions_complete"]) == 1, summary
     assert (out / "report" / "fig9_plan_usage.png").stat().st_size > 1000
 
 
