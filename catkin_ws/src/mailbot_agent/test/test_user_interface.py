@@ -120,8 +120,14 @@ def test_invalid_post_is_refused_before_anything_is_sent(nodes, rospy_node, wait
         assert proc.wait(30) == 2
         log = proc.log_path.read_text()
         assert "'post9' is not a post" in log and "post1, post2, post3, post4, post5" in log
-        time.sleep(0.5)
-        assert box.got == []
+        # A process that exits early sends nothing whatever it meant to, so "nothing arrived" alone
+        # proves nothing: the same listener must get a valid run's messages, and only those (the
+        # refused run's, had it sent any, were on the wire before it exited and would be in front).
+        good = ui(nodes, "--sender", "post1", "--receiver", "post4", "--dock", "post5")
+        assert good.wait(30) == 0, good.log_path.read_text()
+        assert wait(lambda: len(box.got) >= 2, 5)
+        assert box.got == ["<m1,user,tell,BROADCAST,dockStation(post5)>",
+                           "<m2,user,achieve,BROADCAST,collectAndDeliverMail(post1,post4)>"]
     finally:
         box.close()
 
@@ -155,14 +161,13 @@ def test_interactive_asks_again_for_a_bad_post_and_ends_when_delivered(nodes, ro
         box.close()
 
 
-def test_timeout_exits_non_zero(nodes, rospy_node):
+def test_timeout_exits_non_zero(nodes, rospy_node, wait):
     box = Inbox(rospy_node)  # listens, but no robot ever answers
     try:
         proc = ui(nodes, "--sender", "post1", "--receiver", "post4", "--dock", "post5", "--wait", "--timeout", "3")
-        t0 = time.monotonic()
-        assert proc.wait(30) == 1
-        assert time.monotonic() - t0 < 15
-        assert "timed out" in proc.log_path.read_text() and len(box.got) == 2
+        assert proc.wait(30) == 1     # --timeout ignored would wait for ever
+        assert "timed out after 3 s" in proc.log_path.read_text()
+        assert wait(lambda: len(box.got) == 2, 5) and box.got[1].startswith("<m2,user,achieve,")
     finally:
         box.close()
 
