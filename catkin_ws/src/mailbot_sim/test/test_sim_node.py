@@ -16,7 +16,12 @@ class Topic:
 
     def __init__(self, rospy, name, cls):
         self.msgs = []
-        self.sub = rospy.Subscriber(name, cls, self.msgs.append, queue_size=50)
+        self.received = []    # time.monotonic() at each arrival
+        self.sub = rospy.Subscriber(name, cls, self._on_msg, queue_size=50)
+
+    def _on_msg(self, msg):
+        self.received.append(time.monotonic())
+        self.msgs.append(msg)
 
     @property
     def last(self):
@@ -33,9 +38,20 @@ def sim(nodes, rospy_node, wait):
     started = []
 
     def start(**params):
+        """Start the node; `proc.not_ticking_at` is a time.monotonic() before its first tick."""
         proc = nodes.rosrun("mailbot_sim", "mailbot_sim", f"__ns:={ns}", **params)
-        assert wait(lambda: rospy_node.has_param(f"{ns}/create_driver/dev") or proc.poll() is not None, 15), \
-            proc.log_path.read_text()
+        proc.not_ticking_at = time.monotonic()
+
+        def param_set():
+            # the node sets the parameter just before its first tick: a poll that still finds
+            # it missing started before that tick
+            asked = time.monotonic()
+            if rospy_node.has_param(f"{ns}/create_driver/dev"):
+                return True
+            proc.not_ticking_at = asked
+            return proc.poll() is not None
+
+        assert wait(param_set, 15), proc.log_path.read_text()
         assert proc.poll() is None, proc.log_path.read_text()
         started.append(proc)
         return proc
@@ -67,12 +83,18 @@ def test_publishes_clock_line_frames_and_tf(sim, rospy_node, wait, tf_buffer):
     line = Topic(rospy_node, f"{ns}/line_sensor/raw", UInt8MultiArray)
     image = Topic(rospy_node, f"{ns}/camera/image_raw", Image)
     try:
-        start(start="post2", rate_factor=4.0)
+        # Slower than the wall clock, so that ignoring rate_factor (x1) or not pacing at all shows.
+        proc = start(start="post2", rate_factor=0.5)
         assert wait(lambda: len(clock.msgs) > 10 and image.msgs and line.msgs, 10)
-        t0_wall, t0_sim = time.monotonic(), clock.last.clock.to_sec()
-        time.sleep(1.0)
-        ratio = (clock.last.clock.to_sec() - t0_sim) / (time.monotonic() - t0_wall)
-        assert 2.5 < ratio < 4.5, ratio
+        # A tick every 0.01 s of sim time, paced so that sim time never runs ahead of
+        # rate_factor x wall time since the node began ticking. A loaded machine only slows it,
+        # so this bound holds however slow the machine is; a faster sim breaks it.
+        assert wait(lambda: clock.received[-1] - proc.not_ticking_at > 2.0, 15)
+        stamps = [m.clock.to_sec() for m in list(clock.msgs)]
+        steps = [round((b - a) / 0.01, 6) for a, b in zip(stamps, stamps[1:])]
+        assert all(k >= 1 and k == int(k) for k in steps), steps   # >1: a message our queue dropped
+        for sim_t, wall in zip(stamps, list(clock.received)):
+            assert sim_t <= 0.5 * (wall - proc.not_ticking_at) + 0.011, (sim_t, wall - proc.not_ticking_at)
         # post2 (0, 1.5): the first edge is post1-post2, so the robot faces north on a straight tape
         assert tuple(line.last.data) == (1, 0, 1)
         frame = image.last
@@ -94,7 +116,7 @@ def test_open_loop_oi_commands_on_the_pty_move_the_true_pose(sim, rospy_node, wa
     ns, start = sim
     image = Topic(rospy_node, f"{ns}/camera/image_raw", Image)
     try:
-        start(start="post1", rate_factor=3.0)
+        start(start="post1", rate_factor=2.0)
         port = serial.Serial(rospy_node.get_param(f"{ns}/create_driver/dev"), 115200, timeout=0.1)
         try:
             port.write(oi.start() + oi.full() + oi.drive_direct(250, 250))
@@ -105,11 +127,18 @@ def test_open_loop_oi_commands_on_the_pty_move_the_true_pose(sim, rospy_node, wa
             port.close()
         x, y, _ = _tf_pose(tf_buffer, rospy_node)
         assert abs(x) < 1e-6 and 1.35 < y < 1.52
-        detector = cv2.QRCodeDetector()
         n = len(image.msgs)
         assert wait(lambda: len(image.msgs) > n + 2, 5)
-        pixels = np.frombuffer(image.last.data, dtype=np.uint8).reshape(240, 320)
-        assert detector.detectAndDecode(pixels)[0] in ("post2", "")   # ~2 s of stopping travel
+        # Driving south onto post2, its whole code is in view from y = 1.575 to 1.43 (camera model):
+        # about six frames of sim time however late the stop came, and all of them if it stopped there.
+        # post1's code (the robot starts on it, if our subscription was up by then), floor, post2's
+        detector = cv2.QRCodeDetector()
+        codes = []
+        for m in list(image.msgs):
+            text = detector.detectAndDecode(np.frombuffer(m.data, dtype=np.uint8).reshape(240, 320))[0]
+            if text and (not codes or codes[-1] != text):
+                codes.append(text)
+        assert codes in (["post1", "post2"], ["post2"]), codes
     finally:
         image.close()
 
@@ -162,9 +191,10 @@ def test_driver_started_first_on_the_link_path_connects_when_the_sim_comes_up(
     link_dir = tmp_path / "sim"          # does not exist yet: the sim makes it
     ratio = Topic(rospy_node, f"{ns}/battery/charge_ratio", Float32)
     try:
-        nodes.rosrun("create_driver", "create_driver", f"__ns:={ns}", dev=str(link_dir / "create2"),
-                     publish_tf="false", reconnect_max_backoff=0.5)
-        time.sleep(1.0)
+        driver = nodes.rosrun("create_driver", "create_driver", f"__ns:={ns}", dev=str(link_dir / "create2"),
+                              publish_tf="false", reconnect_max_backoff=0.5)
+        # the driver is up and trying: only then does "no charge yet" say anything
+        assert wait(lambda: "cannot open port" in driver.log_path.read_text(), 20), driver.log_path.read_text()
         assert not ratio.msgs
         start(start="post3", battery=0.42, link_dir=str(link_dir))
         assert rospy_node.get_param(f"{ns}/create_driver/dev") == str(link_dir / "create2")
