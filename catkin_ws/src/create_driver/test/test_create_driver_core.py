@@ -1,4 +1,9 @@
-"""The rospy-free driver core against a virtual Create 2 over a real pty: start-up, drive, faults."""
+"""The rospy-free driver core against a virtual Create 2 over a real pty: start-up, drive, faults.
+
+The driver's timers (command latch, reconnect backoff) run on an injected clock that the test
+moves, so they are checked exactly; the robot and the serial line are real and run in real time,
+waited for with generous timeouts.
+"""
 import threading
 import time
 
@@ -11,23 +16,44 @@ from create_driver.oi import OIMode, Opcode
 from create_driver.virtual_create import VirtualCreate
 
 
+class Clock:
+    """The driver's clock, moved by the test."""
+
+    def __init__(self, t=100.0):
+        self.t = t
+
+    def __call__(self):
+        return self.t
+
+
 class Running:
     """The driver polled on its own thread, as the node does."""
 
-    def __init__(self, robot, **config):
+    def __init__(self, robot, clock=time.monotonic, **config):
         self.robot = robot
         self.updates = []
-        self.driver = CreateDriver(lambda: serial.Serial(robot.port, 115200, timeout=0.02),
-                                   DriverConfig(**config))
+        self.polls = 0
+        self.opens = 0
+        self.driver = CreateDriver(self._open, DriverConfig(**config), clock=clock)
         self._stop = False
         self._thread = threading.Thread(target=self._loop, daemon=True)
         self._thread.start()
 
+    def _open(self):
+        self.opens += 1
+        return serial.Serial(self.robot.port, 115200, timeout=0.02)
+
     def _loop(self):
         while not self._stop:
             self.updates += self.driver.poll()
+            self.polls += 1
             if not self.driver.connected:
                 time.sleep(0.01)
+
+    def polled(self):
+        """Returns once a whole poll() has run after the call (so it saw the clock as it is now)."""
+        n = self.polls
+        assert wait(lambda: self.polls >= n + 2, 10), "the driver's thread stopped polling"
 
     def close(self):
         self._stop = True
@@ -35,7 +61,7 @@ class Running:
         self.driver.close()
 
 
-def wait(predicate, timeout=5.0):
+def wait(predicate, timeout=10.0):
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
         if predicate():
@@ -78,16 +104,22 @@ def test_startup_sends_start_full_stream_and_decodes(robot, run):
 
 
 def test_velocity_drives_then_latch_stops(robot, run):
-    r = run(latch_cmd_duration=0.2)
+    clock = Clock()
+    r = run(clock=clock, latch_cmd_duration=0.2)
     assert wait(lambda: r.updates)
-    r.driver.set_velocity(0.2, 0.0)
-    assert robot.wait_until(lambda v: v.requested_wheel_speeds == (200, 200))
-    t0 = time.monotonic()
-    assert robot.wait_until(lambda v: v.requested_wheel_speeds == (0, 0), timeout=2.0)
-    stopped_after = time.monotonic() - t0
-    assert 0.15 < stopped_after < 1.0
-    x = r.updates[-1].odom.pose.x
-    assert 0.02 < x < 0.12 and abs(robot.pose.x - x) < 0.02
+    r.driver.set_velocity(0.2, 0.0)                       # at driver time 100.0
+    assert robot.wait_until(lambda v: v.requested_wheel_speeds == (200, 200), timeout=10.0)
+    # however long it takes in real time, the wheels turn while the latch has not run out
+    assert robot.wait_until(lambda v: v.pose.x > 0.03, timeout=10.0)
+    clock.t = 100.19
+    r.polled()
+    assert oi.drive_direct(0, 0) not in r.driver.sent and robot.requested_wheel_speeds == (200, 200)
+    clock.t = 100.21                                      # no new cmd_vel for longer than the latch
+    r.polled()
+    assert r.driver.sent[-1] == oi.drive_direct(0, 0)
+    assert robot.wait_until(lambda v: v.requested_wheel_speeds == (0, 0), timeout=10.0)
+    stopped_at = robot.pose.x
+    assert wait(lambda: r.updates[-1].odom.pose.x == pytest.approx(stopped_at, abs=0.002))
 
 
 def test_stalled_stream_is_rerequested(robot, run):
@@ -95,22 +127,31 @@ def test_stalled_stream_is_rerequested(robot, run):
     assert wait(lambda: len(r.updates) > 3)
     robot.stall_stream()
     n = robot.stream_requests
-    assert robot.wait_until(lambda v: v.stream_requests > n, timeout=2.0)
+    assert robot.wait_until(lambda v: v.stream_requests > n, timeout=10.0)
     count = len(r.updates)
     assert wait(lambda: len(r.updates) > count + 5)
     assert r.driver.status().stream_rerequests >= 1
 
 
 def test_pulled_link_reconnects_with_backoff(robot, run):
-    r = run(reconnect_min=0.1, reconnect_max=0.4)
+    clock = Clock()
+    r = run(clock=clock, reconnect_min=0.1, reconnect_max=0.4)
     assert wait(lambda: len(r.updates) > 3)
+    assert r.opens == 1
     robot.pull_link()
-    assert wait(lambda: not r.driver.connected, 2.0)
-    time.sleep(1.0)                                  # a few failed attempts
+    assert wait(lambda: not r.driver.connected)           # lost at driver time 100.0
+    # the first attempt 0.1 s after the loss, then 0.2 and 0.4 (the cap) after each failed one
+    for t, opens in ((100.09, 1), (100.11, 2), (100.30, 2), (100.32, 3), (100.71, 3), (100.73, 4),
+                     (101.12, 4), (101.14, 5), (101.53, 5)):
+        clock.t = t
+        r.polled()
+        assert r.opens == opens, (t, r.opens)
     status = r.driver.status()
-    assert not status.connected and "port" in status.last_error
+    assert not status.connected and "cannot open port" in status.last_error
     robot.restore_link()
-    assert wait(lambda: r.driver.connected, 2.0)
+    clock.t = 101.55
+    assert wait(lambda: r.driver.connected)
+    assert r.opens == 6
     count = len(r.updates)
     assert wait(lambda: len(r.updates) > count + 5)
     status = r.driver.status()
@@ -122,28 +163,28 @@ def test_noise_and_corruption_are_counted_and_survived(robot, run):
     assert wait(lambda: len(r.updates) > 3)
     robot.corrupt_frames(10)
     robot.inject_noise(300)
-    time.sleep(0.4)
-    s = r.driver.status()
-    assert s.checksum_errors + s.malformed_frames >= 10 and s.dropped_bytes >= 250
+    assert wait(lambda: (lambda s: s.checksum_errors + s.malformed_frames >= 10 and s.dropped_bytes >= 250)(
+        r.driver.status())), r.driver.status()
     count = len(r.updates)
     assert wait(lambda: len(r.updates) > count + 5)
     assert all(u.state.capacity == pytest.approx(2.696) for u in r.updates)   # no wrong frame got through
 
 
 def test_dock_then_undock_maneuver(robot, run):
-    r = run(undock_backoff_m=0.1, undock_speed=0.2, undock_turn_rad=1.0, undock_turn_speed=2.0)
+    r = run(undock_backoff_m=0.1, undock_speed=0.2, undock_turn_rad=1.0, undock_turn_speed=1.0)
     assert wait(lambda: r.updates)
     r.driver.dock()
-    assert robot.wait_until(lambda v: v.docked and v.mode == OIMode.PASSIVE, timeout=3.0)
+    assert robot.wait_until(lambda v: v.docked and v.mode == OIMode.PASSIVE, timeout=10.0)
     assert wait(lambda: r.updates[-1].state.home_base and r.updates[-1].state.charging_state == 2)
     mark = len(robot.commands)
     r.driver.undock()
-    assert robot.wait_until(lambda v: not v.docked, timeout=3.0)
-    assert wait(lambda: not r.driver.status().undocking, timeout=5.0)
+    assert robot.wait_until(lambda v: not v.docked, timeout=10.0)
+    assert wait(lambda: not r.driver.status().undocking, timeout=15.0)
     cmds = [c.data for c in robot.commands[mark:]]
     assert cmds[0] == oi.full() and cmds[1] == oi.drive_direct(-200, -200)
-    wheel = 2.0 * 0.235 / 2 * 1000
+    wheel = 1.0 * 0.235 / 2 * 1000
     assert oi.drive_direct(wheel, -wheel) in cmds and cmds[-1] == oi.drive_direct(0, 0)
     assert robot.mode == OIMode.FULL
     pose = r.updates[-1].odom.pose
-    assert pose.x < -0.09 and 1.0 <= pose.theta < 1.3
+    # the turn ends at the first frame past 1 rad; the robot turns on (1 rad/s) until the stop lands
+    assert pose.x < -0.09 and 1.0 <= pose.theta < 1.6

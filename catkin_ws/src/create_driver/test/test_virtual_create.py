@@ -1,4 +1,10 @@
-"""The virtual Create 2 over a real pseudo-terminal, talked to with pyserial as the driver does."""
+"""The virtual Create 2 over a real pseudo-terminal, talked to with pyserial as the driver does.
+
+Timing (a frame every 15 ms, encoders from wheel speed x time) is checked on a robot that is not
+started: the test calls its `service(now)` and `step(dt)` with a clock of its own, so the counts are
+exact however slow the machine. The started robot (its real-time thread) is checked on events,
+with real time only as a causal bound and as generous timeouts.
+"""
 import time
 
 import pytest
@@ -23,18 +29,42 @@ def robot():
 
 @pytest.fixture
 def link(robot):
-    port = serial.Serial(robot.port, 115200, timeout=0.05)
+    # a read waits up to 1 s for bytes that must come: a loaded machine may be slow to send them
+    port = serial.Serial(robot.port, 115200, timeout=1.0)
     try:
         yield port
     finally:
         port.close()
 
 
-def read_frames(port, seconds, ids=IDS):
-    dec = oi.StreamDecoder(ids)
+@pytest.fixture
+def manual():
+    """A robot whose time is the test's: no thread; `serve` and `step` move it on."""
+    vc = VirtualCreate(charge_ratio=0.5)
+    port = serial.Serial(vc.port, 115200, timeout=1.0)
+    try:
+        yield vc, port
+    finally:
+        port.close()
+        vc.close()
+
+
+def serve(vc, until, now=0.0, timeout=10.0):
+    """service(now) until the robot has read what the test wrote (the pty may hand it over late)."""
+    deadline = time.monotonic() + timeout
+    while not until(vc):
+        assert time.monotonic() < deadline, "the robot never read the command"
+        vc.service(now)
+        time.sleep(0.001)
+
+
+def read_until(port, done, timeout=10.0, ids=IDS, dec=None):
+    """Frames decoded until done(frames, decoder) (asserted within the timeout)."""
+    dec = dec or oi.StreamDecoder(ids)
     frames = []
-    deadline = time.monotonic() + seconds
-    while time.monotonic() < deadline:
+    deadline = time.monotonic() + timeout
+    while not done(frames, dec):
+        assert time.monotonic() < deadline, f"{len(frames)} frames, {dec.stats}"
         frames += dec.feed(port.read(max(1, port.in_waiting)))
     return frames, dec
 
@@ -50,28 +80,54 @@ def test_start_full_and_drive_direct_set_mode_and_wheels(robot, link):
     assert [c.data for c in robot.commands_with(Opcode.DRIVE_DIRECT)][-1] == bytes([145, 0, 150, 255, 206])
 
 
-def test_stream_arrives_every_15_ms_with_good_checksums(robot, link):
+def test_stream_frames_are_sent_every_15_ms_of_robot_time_with_good_checksums(manual):
+    vc, link = manual
     link.write(oi.start() + oi.stream(IDS))
-    frames, dec = read_frames(link, 0.6)
-    assert 25 <= len(frames) <= 42, len(frames)     # 40 expected in 0.6 s; never a burst above
-    assert dec.stats.checksum_errors == 0
-    assert frames[-1][35] == OIMode.PASSIVE and frames[-1][26] == 2696
-    assert abs(frames[-1][25] - 1348) <= 1
+    serve(vc, lambda v: v.stream_ids == tuple(IDS))          # at t = 0: next frame due at 15 ms
+    first = vc.frames_sent
+    for ms in range(1, 608):                                  # 0.001 .. 0.607 s: frames at 15, 30, ... 600 ms
+        vc.service(ms / 1000.0)
+    assert vc.frames_sent - first == 40
+    for ms in range(10000, 10015):                            # 9.4 s late: one catch-up frame at most,
+        vc.service(ms / 1000.0)                               # not the 626 missed ones
+    assert 41 <= vc.frames_sent - first <= 42
+    late = vc.frames_sent
+    for ms in range(10015, 10315):                            # then one per 15 ms again
+        vc.service(ms / 1000.0)
+    assert vc.frames_sent - late == 20
+    frames, dec = read_until(link, lambda f, d: len(f) >= vc.frames_sent)
+    assert len(frames) == vc.frames_sent and dec.stats.checksum_errors == 0
+    assert frames[-1][35] == OIMode.PASSIVE and frames[-1][26] == 2696 and frames[-1][25] == 1348
 
 
-def test_encoders_count_the_commanded_motion(robot, link):
-    link.write(oi.start() + oi.full() + oi.stream(IDS))
-    frames, _ = read_frames(link, 0.1)
-    l0 = frames[-1][43]
+def test_started_robot_streams_in_real_time_never_faster(robot, link):
     t0 = time.monotonic()
+    link.write(oi.start() + oi.stream(IDS))
+    frames, dec = read_until(link, lambda f, d: len(f) >= 20)
+    elapsed = time.monotonic() - t0
+    # causal: a frame per 15 ms at most, however the thread was scheduled
+    assert len(frames) <= elapsed / oi.STREAM_PERIOD_S + 2, (len(frames), elapsed)
+    assert dec.stats.checksum_errors == 0 and frames[-1][35] == OIMode.PASSIVE
+
+
+def test_encoders_count_the_commanded_motion(manual):
+    vc, link = manual
+    link.write(oi.start() + oi.full() + oi.stream(IDS))
+    serve(vc, lambda v: v.mode == OIMode.FULL and v.stream_ids == tuple(IDS))
+    l0 = vc.encoder_counts[0]
     link.write(oi.drive_direct(200, 200))
-    time.sleep(0.5)
+    serve(vc, lambda v: v.requested_wheel_speeds == (200, 200))
+    for _ in range(50):
+        vc.step(0.01)                                        # 0.5 s at 0.2 m/s
     link.write(oi.drive_direct(0, 0))
-    moved_s = time.monotonic() - t0
-    frames, _ = read_frames(link, 0.1)
-    travelled = ((frames[-1][43] - l0) % 65536) * M_PER_COUNT
-    assert 0.2 * (moved_s - 0.1) < travelled <= 0.2 * moved_s + 0.01
-    assert abs(robot.pose.x - travelled) < 0.02
+    serve(vc, lambda v: v.requested_wheel_speeds == (0, 0))
+    vc.step(0.5)                                             # stopped: no more counts
+    counts = vc.encoder_counts[0]
+    assert ((counts - l0) % 65536) * M_PER_COUNT == pytest.approx(0.1, abs=M_PER_COUNT)
+    assert vc.pose.x == pytest.approx(0.1, abs=1e-6) and vc.pose.y == pytest.approx(0.0, abs=1e-9)
+    vc.service(1.0)                                          # and the count goes out on the wire
+    frames, _ = read_until(link, lambda f, d: f and f[-1][43] == counts)
+    assert frames[-1][44] == vc.encoder_counts[1]
 
 
 def test_sensors_and_query_list_answer_without_header(robot, link):
@@ -139,32 +195,37 @@ def test_seek_dock_goes_passive_and_auto_docks(robot, link):
 
 def test_injected_noise_and_corruption_show_up_on_the_wire(robot, link):
     link.write(oi.start() + oi.stream(IDS))
-    read_frames(link, 0.1)
+    read_until(link, lambda f, d: len(f) >= 3)
     robot.corrupt_frames(5)
     robot.inject_noise(200)
-    frames, dec = read_frames(link, 0.4)
-    assert dec.stats.checksum_errors + dec.stats.malformed_frames >= 5
+    frames, dec = read_until(link, lambda f, d: d.stats.checksum_errors + d.stats.malformed_frames >= 5
+                             and len(f) >= 15)           # and the good frames still come through
     assert dec.stats.dropped_bytes >= 150
-    assert len(frames) >= 15                         # and the good frames still come through
 
 
-def test_stall_stops_frames_until_stream_is_requested_again(robot, link):
+def test_stall_stops_frames_until_stream_is_requested_again(manual):
+    vc, link = manual
     link.write(oi.start() + oi.stream(IDS))
-    read_frames(link, 0.1)
-    robot.stall_stream()
-    link.reset_input_buffer()
-    time.sleep(0.03)
-    link.reset_input_buffer()
-    frames, _ = read_frames(link, 0.2)
-    assert frames == []
+    serve(vc, lambda v: v.stream_ids == tuple(IDS))
+    vc.service(0.015)
+    sent = vc.frames_sent
+    assert sent >= 1
+    vc.stall_stream()
+    for k in range(2, 40):                                   # over half a second of robot time: silence
+        vc.service(0.015 * k)
+    assert vc.frames_sent == sent
     link.write(oi.stream(IDS))
-    frames, _ = read_frames(link, 0.2)
-    assert len(frames) >= 8
+    serve(vc, lambda v: v.stream_ids == tuple(IDS), now=0.6)
+    for k in range(1, 9):
+        vc.service(0.6 + 0.015 * k)
+    assert vc.frames_sent - sent >= 8
+    frames, _ = read_until(link, lambda f, d: len(f) >= vc.frames_sent)
+    assert len(frames) == vc.frames_sent
 
 
 def test_pulled_link_makes_the_port_vanish_and_restore_brings_it_back(robot, link):
     link.write(oi.start() + oi.full() + oi.stream(IDS))
-    read_frames(link, 0.05)
+    read_until(link, lambda f, d: f and f[-1][35] == OIMode.FULL)
     robot.pull_link()
     with pytest.raises(serial.SerialException):
         for _ in range(20):
@@ -172,10 +233,10 @@ def test_pulled_link_makes_the_port_vanish_and_restore_brings_it_back(robot, lin
     with pytest.raises(serial.SerialException):
         serial.Serial(robot.port, 115200, timeout=0.05)
     robot.restore_link()
-    again = serial.Serial(robot.port, 115200, timeout=0.05)
+    again = serial.Serial(robot.port, 115200, timeout=1.0)
     try:
-        frames, _ = read_frames(again, 0.2)        # the robot kept streaming, in Full mode
-        assert len(frames) >= 8 and frames[-1][35] == OIMode.FULL
+        frames, _ = read_until(again, lambda f, d: len(f) >= 8)   # the robot kept streaming,
+        assert frames[-1][35] == OIMode.FULL                       # in Full mode
     finally:
         again.close()
 
