@@ -74,15 +74,40 @@ def test_device_numbers_and_paths():
     assert device_arg("0") == 0 and device_arg(2) == 2 and device_arg("/dev/video1") == "/dev/video1"
 
 
+class RecordingBackoff(Backoff):
+    """A Backoff that remembers the delays it handed out."""
+
+    def __init__(self, *args):
+        super().__init__(*args)
+        self.given = []
+
+    def next_delay(self):
+        self.given.append(super().next_delay())
+        return self.given[-1]
+
+
 def test_vanished_device_is_retried_with_growing_delays(tmp_path):
-    cam = V4l2Camera(str(tmp_path / "video9"), backoff=Backoff(0.05, 0.2), log=logging.getLogger("t"))
+    backoff = RecordingBackoff(0.05, 0.2)
+    attempts = []
+
+    def capture(device):
+        attempts.append(time.monotonic())
+        return cv2.VideoCapture(device)
+
+    cam = V4l2Camera(str(tmp_path / "video9"), backoff=backoff, capture_factory=capture, log=logging.getLogger("t"))
     cam.start()
     try:
-        time.sleep(0.6)
+        deadline = time.monotonic() + 20
+        while len(attempts) < 5 and time.monotonic() < deadline:
+            time.sleep(0.02)
     finally:
         cam.stop()
-    assert cam.latest() is None and cam.opens == 0
-    assert 3 <= cam.failures <= 7   # 0.05 + 0.1 + 0.2 + 0.2 ...: backing off, not spinning
+    assert len(attempts) >= 5, attempts
+    assert cam.latest() is None and cam.opens == 0 and cam.failures == len(attempts)
+    # after every failed attempt, the next delay of the backoff: backing off, not spinning
+    assert backoff.given[:4] == [0.05, 0.1, 0.2, 0.2]
+    gaps = [b - a for a, b in zip(attempts, attempts[1:])]
+    assert all(gap >= delay - 0.005 for gap, delay in zip(gaps, backoff.given)), (gaps, backoff.given)
 
 
 def test_a_device_that_ends_is_reopened_and_frames_come_again(tmp_path, decoder):
