@@ -1,6 +1,5 @@
 """The perception nodes on a real master: recorded line readings and rendered QR frames in, perceptions out."""
 import math
-import time
 import uuid
 
 import cv2
@@ -41,13 +40,12 @@ def _connected(wait, *pubs):
 
 def _prime(pub, msg, recorder, wait):
     """Publish until the node answers: a new connection is usable on the publisher's side a little
-    after the subscriber sees it, and a message sent in between is lost."""
+    after the subscriber sees it, and a message sent in between is lost. How many answers are
+    still on their way is unknown: callers tell them from what follows by their content."""
     def answered():
         pub.publish(msg)
         return bool(recorder.msgs)
     assert wait(answered, 15, period=0.1), "node never answered"
-    time.sleep(0.15)
-    recorder.msgs.clear()
 
 
 def _image(rospy, grey, encoding="mono8"):
@@ -65,13 +63,17 @@ def test_battery_translator_turns_charge_into_perceptions(rospy_node, nodes, wai
     out = Recorder(rospy_node, f"{ns}/perceptions", String)
     pub = rospy_node.Publisher(f"{ns}/battery/charge_ratio", Float32, queue_size=10)
     _connected(wait, pub)
-    _prime(pub, Float32(0.5), out, wait)
-    for value in (0.1, 0.5, math.nan, -0.2, 1.0, 1.5, 0.25):
+    _prime(pub, Float32(0.5), out, wait)                  # answered battery(ok), maybe several times
+    for value in (0.1, 0.5, math.nan, -0.2, 1.0, 1.5, 0.25, 0.0):   # 0.0: the end, battery(low) again
         pub.publish(Float32(value))
-        time.sleep(0.05)
-    assert wait(lambda: len(out.msgs) >= 4, 5)
-    time.sleep(0.2)
-    assert out.texts() == ["battery(low)", "battery(ok)", "battery(ok) battery(full)", "battery(ok)"]
+    assert wait(lambda: out.texts().count("battery(low)") == 2 and out.texts()[-1] == "battery(low)", 15), \
+        out.texts()
+    texts = out.texts()
+    first = texts.index("battery(low)")
+    assert set(texts[:first]) == {"battery(ok)"}
+    # one connection, in order: the refused values (nan, -0.2, 1.5) made nothing in between
+    assert texts[first:] == ["battery(low)", "battery(ok)", "battery(ok) battery(full)", "battery(ok)",
+                             "battery(low)"]
     out.close()
     nodes.stop(proc)
     assert "not in [0, 1]" in proc.log_path.read_text()
@@ -112,7 +114,10 @@ def test_sensor_node_turns_a_recorded_drive_into_perceptions(rospy_node, nodes, 
     from sensor_msgs.msg import Image
     from std_msgs.msg import String, UInt8MultiArray
     ns = _ns()
-    proc = nodes.rosrun("mailbot_perception", "sensor_node", f"__ns:={ns}")
+    # Readings and frames are re-sent until each step's perception shows; the timeouts are long so
+    # that a slow machine cannot age a step's reading or frame out between two of them.
+    proc = nodes.rosrun("mailbot_perception", "sensor_node", f"__ns:={ns}", line_timeout=30.0,
+                        frame_timeout=30.0)
     perceptions = Recorder(rospy_node, f"{ns}/perceptions", String)
     points = Recorder(rospy_node, f"{ns}/postPoint", String)
     raw = rospy_node.Publisher(f"{ns}/line_sensor/raw", UInt8MultiArray, queue_size=1)
@@ -121,24 +126,28 @@ def test_sensor_node_turns_a_recorded_drive_into_perceptions(rospy_node, nodes, 
     assert wait(lambda: perceptions.sub.get_num_connections() > 0 and points.sub.get_num_connections() > 0, 10)
     frames = [_frame_msg(rospy_node, view, i) for i, (_, view, _) in enumerate(DRIVE)]
     bad_raw_sent = False
-    for i, (reading, _view, _expected) in enumerate(DRIVE):
-        end = time.monotonic() + 0.45
-        while time.monotonic() < end:
+    for i, (reading, _view, expected) in enumerate(DRIVE):
+        start = len(perceptions.msgs)
+
+        def shown():
+            nonlocal bad_raw_sent
             raw.publish(UInt8MultiArray(data=bytes(reading)))
             cam.publish(frames[i])
             if i == 3 and not bad_raw_sent:
                 raw.publish(UInt8MultiArray(data=bytes([1, 7, 1])))  # junk: skipped, logged once
                 bad_raw_sent = True
                 raw.publish(UInt8MultiArray(data=bytes(reading)))
-            time.sleep(0.1)
-    time.sleep(0.2)
+            if i == 6 and "marks no post" not in proc.log_path.read_text():
+                return False   # same perception as the step before: only the log says it was decoded
+            return expected in perceptions.texts()[start:]
+        assert wait(shown, 30, period=0.1), (i, expected, perceptions.texts()[start:])
     perceptions.close()
     points.close()
     nodes.stop(proc)
+    # a tick reads the newest reading and frame; each step changes one of them, so every message is
+    # one step's perception or the next one's
     assert _dedup(perceptions.texts()) == _dedup([e for _, _, e in DRIVE])
     assert _dedup(points.texts()) == ["postPoint(post4,unknown)", "postPoint(post3,post4)", "postPoint(post2,post3)"]
-    # about one message per 0.1 s tick over the ~5.9 s drive
-    assert 35 <= len(perceptions.msgs) <= 75, len(perceptions.msgs)
     # rospy's log lines reach the file from its own thread: wait for them rather than race them
     assert wait(lambda: "line reading values must be 0" in proc.log_path.read_text(), 10), \
         proc.log_path.read_text()
@@ -153,14 +162,14 @@ def test_sensor_node_without_its_camera_keeps_publishing_the_line(rospy_node, no
     out = Recorder(rospy_node, f"{ns}/perceptions", String)
     raw = rospy_node.Publisher(f"{ns}/line_sensor/raw", UInt8MultiArray, queue_size=1)
     _connected(wait, raw)
-    end = time.monotonic() + 2.0
-    while time.monotonic() < end:
+
+    def line_while_retrying():
         raw.publish(UInt8MultiArray(data=bytes((0, 1, 1))))
-        time.sleep(0.05)
+        return len(out.msgs) >= 12 and proc.log_path.read_text().count("cannot open; retrying") >= 3
+    assert wait(line_while_retrying, 30, period=0.05), (len(out.msgs), proc.log_path.read_text())
     out.close()
     nodes.stop(proc)
-    assert len(out.msgs) >= 12 and set(out.texts()) == {"line(left)"}
-    assert proc.log_path.read_text().count("cannot open; retrying") >= 3
+    assert set(out.texts()) == {"line(left)"}
 
 
 def test_sensor_node_reads_a_v4l2_style_device_and_reopens_it(rospy_node, nodes, wait, tmp_path):
@@ -202,19 +211,27 @@ def test_navigator_answers_post_points_on_both_maps(rospy_node, nodes, wait, map
     _connected(wait, points, dest)
     assert wait(lambda: out.sub.get_num_connections() > 0, 10)
     _prime(points, String(steps[0][0]), out, wait)
-    points.publish(String(steps[0][0]))
-    assert wait(lambda: len(out.msgs) == 1, 5)
+    first = f"direction({destination},{steps[0][1]})"
     dest.publish(String(destination))
-    time.sleep(0.2)
+
+    # setDestination and postPoint are two connections: ask until the answer has the destination
+    def answered_with_destination():
+        points.publish(String(steps[0][0]))
+        return first in out.texts()
+    assert wait(answered_with_destination, 15, period=0.1), out.texts()
+    texts = out.texts()
+    assert set(texts[:texts.index(first)]) == {"direction(unknown,unknown)"}
     dest.publish(String("nowhere"))  # not a post: logged, the destination stays
-    time.sleep(0.2)
-    for i, (point, _) in enumerate(steps):
+    assert wait(lambda: "'nowhere' is not a post" in proc.log_path.read_text(), 15)
+    for point, d in steps:
+        n = len(out.msgs)
         points.publish(String(point))
-        assert wait(lambda: len(out.msgs) == i + 2, 5)
+        expected = f"direction({destination},{d})"
+        assert wait(lambda: len(out.msgs) > n and out.texts()[-1] == expected, 15), out.texts()[n:]
+        # before it, only answers to the repeated first point that were still on their way
+        assert set(out.texts()[n:-1]) <= {first}
     out.close()
     nodes.stop(proc)
-    assert out.texts() == ["direction(unknown,unknown)"] + [f"direction({destination},{d})" for _, d in steps]
-    assert "'nowhere' is not a post" in proc.log_path.read_text()
 
 
 def test_map_markers_draws_the_map_the_robot_and_its_route(rospy_node, nodes, wait):
