@@ -125,18 +125,18 @@ def test_sensor_node_turns_a_recorded_drive_into_perceptions(rospy_node, nodes, 
     _connected(wait, raw, cam)
     assert wait(lambda: perceptions.sub.get_num_connections() > 0 and points.sub.get_num_connections() > 0, 10)
     frames = [_frame_msg(rospy_node, view, i) for i, (_, view, _) in enumerate(DRIVE)]
-    bad_raw_sent = False
     for i, (reading, _view, expected) in enumerate(DRIVE):
         start = len(perceptions.msgs)
 
         def shown():
-            nonlocal bad_raw_sent
             raw.publish(UInt8MultiArray(data=bytes(reading)))
             cam.publish(frames[i])
-            if i == 3 and not bad_raw_sent:
-                raw.publish(UInt8MultiArray(data=bytes([1, 7, 1])))  # junk: skipped, logged once
-                bad_raw_sent = True
+            if i == 3 and "line reading values must be 0" not in proc.log_path.read_text():
+                # junk: skipped, logged once. Sent until logged: a queue of one may drop it for
+                # the reading sent after it.
+                raw.publish(UInt8MultiArray(data=bytes([1, 7, 1])))
                 raw.publish(UInt8MultiArray(data=bytes(reading)))
+                return False
             if i == 6 and "marks no post" not in proc.log_path.read_text():
                 return False   # same perception as the step before: only the log says it was decoded
             return expected in perceptions.texts()[start:]
@@ -148,10 +148,9 @@ def test_sensor_node_turns_a_recorded_drive_into_perceptions(rospy_node, nodes, 
     # one step's perception or the next one's
     assert _dedup(perceptions.texts()) == _dedup([e for _, _, e in DRIVE])
     assert _dedup(points.texts()) == ["postPoint(post4,unknown)", "postPoint(post3,post4)", "postPoint(post2,post3)"]
-    # rospy's log lines reach the file from its own thread: wait for them rather than race them
-    assert wait(lambda: "line reading values must be 0" in proc.log_path.read_text(), 10), \
-        proc.log_path.read_text()
-    assert proc.log_path.read_text().count("encoding 'yuv422' is not supported") == 1
+    log = proc.log_path.read_text()
+    assert log.count("line reading values must be 0") == 1, log      # logged once, however often sent
+    assert log.count("encoding 'yuv422' is not supported") == 1, log
 
 
 def test_sensor_node_without_its_camera_keeps_publishing_the_line(rospy_node, nodes, wait, tmp_path):
