@@ -154,8 +154,10 @@ def test_replayed_sensors_make_the_real_nodes_act_as_recorded(bag_path, ros_mast
         br.check(f"{functor} perceptions, consecutive repeats collapsed", pick(br.actions_of(golden.on("/perceptions"))),
                  pick(listener.items("/perceptions")), golden.start, failures, expected_name="golden bag",
                  actual_name="replay")
+    # every golden bag is a delivery (scripts/make_bags.py): one that lost it would check nothing here
     delivered = [m.value for m in golden.on("/outbox") if "mailUpdate(delivered" in m.value]
-    if delivered and not any("mailUpdate(delivered" in m for m in outbox):
+    assert delivered, f"{bag_path.name}: the golden run never delivered; record it again"
+    if not any("mailUpdate(delivered" in m for m in outbox):
         failures.append(f"the golden run reported {delivered[0]}; the replay never did "
                         f"(last outbox: {outbox[-3:]})")
     assert not failures, "\n\n".join(failures)
