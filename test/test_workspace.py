@@ -48,7 +48,7 @@ def test_setup_refuses_an_unsupported_os_with_one_clear_line(tmp_path):
 def test_setup_is_a_quick_no_op_when_nothing_is_missing():
     res = subprocess.run([str(REPO / "scripts" / "setup.sh")], capture_output=True, text=True, timeout=120)
     assert res.returncode == 0, res.stderr
-    assert "installing" not in res.stdout and "building .venv" not in res.stdout
+    assert res.stdout == "", res.stdout      # it only checked: every install or build step says so
 
 
 def test_env_bash_gives_the_project_environment():
