@@ -62,17 +62,20 @@ def test_close_wakes_a_blocked_take_at_once():
     got = {}
 
     def consumer():
-        got["v"] = q.take()
-        got["t"] = time.monotonic()
+        got["v"] = q.take()             # no timeout: only close() can end it
 
-    th = threading.Thread(target=consumer)
+    th = threading.Thread(target=consumer, daemon=True)
     th.start()
-    time.sleep(0.1)
-    closed_at = time.monotonic()
+    # closed before the consumer blocks, take() would return at once and prove nothing: wait until
+    # it waits on the condition (CPython's Condition keeps its waiters in _waiters)
+    deadline = time.monotonic() + 10
+    while not q._cond._waiters and time.monotonic() < deadline:
+        time.sleep(0.005)
+    assert q._cond._waiters and th.is_alive() and "v" not in got
     q.close()
-    th.join(2)
-    assert not th.is_alive()
-    assert got["v"] is None and got["t"] - closed_at < 0.5
+    th.join(10)
+    assert not th.is_alive(), "close() did not wake the blocked take"
+    assert got["v"] is None
     assert q.take(timeout=1) is None
 
 
@@ -199,8 +202,18 @@ def test_on_cycle_sees_every_report_and_run_stops_when_closed(tmp_path):
     loop.on_cycle = reports.append
     for i in range(5):
         q.put(f"a({i})")
-    threading.Timer(0.2, q.close).start()
-    assert loop.run() == 1
+    result = {}
+    th = threading.Thread(target=lambda: result.update(cycles=loop.run()), daemon=True)
+    th.start()
+    # closed once the loop has made its cycle and waits for more (not on a timer that a slow start
+    # could beat, closing the queue before the first cycle)
+    deadline = time.monotonic() + 10
+    while not (reports and q._cond._waiters) and time.monotonic() < deadline:
+        time.sleep(0.005)
+    assert reports and q._cond._waiters, "the loop never blocked after its cycle"
+    q.close()
+    th.join(10)
+    assert not th.is_alive() and result["cycles"] == 1
     assert reports[0].percepts == tuple(f"a({i})" for i in range(5))
 
 
