@@ -12,7 +12,7 @@ import serial
 
 from create_driver import oi
 from create_driver.driver import CreateDriver, DriverConfig
-from create_driver.oi import OIMode, Opcode
+from create_driver.oi import OIMode
 from create_driver.virtual_create import VirtualCreate
 
 
