@@ -94,10 +94,10 @@ def test_tunnels_answers_follow_the_grid(tunnels):
 def test_curved_tape_sets_heading_and_leg_at_the_post():
     # post b is reached along a tape that arrives heading -y although a->b is +x: the robot is
     # facing -y at b, so going on to c (+x from b) is a left turn, not forward.
-    doc = {"posts": [{"name": "a", "x": 0.0, "y": 0.0, "__line__": 2}, {"name": "b", "x": 2.0, "y": 0.0, "__line__": 3},
-                     {"name": "c", "x": 4.0, "y": 0.0, "__line__": 4}],
-           "edges": [{"from": "a", "to": "b", "tape": [[0.0, 0.0], [2.0, 1.0], [2.0, 0.0]], "__line__": 6},
-                     {"from": "b", "to": "c", "__line__": 7}]}
+    doc = {"posts": [{"name": "a", "x": 0.0, "y": 0.0}, {"name": "b", "x": 2.0, "y": 0.0},
+                     {"name": "c", "x": 4.0, "y": 0.0}],
+           "edges": [{"from": "a", "to": "b", "tape": [[0.0, 0.0], [2.0, 1.0], [2.0, 0.0]]},
+                     {"from": "b", "to": "c"}]}
     m = parse_map(doc)
     nav = Navigator(m)
     nav.set_destination("c")

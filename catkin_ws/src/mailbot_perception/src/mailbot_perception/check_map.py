@@ -17,7 +17,7 @@ def main(argv: Optional[List[str]] = None) -> int:
     try:
         m = load_map(args[0])
     except MapError as err:
-        print(f"map error: {err}", file=sys.stderr)
+        print(err, file=sys.stderr)   # file:line: what, one line per problem, as compilers do
         return 1
     print(f"{m.name}: {len(m.posts)} posts, {len(m.edges)} edges, docks {','.join(m.docks) or 'none'}")
     return 0

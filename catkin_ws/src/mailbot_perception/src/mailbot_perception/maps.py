@@ -1,7 +1,9 @@
 """The map of an environment (post points, edges, tape, docks), loaded and checked from maps/*.yaml.
 
 Every node that needs the map loads it through `load_map`, so a broken file is refused the same way
-everywhere: `MapError` names the file, the line and what is wrong.
+everywhere: `MapError` names the file, the line and what is wrong, for every problem found. The
+file's shape (keys, types, finite numbers, post names that are AgentSpeak atoms) is the schema of
+`map_schema`; what needs the whole map (edges between known posts, one map graph) is checked here.
 
 File format (YAML)::
 
@@ -11,34 +13,46 @@ File format (YAML)::
     edges:                       # undirected; cost defaults to the tape length
       - {from: post1, to: post2, cost: 1}
       - {from: post3, to: post4, tape: [[1.5, 1.5], [1.8, 0.7], [1.5, 0.0]]}   # optional polyline
-    docks: [post5]               # posts where a dock stands (`dock: post5` also accepted)
+    docks: [post5]               # posts where a dock stands
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
-from typing import Dict, List, Optional, Tuple
+from typing import Dict, List, Optional, Sequence, Tuple
 
-import yaml
+import rospkg
+
+from . import map_schema
+from .located_yaml import Located, YamlError, load_located
 
 Point = Tuple[float, float]
 
-REPO_ROOT = Path(__file__).resolve().parents[5]
+
+@lru_cache(maxsize=1)
+def maps_dir() -> Path:
+    """mailbot_perception's share/maps: the repository's maps/ (linked from the source package) or the installed copy."""
+    return Path(rospkg.RosPack().get_path("mailbot_perception")) / "maps"
 
 
 def default_map_path() -> Path:
-    """maps/analogue.yaml of this repository: the paper's development environment."""
-    return REPO_ROOT / "maps" / "analogue.yaml"
+    """maps/analogue.yaml: the paper's development environment."""
+    return maps_dir() / "analogue.yaml"
 
 
 class MapError(ValueError):
-    """A map file that cannot be used; str() is `file:line: message`."""
+    """A map file that cannot be used; str() is one `file:line: message` line per problem."""
 
-    def __init__(self, path: str, line: Optional[int], message: str) -> None:
-        self.path, self.line, self.message = path, line, message
-        where = f"{path}:{line}" if line else str(path)
-        super().__init__(f"{where}: {message}")
+    def __init__(self, path: str, problems: Sequence[Tuple[Optional[int], str]]) -> None:
+        self.path, self.problems = path, tuple(problems)
+        self.line, self.message = self.problems[0]
+        super().__init__("\n".join(f"{path}:{line}: {msg}" if line else f"{path}: {msg}" for line, msg in self.problems))
+
+
+def _fail(path: str, line: Optional[int], message: str) -> MapError:
+    return MapError(path, [(line, message)])
 
 
 @dataclass(frozen=True)
@@ -110,147 +124,99 @@ class Map:
         return self.posts[name] if name else None
 
 
-class _LineLoader(yaml.SafeLoader):
-    """SafeLoader that remembers the line of every mapping, so errors can point at it."""
-
-
-def _construct_mapping(loader: _LineLoader, node: yaml.MappingNode) -> dict:
-    mapping = loader.construct_mapping(node, deep=True)
-    mapping["__line__"] = node.start_mark.line + 1
-    return mapping
-
-
-_LineLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
-
-
 def load_map(path) -> Map:
-    """Read and check a map file; raises MapError (file:line: what) for anything unusable."""
+    """Read and check a map file; raises MapError (file:line: what, for each problem) for anything unusable."""
     path = str(path)
     try:
         text = Path(path).read_text()
-    except OSError as exc:
-        raise MapError(path, None, f"cannot read map: {exc.strerror or exc}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise _fail(path, None, f"cannot read map: {getattr(exc, 'strerror', None) or exc}") from None
     try:
-        doc = yaml.load(text, Loader=_LineLoader)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        raise MapError(path, mark.line + 1 if mark else None, f"not valid YAML: {getattr(exc, 'problem', exc)}") from None
+        doc = load_located(text)
+    except YamlError as exc:
+        raise _fail(path, exc.line, exc.message) from None
     return parse_map(doc, path)
 
 
 def parse_map(doc, path: str = "<map>") -> Map:
-    if not isinstance(doc, dict):
-        raise MapError(path, 1, "a map is a mapping with 'posts' and 'edges'")
-    top = doc.get("__line__", 1)
-    posts = _parse_posts(_require_list(doc, "posts", path, top), path)
-    edges = _parse_edges(_require_list(doc, "edges", path, top), posts, path)
-    docks = _parse_docks(doc, posts, path, top)
+    """Check a map given as YAML data (a `Located` document, or plain data without line numbers)."""
+    if not isinstance(doc, Located):
+        doc = Located(doc, {})
+    spec, problems = map_schema.validate(doc)
+    if spec is None:
+        raise MapError(path, problems)
+    posts = _posts(spec, doc, path)
+    edges = _edges(spec, posts, doc, path)
+    docks = _docks(spec, posts, doc, path)
     adjacent: Dict[str, List[Tuple[str, Edge]]] = {name: [] for name in posts}
     for e in edges:
         adjacent[e.a].append((e.b, e))
         adjacent[e.b].append((e.a, e))
     _check_connected(posts, adjacent, path)
-    return Map(name=str(doc.get("name", Path(path).stem)), path=path, posts=posts, edges=tuple(edges),
+    return Map(name=spec.name or Path(path).stem, path=path, posts=posts, edges=tuple(edges),
                docks=docks, _adjacent={k: tuple(v) for k, v in adjacent.items()},
                _by_qr={p.qr: p.name for p in posts.values()})
 
 
-def _require_list(doc: dict, key: str, path: str, line: int) -> list:
-    value = doc.get(key)
-    if not isinstance(value, list) or not value:
-        raise MapError(path, line, f"missing field '{key}' (a non-empty list)")
-    return value
-
-
-def _number(entry: dict, key: str, path: str, what: str) -> float:
-    line = entry.get("__line__")
-    if key not in entry:
-        raise MapError(path, line, f"{what}: missing field '{key}'")
-    value = entry[key]
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise MapError(path, line, f"{what}: '{key}' must be a finite number, not {value!r}")
-    return float(value)
-
-
-def _parse_posts(entries: list, path: str) -> Dict[str, Post]:
+def _posts(spec: map_schema.MapFile, doc: Located, path: str) -> Dict[str, Post]:
     posts: Dict[str, Post] = {}
     qrs: Dict[str, str] = {}
-    for i, entry in enumerate(entries):
-        if not isinstance(entry, dict):
-            raise MapError(path, None, f"post #{i + 1}: expected a mapping with name, x, y")
-        line = entry["__line__"]
-        name = entry.get("name")
-        if not isinstance(name, str) or not name:
-            raise MapError(path, line, f"post #{i + 1}: missing field 'name'")
-        if name in posts:
-            raise MapError(path, line, f"duplicate post name '{name}' (first at line {posts[name].line})")
-        x = _number(entry, "x", path, f"post '{name}'")
-        y = _number(entry, "y", path, f"post '{name}'")
-        qr = str(entry.get("qr", name))
+    for i, entry in enumerate(spec.posts):
+        line = doc.line_of(("posts", i, "name"))
+        if entry.name in posts:
+            raise _fail(path, line, f"duplicate post name '{entry.name}' (first at line {posts[entry.name].line})")
+        qr = entry.qr if entry.qr is not None else entry.name
         if qr in qrs:
-            raise MapError(path, line, f"post '{name}': QR text '{qr}' already marks post '{qrs[qr]}'")
-        qrs[qr] = name
-        posts[name] = Post(name, x, y, qr, line)
+            raise _fail(path, doc.line_of(("posts", i, "qr")),
+                        f"post '{entry.name}': QR text '{qr}' already marks post '{qrs[qr]}'")
+        qrs[qr] = entry.name
+        posts[entry.name] = Post(entry.name, entry.x, entry.y, qr, line)
     return posts
 
 
-def _parse_edges(entries: list, posts: Dict[str, Post], path: str) -> List[Edge]:
+def _edges(spec: map_schema.MapFile, posts: Dict[str, Post], doc: Located, path: str) -> List[Edge]:
     edges: List[Edge] = []
-    seen = set()
-    for i, entry in enumerate(entries):
-        if not isinstance(entry, dict):
-            raise MapError(path, None, f"edge #{i + 1}: expected a mapping with from, to")
-        line = entry["__line__"]
-        ends = []
-        for key in ("from", "to"):
-            if key not in entry:
-                raise MapError(path, line, f"edge #{i + 1}: missing field '{key}'")
-            name = str(entry[key])
+    seen: Dict[frozenset, int] = {}
+    for i, entry in enumerate(spec.edges):
+        line = doc.line_of(("edges", i))
+        for key, name in (("from", entry.a), ("to", entry.b)):
             if name not in posts:
-                raise MapError(path, line, f"edge #{i + 1}: unknown post '{name}'")
-            ends.append(name)
-        a, b = ends
+                raise _fail(path, doc.line_of(("edges", i, key)), f"edge #{i + 1}: unknown post '{name}'")
+        a, b = entry.a, entry.b
         if a == b:
-            raise MapError(path, line, f"edge #{i + 1}: joins post '{a}' to itself")
-        if frozenset(ends) in seen:
-            raise MapError(path, line, f"duplicate edge {a}-{b}")
-        seen.add(frozenset(ends))
-        tape = _parse_tape(entry, posts[a], posts[b], path, line)
-        edge = Edge(a, b, 0.0, tape, line)
-        cost = _number(entry, "cost", path, f"edge {a}-{b}") if "cost" in entry else edge.length
+            raise _fail(path, line, f"edge #{i + 1}: joins post '{a}' to itself")
+        ends = frozenset((a, b))
+        if ends in seen:
+            raise _fail(path, line, f"duplicate edge {a}-{b} (first at line {seen[ends]})")
+        seen[ends] = line
+        tape = _tape(entry, posts[a], posts[b], path, doc.line_of(("edges", i, "tape")))
+        cost = entry.cost if entry.cost is not None else Edge(a, b, 0.0, tape).length
         if cost <= 0:
-            raise MapError(path, line, f"edge {a}-{b}: cost must be positive, not {cost}")
+            raise _fail(path, line, f"edge {a}-{b}: posts {a} and {b} stand at the same place (length 0)")
         edges.append(Edge(a, b, cost, tape, line))
     return edges
 
 
-def _parse_tape(entry: dict, a: Post, b: Post, path: str, line: int) -> Tuple[Point, ...]:
-    raw = entry.get("tape")
-    if raw is None:
+def _tape(entry: map_schema.EdgeEntry, a: Post, b: Post, path: str, line: int) -> Tuple[Point, ...]:
+    if entry.tape is None:
         return (a.xy, b.xy)
-    if not isinstance(raw, list) or len(raw) < 2:
-        raise MapError(path, line, f"edge {a.name}-{b.name}: 'tape' must be a list of at least two [x, y] points")
-    points = []
-    for p in raw:
-        if not (isinstance(p, list) and len(p) == 2 and all(isinstance(v, (int, float)) for v in p)):
-            raise MapError(path, line, f"edge {a.name}-{b.name}: tape point {p!r} is not [x, y]")
-        points.append((float(p[0]), float(p[1])))
+    points = [(p[0], p[1]) for p in entry.tape]
     for end, post in ((points[0], a), (points[-1], b)):
         if math.dist(end, post.xy) > 0.05:
-            raise MapError(path, line, f"edge {a.name}-{b.name}: tape must start at {a.name} and end at {b.name}")
+            which = "first" if post is a else "last"
+            raise _fail(path, line, f"edge {a.name}-{b.name}: tape must run from {a.name} {a.xy} to {b.name} "
+                                    f"{b.xy}; its {which} point is {end}")
     points[0], points[-1] = a.xy, b.xy
     return tuple(points)
 
 
-def _parse_docks(doc: dict, posts: Dict[str, Post], path: str, line: int) -> Tuple[str, ...]:
-    raw = doc.get("docks", doc.get("dock", []))
-    names = [raw] if isinstance(raw, str) else raw
-    if not isinstance(names, list):
-        raise MapError(path, line, "'docks' must be a list of post names")
-    for name in names:
+def _docks(spec: map_schema.MapFile, posts: Dict[str, Post], doc: Located, path: str) -> Tuple[str, ...]:
+    for i, name in enumerate(spec.docks):
         if name not in posts:
-            raise MapError(path, line, f"dock at unknown post '{name}'")
-    return tuple(str(n) for n in names)
+            raise _fail(path, doc.line_of(("docks", i)), f"dock at unknown post '{name}'")
+        if name in spec.docks[:i]:
+            raise _fail(path, doc.line_of(("docks", i)), f"dock '{name}' listed twice")
+    return tuple(spec.docks)
 
 
 def _check_connected(posts: Dict[str, Post], adjacent: Dict[str, List[Tuple[str, Edge]]], path: str) -> None:
@@ -264,8 +230,7 @@ def _check_connected(posts: Dict[str, Post], adjacent: Dict[str, List[Tuple[str,
                 frontier.append(n)
     for name, post in posts.items():
         if name not in reached:
-            raise MapError(path, post.line, f"post '{name}' is unreachable from '{start}' (no edge path)")
-
+            raise _fail(path, post.line, f"post '{name}' is unreachable from '{start}' (no edge path)")
 
 def bearing(frm: Point, to: Point) -> float:
     """Angle of the vector frm->to in radians, counter-clockwise from +x (the map frame's convention)."""
