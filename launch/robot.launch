@@ -1,7 +1,7 @@
 <!-- The real robot: Create 2 on its serial port, line sensor on the Pi's GPIO, USB camera. -->
 <launch>
-  <arg name="map" default="$(dirname)/../maps/analogue.yaml"/>
-  <arg name="asl" default="$(dirname)/../asl/mailbot.asl"/>
+  <arg name="map" default="$(find mailbot_perception)/maps/analogue.yaml"/>
+  <arg name="asl" default="$(find mailbot_agent)/asl/mailbot.asl"/>
   <arg name="dev" default="/dev/ttyUSB0" doc="the Create 2's serial port"/>
   <arg name="camera_device" default="0" doc="V4L2 device number or path"/>
   <arg name="gpio_pins" default="[17, 27, 22]" doc="BCM pins of the left, centre, right line diodes"/>

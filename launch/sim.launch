@@ -2,8 +2,8 @@
      a pseudo-terminal (create_driver runs unchanged on it), the line sensor's raw readings and
      camera frames with the post's QR code drawn, all in simulated time. -->
 <launch>
-  <arg name="map" default="$(dirname)/../maps/analogue.yaml"/>
-  <arg name="asl" default="$(dirname)/../asl/mailbot.asl"/>
+  <arg name="map" default="$(find mailbot_perception)/maps/analogue.yaml"/>
+  <arg name="asl" default="$(find mailbot_agent)/asl/mailbot.asl"/>
   <arg name="start" default="" doc="post the robot starts on (default: the map's first post)"/>
   <arg name="battery" default="0.8" doc="initial charge ratio"/>
   <arg name="rate_factor" default="1.0" doc="sim seconds per wall second"/>

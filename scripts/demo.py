@@ -3,6 +3,10 @@
 
 Collect the mail at post1 (top left), deliver it to post4 (bottom right), dock at post5; the battery
 starts low enough to run out on the way, so the robot docks, charges, undocks and resumes.
+
+Its arguments are checked before anything starts: a broken --map is refused with file:line, a
+mission that is not SENDER:RECEIVER or a post that is not on the map with the map's valid posts
+(exit 2, as `user_interface` does).
 """
 import argparse
 import os
@@ -10,16 +14,19 @@ import sys
 import time
 from pathlib import Path
 
-from mailbot_sim.mission import REPO_ROOT, MissionSpec, run, spec_missions, summary_lines
+from mailbot_perception.maps import Map, MapError, default_map_path, load_map
+from mailbot_sim.mission import MissionSpec, run, spec_missions, summary_lines
+
+REPO = Path(__file__).resolve().parents[1]
 
 
 def parse_args(argv):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--mission", action="append", metavar="SENDER:RECEIVER",
                    help="a mission (repeatable; default post1:post4, the paper's Figure 6)")
-    p.add_argument("--dock", default="post5")
-    p.add_argument("--map", type=Path, default=REPO_ROOT / "maps" / "analogue.yaml")
-    p.add_argument("--start", default="post1")
+    p.add_argument("--dock", default=None, help="post of the docking station (default: the map's dock)")
+    p.add_argument("--map", type=Path, default=None, help="map file (default: maps/analogue.yaml)")
+    p.add_argument("--start", default=None, help="post the robot starts on (default: the first sender)")
     p.add_argument("--battery", type=float, default=0.28, help="initial charge ratio (default 0.28: runs low on the way)")
     p.add_argument("--drain-factor", type=float, default=60.0, help="battery draw speed-up (default 60)")
     p.add_argument("--charge-factor", type=float, default=200.0, help="charging speed-up (default 200)")
@@ -34,16 +41,39 @@ def parse_args(argv):
     return p.parse_args(argv)
 
 
+def refusal(a: argparse.Namespace, world: Map):
+    """Why these arguments cannot run on `world` (the valid posts listed), or None."""
+    try:
+        missions = spec_missions(a.mission or ["post1:post4"])
+    except ValueError as err:
+        return f"{err} (e.g. --mission post1:post4); valid posts: {', '.join(sorted(world.posts))}"
+    if a.dock is None and world.dock is None:
+        return f"map '{world.name}' has no dock: give --dock; valid posts: {', '.join(sorted(world.posts))}"
+    asked = [(f"--mission {s}:{r}", p) for s, r in missions for p in (s, r)] \
+        + [("--dock", a.dock or world.dock), ("--start", a.start or missions[0][0])]
+    return next((f"{flag}: {world.not_a_post(post)}" for flag, post in asked if world.not_a_post(post)), None)
+
+
 def main(argv=None) -> int:
     a = parse_args(sys.argv[1:] if argv is None else argv)
     if a.rviz and not os.environ.get("DISPLAY"):
         print("demo: --rviz (RVIZ=1) needs a display: set DISPLAY (e.g. run an X server or Xvfb)", file=sys.stderr)
         return 2
-    out = a.out or REPO_ROOT / "runs" / time.strftime("%Y%m%d-%H%M%S")
-    spec = MissionSpec(missions=spec_missions(a.mission or ["post1:post4"]), dock=a.dock, map=a.map.resolve(),
-                       start=a.start, battery=a.battery, rate_factor=a.rate_factor, drain_factor=a.drain_factor,
-                       charge_factor=a.charge_factor, line_flicker=a.line_flicker, qr_miss=a.qr_miss,
-                       sim_timeout=1e9, wall_timeout=a.timeout, record_dir=None if a.no_record else out,
+    try:
+        world = load_map((a.map or default_map_path()).resolve())
+    except MapError as err:
+        print(err, file=sys.stderr)   # file:line: what, one line per problem
+        return 2
+    problem = refusal(a, world)
+    if problem:
+        print(f"demo: {problem}", file=sys.stderr)
+        return 2
+    out = a.out or REPO / "runs" / time.strftime("%Y%m%d-%H%M%S")
+    missions = spec_missions(a.mission or ["post1:post4"])
+    spec = MissionSpec(missions=missions, dock=a.dock or world.dock, map=Path(world.path),
+                       start=a.start or missions[0][0], battery=a.battery, rate_factor=a.rate_factor,
+                       drain_factor=a.drain_factor, charge_factor=a.charge_factor, line_flicker=a.line_flicker,
+                       qr_miss=a.qr_miss, sim_timeout=1e9, wall_timeout=a.timeout, record_dir=None if a.no_record else out,
                        rviz=a.rviz, verbosity="detail" if a.verbose else "step")
     print(f"demo: running {', '.join(f'{s} -> {r}' for s, r in spec.missions)} on {spec.map.name}; output in {out}")
     result = run(spec)

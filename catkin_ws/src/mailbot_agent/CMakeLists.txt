@@ -4,3 +4,10 @@ find_package(catkin REQUIRED COMPONENTS rospy std_msgs)
 catkin_python_setup()
 catkin_package(CATKIN_DEPENDS rospy std_msgs)
 catkin_install_python(PROGRAMS nodes/reasoner nodes/user_interface DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# launch/ and asl/ are the repository's root folders, linked from here so that $(find mailbot_agent) finds
+# them in the source tree too: the launch files bring up the agent's graph around its required reasoner,
+# and asl/ holds the programs that reasoner runs.
+foreach(folder launch asl)
+  get_filename_component(real ${folder} REALPATH)   # the folder itself, not the link
+  install(DIRECTORY ${real}/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/${folder})
+endforeach()

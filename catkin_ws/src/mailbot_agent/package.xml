@@ -12,5 +12,11 @@
   <exec_depend>jasonpy</exec_depend>
   <!-- the user interface checks post names against the map -->
   <exec_depend>mailbot_perception</exec_depend>
+  <!-- what the launch files in this package's share start (launch/: robot.launch, sim.launch, rviz.launch) -->
+  <exec_depend>mailbot_actions</exec_depend>
+  <exec_depend>create_driver</exec_depend>
+  <exec_depend>mailbot_sim</exec_depend>
+  <exec_depend>rviz</exec_depend>
+  <exec_depend>roslaunch</exec_depend>
   <test_depend>python3-pytest</test_depend>
 </package>

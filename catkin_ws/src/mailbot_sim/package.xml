@@ -19,6 +19,8 @@
   <exec_depend>mailbot_agent</exec_depend>
   <exec_depend>mailbot_report</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <!-- the mission runner finds sim.launch and the programs in mailbot_agent's share -->
+  <exec_depend>python3-rospkg</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <!-- cv2 with QR decoding and segno come from requirements.txt (PyPI), not Debian (P10) -->
 </package>

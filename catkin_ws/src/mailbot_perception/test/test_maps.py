@@ -1,10 +1,12 @@
 """The shared map loader: the two maps of the repository, and every kind of broken map refused with file:line."""
 import math
+import subprocess
 from pathlib import Path
 
 import pytest
 
-from mailbot_perception.maps import MapError, default_map_path, load_map
+from mailbot_perception.map_schema import atom_problem
+from mailbot_perception.maps import MapError, default_map_path, load_map, parse_map
 
 REPO = Path(__file__).resolve().parents[4]
 
@@ -38,19 +40,51 @@ def test_tape_is_walked_from_either_end():
     assert e.other(e.a) == e.b
 
 
+TWO_POSTS = "posts:\n  - {name: a, x: 0, y: 0}\n  - {name: b, x: 1, y: 0}\nedges:\n  - {from: a, to: b}\n"
+
 BROKEN = {
     "unknown_post": ("posts:\n  - {name: a, x: 0, y: 0}\n  - {name: b, x: 1, y: 0}\nedges:\n  - {from: a, to: c}\n",
-                     5, "unknown post 'c'"),
+                     5, "edge #1: unknown post 'c'"),
     "duplicate": ("posts:\n  - {name: a, x: 0, y: 0}\n  - {name: a, x: 1, y: 0}\nedges:\n  - {from: a, to: a}\n",
                   3, "duplicate post name 'a' (first at line 2)"),
     "missing_field": ("posts:\n  - {name: a, x: 0}\nedges:\n  - {from: a, to: b}\n", 2, "post 'a': missing field 'y'"),
     "unreachable": ("posts:\n  - {name: a, x: 0, y: 0}\n  - {name: b, x: 1, y: 0}\n  - {name: c, x: 2, y: 0}\n"
                     "edges:\n  - {from: a, to: b}\n", 4, "post 'c' is unreachable"),
-    "bad_number": ("posts:\n  - {name: a, x: zero, y: 0}\nedges: []\n", 2, "'x' must be a finite number"),
+    "bad_number": ("posts:\n  - {name: a, x: zero, y: 0}\nedges: []\n", 2, "post 'a': 'x' must be a finite number, not 'zero'"),
     "no_edges": ("posts:\n  - {name: a, x: 0, y: 0}\n", 1, "missing field 'edges'"),
-    "bad_dock": ("posts:\n  - {name: a, x: 0, y: 0}\n  - {name: b, x: 1, y: 0}\nedges:\n  - {from: a, to: b}\n"
-                 "docks: [z]\n", 1, "dock at unknown post 'z'"),
+    "bad_dock": (TWO_POSTS + "docks: [z]\n", 6, "dock at unknown post 'z'"),
     "bad_yaml": ("posts: [\n  {name: a\n", 3, "not valid YAML"),
+    # the issue's list: typos of keys, non-finite numbers, names that are no atoms, wrong types
+    "typo_docks": (TWO_POSTS + "dokcs: [a]\n", 6, "unknown key 'dokcs' (did you mean 'docks'?)"),
+    "typo_cost": ("posts:\n  - {name: a, x: 0, y: 0}\n  - {name: b, x: 1, y: 0}\nedges:\n  - {from: a, to: b, cots: 2}\n",
+                  5, "edge a-b: unknown key 'cots' (did you mean 'cost'?)"),
+    "nan": ("posts:\n  - {name: a, x: .nan, y: 0}\n  - {name: b, x: 1, y: 0}\nedges:\n  - {from: a, to: b}\n",
+            2, "post 'a': 'x' must be a finite number, not nan"),
+    "inf_block_style": ("posts:\n  - name: a\n    x: 0\n    y: -.inf\n  - {name: b, x: 1, y: 0}\nedges:\n"
+                        "  - {from: a, to: b}\n", 4, "post 'a': 'y' must be a finite number, not -inf"),
+    "variable_name": ("posts:\n  - {name: a, x: 0, y: 0}\n  - {name: Lab, x: 1, y: 0}\nedges:\n  - {from: a, to: Lab}\n",
+                      3, "'Lab' is not an AgentSpeak atom: the agent would read it as a variable"),
+    "name_with_space": ("posts:\n  - {name: a, x: 0, y: 0}\n  - {name: post 1, x: 1, y: 0}\nedges:\n"
+                        "  - {from: a, to: post 1}\n", 3, "'post 1' is not an AgentSpeak atom: the space would break"),
+    "name_is_number": ("posts:\n  - {name: 1, x: 0, y: 0}\n  - {name: b, x: 1, y: 0}\nedges:\n  - {from: b, to: 1}\n",
+                       2, "post #1: 'name' must be a string, not a number (1)"),
+    "map_name_is_number": ("name: 1\n" + TWO_POSTS, 1, "'name' must be a string, not a number (1)"),
+    "posts_as_mapping": ("posts:\n  a: {x: 0, y: 0}\nedges:\n  - {from: a, to: b}\n", 1,
+                         "'posts' must be a list, not a mapping"),
+    "edge_as_list": (TWO_POSTS + "  - [a, b]\n", 6, "edge #2: expected an edge {from: ..., to: ...}, not a list"),
+    "bool_coordinate": ("posts:\n  - {name: a, x: yes, y: 0}\n  - {name: b, x: 1, y: 0}\nedges:\n  - {from: a, to: b}\n",
+                        2, "post 'a': 'x' must be a finite number, not True"),
+    "key_twice": ("posts:\n  - {name: a, x: 0, y: 0, x: 1}\n  - {name: b, x: 1, y: 0}\nedges:\n  - {from: a, to: b}\n",
+                  2, "key 'x' given twice"),
+    "bad_tape_point": ("posts:\n  - {name: a, x: 0, y: 0}\n  - {name: b, x: 1, y: 0}\nedges:\n"
+                       "  - {from: a, to: b, tape: [[0, 0], [0.5], [1, 0]]}\n", 5, "tape point 2 must be [x, y]"),
+    "tape_off_its_posts": ("posts:\n  - {name: a, x: 0, y: 0}\n  - {name: b, x: 1, y: 0}\nedges:\n"
+                           "  - {from: a, to: b, tape: [[0, 0], [2, 0]]}\n", 5, "its last point is (2.0, 0.0)"),
+    "negative_cost": ("posts:\n  - {name: a, x: 0, y: 0}\n  - {name: b, x: 1, y: 0}\nedges:\n"
+                      "  - {from: a, to: b, cost: -1}\n", 5, "edge a-b: 'cost' must be positive, not -1"),
+    "docks_as_string": (TWO_POSTS + "docks: a\n", 6, "'docks' must be a list, not a string"),
+    "not_a_mapping": ("- a\n- b\n", 1, "a map is a mapping with 'posts' and 'edges'"),
+    "empty": ("", 1, "a map is a mapping with 'posts' and 'edges'"),
 }
 
 
@@ -68,3 +102,53 @@ def test_broken_map_is_refused_with_file_line_and_reason(tmp_path, case):
 def test_missing_file_is_a_map_error(tmp_path):
     with pytest.raises(MapError, match="cannot read map"):
         load_map(tmp_path / "nope.yaml")
+
+
+def test_every_schema_problem_is_reported_in_file_order(tmp_path):
+    f = tmp_path / "many.yaml"
+    f.write_text("posts:\n  - {name: Lab, x: .nan, y: 0}\n  - {name: b, x: 1, y: 0, cots: 1}\n"
+                 "edges:\n  - {from: Lab, to: b}\ndokcs: [b]\n")
+    with pytest.raises(MapError) as err:
+        load_map(f)
+    lines = str(err.value).splitlines()
+    assert [line.split(": ", 1)[0] for line in lines] == [f"{f}:2", f"{f}:2", f"{f}:3", f"{f}:5", f"{f}:6"]
+    assert [p[0] for p in err.value.problems] == [2, 2, 3, 5, 6]
+    assert "unknown key 'cots'" in lines[2] and "unknown key 'dokcs'" in lines[4]
+
+
+def test_post_names_must_read_back_as_one_atom():
+    assert atom_problem("post1") is None
+    assert atom_problem("mail_room2") is None
+    for name in ("Lab", "_x", "post 1", "post-1", "1", "not", "x(1)", "a,b", "'q'"):
+        assert atom_problem(name), name
+
+
+def test_plain_data_without_a_file_is_checked_too():
+    # what the tests build by hand: no line numbers to give, the same checks
+    with pytest.raises(MapError) as err:
+        parse_map({"posts": [{"name": "a", "x": 0.0, "y": 0.0, "z": 1}], "edges": [{"from": "a", "to": "a"}]})
+    assert err.value.problems == ((None, "post 'a': unknown key 'z'; a post has name, x, y, qr"),)
+
+
+def test_the_default_map_is_the_repositorys_through_the_package_share():
+    assert default_map_path().resolve() == (REPO / "maps" / "analogue.yaml").resolve()
+
+
+@pytest.mark.parametrize("case", ["nan", "variable_name", "typo_docks", "posts_as_mapping"])
+def test_check_map_refuses_a_broken_map_with_file_line_and_exit_1(tmp_path, case):
+    text, line, message = BROKEN[case]
+    f = tmp_path / f"{case}.yaml"
+    f.write_text(text)
+    res = subprocess.run(["rosrun", "mailbot_perception", "check_map", str(f)], capture_output=True, text=True,
+                         timeout=60)
+    assert res.returncode == 1
+    assert res.stdout == ""
+    first = res.stderr.splitlines()[0]
+    assert first.startswith(f"{f}:{line}: ") and message in first
+
+
+def test_check_map_summarises_a_good_map():
+    res = subprocess.run(["rosrun", "mailbot_perception", "check_map", str(REPO / "maps" / "tunnels.yaml")],
+                         capture_output=True, text=True, timeout=60)
+    assert res.returncode == 0, res.stderr
+    assert res.stdout.startswith("tunnels: 39 posts, 48 edges, docks mailroom,t24,t46")

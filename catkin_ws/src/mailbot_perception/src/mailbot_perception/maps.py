@@ -109,6 +109,12 @@ class Map:
     def post(self, name: str) -> Post:
         return self.posts[name]
 
+    def not_a_post(self, name: str) -> Optional[str]:
+        """Why `name` cannot be asked for (with the valid posts, as a user needs them), or None for a post."""
+        if name in self.posts:
+            return None
+        return f"'{name}' is not a post of map '{self.name}'; valid posts: {', '.join(sorted(self.posts))}"
+
     def neighbours(self, name: str) -> List[str]:
         return [n for n, _ in self._adjacent.get(name, ())]
 

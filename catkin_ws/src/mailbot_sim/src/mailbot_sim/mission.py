@@ -20,13 +20,17 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, List, Optional, Sequence, Tuple
 
+import rospkg
+
+from mailbot_perception.maps import default_map_path
 from mailbot_report.mission_log import MissionLog, MissionSummary
 from mailbot_agent.progress import MILESTONE, STEP, MissionWatch, describe_message, mission_messages, shown
 
 from .processes import free_port, master_is_up, stop_process, wait_for
 
-REPO_ROOT = Path(__file__).resolve().parents[5]
-SIM_LAUNCH = REPO_ROOT / "launch" / "sim.launch"
+# launch/ and asl/ are mailbot_agent's share: the repository's folders from the source tree, the copies in an install
+AGENT_SHARE = Path(rospkg.RosPack().get_path("mailbot_agent"))
+SIM_LAUNCH = AGENT_SHARE / "launch" / "sim.launch"
 
 # What a run records: the agent's topics (the paper's section 6.4 logs) and the sensor-level ones.
 RECORDED_TOPICS = ("/perceptions", "/actions", "/inbox", "/outbox", "/reasoningPerformance",
@@ -39,8 +43,8 @@ class MissionSpec:
     """One run: where the robot starts, what it is asked, and how the simulated world behaves."""
     missions: Tuple[Tuple[str, str], ...] = (("post1", "post4"),)   # (sender, receiver), in order
     dock: str = "post5"
-    map: Path = REPO_ROOT / "maps" / "analogue.yaml"
-    asl: Path = REPO_ROOT / "asl" / "mailbot.asl"
+    map: Path = field(default_factory=default_map_path)
+    asl: Path = AGENT_SHARE / "asl" / "mailbot.asl"
     start: str = "post1"
     battery: float = 0.9
     rate_factor: float = 3.0
@@ -176,7 +180,7 @@ def run(spec: MissionSpec, emit: Callable[[str], None] = print, master_uri: Opti
     uri = master_uri or f"http://localhost:{free_port()}/"
     env = dict(os.environ, ROS_MASTER_URI=uri, ROS_HOSTNAME=os.environ.get("ROS_HOSTNAME", "localhost"))
     os.environ["ROS_MASTER_URI"] = uri
-    log_dir = Path(env.get("ROS_HOME", REPO_ROOT / ".ros_home")) / "missions"
+    log_dir = Path(env.get("ROS_HOME", Path.home() / ".ros")) / "missions"
     log_dir.mkdir(parents=True, exist_ok=True)
     stamp = time.strftime("%Y%m%d-%H%M%S")
     launch_log = log_dir / f"sim-{stamp}-{os.getpid()}.log"

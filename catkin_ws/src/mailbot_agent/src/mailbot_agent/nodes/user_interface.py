@@ -115,9 +115,8 @@ def main(argv: Optional[List[str]] = None) -> None:
     chosen = {"sender": args.sender, "receiver": args.receiver, "dock": args.dock or world.dock}
     for role in ROLES:
         value = chosen[role]
-        if value is not None and value not in world.posts:
-            print(f"user_interface: --{role} '{value}' is not a post of map '{world.name}'; "
-                  f"valid posts: {', '.join(posts)}", file=sys.stderr)
+        if value is not None and world.not_a_post(value):
+            print(f"user_interface: --{role} {world.not_a_post(value)}", file=sys.stderr)
             raise SystemExit(2)
     interactive = args.sender is None or args.receiver is None or chosen["dock"] is None
     if interactive:
