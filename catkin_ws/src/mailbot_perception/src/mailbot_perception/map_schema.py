@@ -11,7 +11,7 @@ needs the whole map (edges to unknown posts, reachability) is checked by `maps.p
 from __future__ import annotations
 
 import difflib
-from typing import Annotated, Any, Iterable, List, Optional, Tuple
+from typing import Annotated, Any, List, Optional, Tuple
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError
 
@@ -73,7 +73,8 @@ class MapFile(_Strict):
     docks: List[PostName] = []
 
 
-_KEYS = {(): MapFile, ("posts",): PostEntry, ("edges",): EdgeEntry}
+# which model, in the map's words, holds the keys at a path (list indices left out)
+_ENTRIES = {(): (MapFile, "a map"), ("posts",): (PostEntry, "a post"), ("edges",): (EdgeEntry, "an edge")}
 _KINDS = ((bool, "a boolean"), (int, "a number"), (float, "a number"), (str, "a string"), (list, "a list"),
           (dict, "a mapping"), (type(None), "empty"))
 
@@ -96,7 +97,7 @@ def _message(data: Any, err: dict) -> str:
     if kind == "missing":
         return f"{where}missing field '{field}'"
     if kind == "extra_forbidden":
-        return f"{where}unknown key '{field}'{_suggest(field, _allowed(loc))}"
+        return f"{where}unknown key '{field}'{_suggest(field, loc)}"
     if field == "tape" and len(loc) > 3:
         return f"{where}tape point {loc[3] + 1} must be [x, y], two finite numbers, not {_at(data, loc[:4])!r}"
     value = err.get("input")
@@ -137,16 +138,13 @@ def _where(data: Any, loc: Loc) -> Tuple[str, Any]:
     return "", loc[0]
 
 
-def _allowed(loc: Loc) -> List[str]:
-    model = _KEYS.get(tuple(k for k in loc[:-1] if not isinstance(k, int)), MapFile)
-    return [f.alias or name for name, f in model.model_fields.items()]
-
-
-def _suggest(key: Any, allowed: Iterable[str]) -> str:
-    allowed = list(allowed)
+def _suggest(key: Any, loc: Loc) -> str:
+    """The likely intended key, and the keys there are: ` (did you mean 'docks'?); a map has ...`."""
+    model, noun = _ENTRIES.get(tuple(k for k in loc[:-1] if not isinstance(k, int)), _ENTRIES[()])
+    allowed = [f.alias or name for name, f in model.model_fields.items()]
     close = difflib.get_close_matches(str(key), allowed, n=1, cutoff=0.6)
     hint = f" (did you mean '{close[0]}'?)" if close else ""
-    return f"{hint}; a {'map' if 'posts' in allowed else 'post' if 'x' in allowed else 'edge'} has {', '.join(allowed)}"
+    return f"{hint}; {noun} has {', '.join(allowed)}"
 
 
 def _at(data: Any, loc: Loc) -> Any:
