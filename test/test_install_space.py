@@ -148,3 +148,18 @@ def test_the_installed_sim_launch_brings_the_graph_up_and_down(installed):
         stop_process(core)
     assert launch.returncode is not None and core.returncode is not None
     assert session_members(launch) == [] and session_members(core) == []
+
+
+def test_every_node_script_is_installed(installed):
+    for pkg in PACKAGES:
+        scripts = sorted(p.name for p in (REPO / "catkin_ws" / "src" / pkg / "nodes").iterdir())
+        installed_scripts = sorted(p.name for p in (installed.prefix / "lib" / pkg).iterdir() if p.is_file())
+        assert scripts and installed_scripts == scripts, pkg
+
+
+def test_the_installed_rviz_launch_uses_the_installed_view(installed):
+    # --args prints the node's command line without starting it (no display needed beyond the variable)
+    res = installed.run("roslaunch --args /rviz mailbot_agent rviz.launch", DISPLAY=":99")
+    assert res.returncode == 0, res.stderr
+    config = installed.prefix / "share" / "mailbot_agent" / "launch" / "mailbot.rviz"
+    assert f"-d {config}" in res.stdout and config.is_file()

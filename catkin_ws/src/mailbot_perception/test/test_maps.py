@@ -82,6 +82,9 @@ BROKEN = {
                            "  - {from: a, to: b, tape: [[0, 0], [2, 0]]}\n", 5, "its last point is (2.0, 0.0)"),
     "negative_cost": ("posts:\n  - {name: a, x: 0, y: 0}\n  - {name: b, x: 1, y: 0}\nedges:\n"
                       "  - {from: a, to: b, cost: -1}\n", 5, "edge a-b: 'cost' must be positive, not -1"),
+    "exponent_without_dot": ("posts:\n  - {name: a, x: 1e3, y: 0}\n  - {name: b, x: 1, y: 0}\nedges:\n"
+                             "  - {from: a, to: b}\n", 2, "'x' must be a finite number, not '1e3' (YAML reads 1e3 as "
+                             "text: write 1000.0)"),
     "docks_as_string": (TWO_POSTS + "docks: a\n", 6, "'docks' must be a list, not a string"),
     "not_a_mapping": ("- a\n- b\n", 1, "a map is a mapping with 'posts' and 'edges'"),
     "empty": ("", 1, "a map is a mapping with 'posts' and 'edges'"),

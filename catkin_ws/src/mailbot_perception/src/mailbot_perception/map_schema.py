@@ -105,7 +105,7 @@ def _message(data: Any, err: dict) -> str:
         what = "a post {name: ..., x: ..., y: ...}" if loc[0] == "posts" else "an edge {from: ..., to: ...}"
         return f"{where}expected {what}, not {_kind(value)}"
     if kind in ("float_type", "finite_number", "float_parsing"):
-        return f"{where}'{field}' must be a finite number, not {value!r}"
+        return f"{where}'{field}' must be a finite number, not {value!r}{_as_text_hint(value)}"
     if kind == "string_type":
         return f"{where}'{field}' must be a string, not {_kind(value)} ({value!r})"
     if kind == "list_type":
@@ -145,6 +145,15 @@ def _suggest(key: Any, loc: Loc) -> str:
     close = difflib.get_close_matches(str(key), allowed, n=1, cutoff=0.6)
     hint = f" (did you mean '{close[0]}'?)" if close else ""
     return f"{hint}; {noun} has {', '.join(allowed)}"
+
+
+def _as_text_hint(value: Any) -> str:
+    """YAML 1.1 reads `1e3` (no dot) as text: say so, since it looks like a number to anyone."""
+    try:
+        number = float(value) if isinstance(value, str) else None
+    except ValueError:
+        return ""
+    return f" (YAML reads {value} as text: write {number!r})" if number is not None else ""
 
 
 def _at(data: Any, loc: Loc) -> Any:
