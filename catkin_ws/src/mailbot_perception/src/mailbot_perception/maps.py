@@ -34,7 +34,11 @@ Point = Tuple[float, float]
 @lru_cache(maxsize=1)
 def maps_dir() -> Path:
     """mailbot_perception's share/maps: the repository's maps/ (linked from the source package) or the installed copy."""
-    return Path(rospkg.RosPack().get_path("mailbot_perception")) / "maps"
+    try:
+        return Path(rospkg.RosPack().get_path("mailbot_perception")) / "maps"
+    except rospkg.ResourceNotFound:
+        raise RuntimeError("mailbot_perception is not on ROS_PACKAGE_PATH, so its maps cannot be found: "
+                           "source env.bash (source tree) or install/setup.bash (install space)") from None
 
 
 def default_map_path() -> Path:
@@ -61,7 +65,7 @@ class Post:
     x: float
     y: float
     qr: str
-    line: int = 0
+    line: Optional[int] = None   # in its map file; None for a map built from data
 
     @property
     def xy(self) -> Point:
@@ -74,7 +78,7 @@ class Edge:
     b: str
     cost: float
     tape: Tuple[Point, ...]  # from a to b, end points included
-    line: int = 0
+    line: Optional[int] = None
 
     def other(self, name: str) -> str:
         return self.b if name == self.a else self.a
@@ -170,7 +174,8 @@ def _posts(spec: map_schema.MapFile, doc: Located, path: str) -> Dict[str, Post]
     for i, entry in enumerate(spec.posts):
         line = doc.line_of(("posts", i, "name"))
         if entry.name in posts:
-            raise _fail(path, line, f"duplicate post name '{entry.name}' (first at line {posts[entry.name].line})")
+            first = posts[entry.name].line
+            raise _fail(path, line, f"duplicate post name '{entry.name}'" + (f" (first at line {first})" if first else ""))
         qr = entry.qr if entry.qr is not None else entry.name
         if qr in qrs:
             raise _fail(path, doc.line_of(("posts", i, "qr")),
@@ -182,7 +187,7 @@ def _posts(spec: map_schema.MapFile, doc: Located, path: str) -> Dict[str, Post]
 
 def _edges(spec: map_schema.MapFile, posts: Dict[str, Post], doc: Located, path: str) -> List[Edge]:
     edges: List[Edge] = []
-    seen: Dict[frozenset, int] = {}
+    seen: Dict[frozenset, Optional[int]] = {}
     for i, entry in enumerate(spec.edges):
         line = doc.line_of(("edges", i))
         for key, name in (("from", entry.a), ("to", entry.b)):
@@ -193,7 +198,7 @@ def _edges(spec: map_schema.MapFile, posts: Dict[str, Post], doc: Located, path:
             raise _fail(path, line, f"edge #{i + 1}: joins post '{a}' to itself")
         ends = frozenset((a, b))
         if ends in seen:
-            raise _fail(path, line, f"duplicate edge {a}-{b} (first at line {seen[ends]})")
+            raise _fail(path, line, f"duplicate edge {a}-{b}" + (f" (first at line {seen[ends]})" if seen[ends] else ""))
         seen[ends] = line
         tape = _tape(entry, posts[a], posts[b], path, doc.line_of(("edges", i, "tape")))
         cost = entry.cost if entry.cost is not None else Edge(a, b, 0.0, tape).length
