@@ -17,7 +17,7 @@ import pytest
 from mailbot_sim.processes import free_port, master_is_up, stop_process, wait_for
 
 REPO = Path(__file__).resolve().parents[1]
-VENV = Path(sys.prefix)
+VENV = Path(os.environ.get("VIRTUAL_ENV", sys.prefix))   # the project's venv: the PyPI packages, nothing of the tree
 PACKAGES = ["jasonpy", "mailbot_perception", "mailbot_agent", "mailbot_actions", "create_driver", "mailbot_sim",
             "mailbot_report"]
 SIM_NODES = {"/mailbot_sim": "mailbot_sim", "/create_driver": "create_driver", "/sensor_node": "mailbot_perception",
@@ -53,6 +53,7 @@ class InstallSpace:
 
 @pytest.fixture(scope="module")
 def installed(tmp_path_factory) -> InstallSpace:
+    assert (VENV / "bin" / "activate").is_file(), f"run the tests in the project's environment (source env.bash), not {VENV}"
     root = tmp_path_factory.mktemp("install_space")
     # a shell without the devel space, so the install space chains to nothing of the source tree
     build = (f". {shlex.quote(str(VENV / 'bin' / 'activate'))} && cd {shlex.quote(str(REPO / 'catkin_ws'))} && "
