@@ -155,3 +155,9 @@ def test_check_map_summarises_a_good_map():
                          capture_output=True, text=True, timeout=60)
     assert res.returncode == 0, res.stderr
     assert res.stdout.startswith("tunnels: 39 posts, 48 edges, docks mailroom,t24,t46")
+
+
+def test_a_name_that_is_not_a_post_is_answered_with_the_valid_posts():
+    m = load_map(default_map_path())
+    assert m.not_a_post("post3") is None
+    assert m.not_a_post("post9") == "'post9' is not a post of map 'analogue'; valid posts: post1, post2, post3, post4, post5"

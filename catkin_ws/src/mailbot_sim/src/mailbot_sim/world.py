@@ -96,9 +96,8 @@ class World:
 
     def start_pose(self, post_name: str) -> Pose:
         """The robot's centre on `post_name`, heading along the post's first edge."""
-        if post_name not in self.map.posts:
-            raise ValueError(f"start post '{post_name}' is not in map {self.map.path} "
-                             f"(posts: {', '.join(self.map.posts)})")
+        if self.map.not_a_post(post_name):
+            raise ValueError(f"start post {self.map.not_a_post(post_name)}")
         post = self.map.post(post_name)
         neighbours = self.map.neighbours(post_name)
         if not neighbours:
