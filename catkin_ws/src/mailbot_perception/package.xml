@@ -13,15 +13,14 @@
   <depend>nav_msgs</depend>
   <depend>visualization_msgs</depend>
   <exec_depend>python3-yaml</exec_depend>
-  <!-- the share lookup of default_map_path() (the maps/ folder, in the source tree or installed) -->
-  <exec_depend>python3-rospkg</exec_depend>
-  <!-- post names are checked with the interpreter's literal reader -->
-  <exec_depend>jasonpy</exec_depend>
-  <!-- the map schema is pydantic 2 from requirements.txt (PyPI): Debian 12's python3-pydantic is 1.10 -->
   <exec_depend>python3-numpy</exec_depend>
   <!-- QR decoding needs an OpenCV with QUIRC: the venv's opencv-python-headless (requirements.txt);
        Debian's python3-opencv imports but cannot decode. A* is the PyPI `astar` package (no rosdep key). -->
   <exec_depend>python3-opencv</exec_depend>
+  <!-- the share lookup of default_map_path() (the maps/ folder, in the source tree or installed) -->
+  <exec_depend>python3-rospkg</exec_depend>
+  <!-- the map schema is pydantic 2 from requirements.txt (PyPI): Debian 12's python3-pydantic is 1.10.
+       Post names are checked with jasonpy's reader (the jasonpy exec_depend of the wire format). -->
   <!-- only on the robot, for the line sensor's gpio backend -->
   <exec_depend>python3-rpi.gpio</exec_depend>
   <test_depend>python3-pytest</test_depend>
