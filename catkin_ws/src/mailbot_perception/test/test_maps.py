@@ -63,9 +63,9 @@ BROKEN = {
     "inf_block_style": ("posts:\n  - name: a\n    x: 0\n    y: -.inf\n  - {name: b, x: 1, y: 0}\nedges:\n"
                         "  - {from: a, to: b}\n", 4, "post 'a': 'y' must be a finite number, not -inf"),
     "variable_name": ("posts:\n  - {name: a, x: 0, y: 0}\n  - {name: Lab, x: 1, y: 0}\nedges:\n  - {from: a, to: Lab}\n",
-                      3, "'Lab' is not an AgentSpeak atom: the agent would read it as a variable"),
+                      3, "post 'Lab': 'Lab' is not an AgentSpeak atom"),
     "name_with_space": ("posts:\n  - {name: a, x: 0, y: 0}\n  - {name: post 1, x: 1, y: 0}\nedges:\n"
-                        "  - {from: a, to: post 1}\n", 3, "'post 1' is not an AgentSpeak atom: the space would break"),
+                        "  - {from: a, to: post 1}\n", 3, "post 'post 1': 'post 1' is not an AgentSpeak atom"),
     "name_is_number": ("posts:\n  - {name: 1, x: 0, y: 0}\n  - {name: b, x: 1, y: 0}\nedges:\n  - {from: b, to: 1}\n",
                        2, "post #1: 'name' must be a string, not a number (1)"),
     "map_name_is_number": ("name: 1\n" + TWO_POSTS, 1, "'name' must be a string, not a number (1)"),
