@@ -15,25 +15,23 @@ from typing import Annotated, Any, List, Optional, Tuple
 
 from pydantic import AfterValidator, BaseModel, ConfigDict, Field, ValidationError
 
-from jasonpy.syntax.lexer import AslSyntaxError
-from jasonpy.syntax.parser import parse_literal
-from jasonpy.syntax.terms import Struct
+from jasonpy import wire
 
 from .located_yaml import Located, Loc
 
 
 def atom_problem(name: str) -> Optional[str]:
     """Why `name` cannot stand as an atom in a perception literal, or None when it can."""
-    try:
-        args = parse_literal(f"p({name})").args
-        if len(args) == 1 and type(args[0]) is Struct and args[0].is_atom() and args[0].functor == name:
-            return None
-    except AslSyntaxError:
-        pass
+    if wire.is_atom_name(name):
+        return None
     if name[:1].isupper() or name[:1] == "_":
         return f"'{name}' is not an AgentSpeak atom: the agent would read it as a variable (start it lower-case)"
     if any(c.isspace() for c in name):
         return f"'{name}' is not an AgentSpeak atom: the space would break the perception line"
+    try:
+        wire.atom(name)
+    except wire.WireError as err:
+        return f"'{name}' is not an AgentSpeak atom: {err}"
     return f"'{name}' is not an AgentSpeak atom (a lower-case letter, then letters, digits or _)"
 
 
