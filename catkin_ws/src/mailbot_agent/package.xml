@@ -8,6 +8,7 @@
   <license>BSD</license>
   <buildtool_depend>catkin</buildtool_depend>
   <depend>rospy</depend>
+  <exec_depend>mailbot_common</exec_depend>  <!-- the node shell -->
   <depend>std_msgs</depend>
   <exec_depend>jasonpy</exec_depend>
   <!-- the user interface checks post names against the map -->

@@ -7,6 +7,7 @@
   <license>BSD</license>
   <buildtool_depend>catkin</buildtool_depend>
   <depend>rospy</depend>
+  <exec_depend>mailbot_common</exec_depend>  <!-- the node shell -->
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>sensor_msgs</depend>

@@ -15,6 +15,7 @@ from typing import Callable, List, Optional, Protocol, Sequence, Tuple
 from create_driver import oi
 from create_driver.odometry import AXLE_LENGTH_M, EncoderOdometry, OdometryEstimate, twist_to_wheel_speeds
 from create_driver.oi import ChargingState, OIMode
+from mailbot_common.backoff import Backoff
 
 # What the node publishes needs these; the stream of them is 46 bytes, 3 ms at 115200 baud.
 DEFAULT_STREAM_IDS: Tuple[int, ...] = (7, 9, 10, 11, 12, 17, 21, 22, 23, 24, 25, 26, 34, 35, 43, 44, 45, 58)
@@ -147,7 +148,7 @@ class CreateDriver:
         self._state_lock = threading.RLock()
         self.decoder = oi.StreamDecoder(config.stream_ids)
         self.odometry = EncoderOdometry(axle_m=config.axle_m)
-        self._backoff = config.reconnect_min
+        self._backoff = Backoff(config.reconnect_min, config.reconnect_max)
         self._next_attempt = 0.0
         self._last_frame: Optional[float] = None
         self._last_request = 0.0
@@ -178,7 +179,7 @@ class CreateDriver:
             return
         self._port = port
         self.connects += 1
-        self._backoff = self.config.reconnect_min
+        self._backoff.reset()
         self.decoder.reset()
         self.odometry.reset(keep_pose=True)   # the robot's counters may have restarted meanwhile
         self._log(f"connected (attempt {self.connects})")
@@ -200,8 +201,7 @@ class CreateDriver:
                 port.close()
             except Exception:  # noqa: BLE001 - it is gone already
                 pass
-        self._next_attempt = now + self._backoff
-        self._backoff = min(self._backoff * 2.0, self.config.reconnect_max)
+        self._next_attempt = now + self._backoff.next_delay()
         self._moving = False
 
     def _send(self, data: bytes) -> bool:

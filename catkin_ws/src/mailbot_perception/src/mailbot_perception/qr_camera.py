@@ -14,6 +14,8 @@ from typing import Callable, Optional, Tuple, Union
 
 import numpy as np
 
+from mailbot_common.backoff import Backoff  # noqa: F401 (V4l2Camera's, also named from here)
+
 _CHANNELS = {"mono8": 1, "8UC1": 1, "bgr8": 3, "rgb8": 3, "bgra8": 4, "rgba8": 4}
 
 
@@ -100,25 +102,6 @@ class QrDecoder:
         text = self._detector.decode(grey, (points * scale).astype(np.float32))[0]
         # a code was found but not read from the scaled corners: worth the full-size search
         return text or self._detector.detectAndDecode(grey)[0]
-
-
-class Backoff:
-    """Delays between reopen attempts: initial, doubling, capped; reset after a success."""
-
-    def __init__(self, initial: float = 0.5, maximum: float = 8.0, factor: float = 2.0) -> None:
-        if not (0 < initial <= maximum) or factor < 1:
-            raise ValueError(f"backoff needs 0 < initial <= maximum and factor >= 1 "
-                             f"(got {initial}, {maximum}, {factor})")
-        self.initial, self.maximum, self.factor = initial, maximum, factor
-        self._next = initial
-
-    def next_delay(self) -> float:
-        delay = self._next
-        self._next = min(self._next * self.factor, self.maximum)
-        return delay
-
-    def reset(self) -> None:
-        self._next = self.initial
 
 
 def device_arg(device: Union[str, int]) -> Union[str, int]:

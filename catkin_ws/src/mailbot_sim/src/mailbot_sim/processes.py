@@ -12,7 +12,10 @@ import socket
 import subprocess
 import time
 import xmlrpc.client
-from typing import Callable, List, Optional
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable, Dict, Iterable, List, Optional, Sequence
+
 
 def wait_for(predicate: Callable[[], bool], timeout: float = 10.0, period: float = 0.02) -> bool:
     """Poll until predicate() is true; False on timeout (the caller says what it waited for)."""
@@ -42,17 +45,94 @@ def free_port() -> int:
             return port
 
 
+@dataclass(frozen=True)
+class ProcessEntry:
+    """One line of the process table, as /proc/PID/stat has it."""
+    pid: int
+    ppid: int
+    pgid: int
+    sid: int
+    state: str
+    start: int        # clock ticks since boot: with the pid, names one process even after pid reuse
+
+    @property
+    def running(self) -> bool:
+        return self.state not in ("Z", "X")   # a zombie has exited, only its parent has not reaped it
+
+
+def process_entry(pid: int) -> Optional[ProcessEntry]:
+    """The process `pid` now, None when there is none."""
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except (FileNotFoundError, ProcessLookupError, PermissionError):
+        return None
+    # the command name (field 2) may hold spaces and parentheses: the fields after it start at the last ')'
+    fields = stat[stat.rindex(")") + 2:].split()
+    return ProcessEntry(pid=pid, ppid=int(fields[1]), pgid=int(fields[2]), sid=int(fields[3]),
+                        state=fields[0], start=int(fields[19]))
+
+
+def process_table() -> List[ProcessEntry]:
+    entries = (process_entry(int(d.name)) for d in Path("/proc").iterdir() if d.name.isdigit())
+    return [e for e in entries if e is not None]
+
+
+def descendants(pid: int) -> List[ProcessEntry]:
+    """Every process below `pid` now, children first (roslaunch's nodes and master, rosbag's recorder)."""
+    children: Dict[int, List[ProcessEntry]] = {}
+    for e in process_table():
+        children.setdefault(e.ppid, []).append(e)
+    out: List[ProcessEntry] = []
+    todo = [pid]
+    while todo:
+        for child in children.get(todo.pop(0), []):
+            out.append(child)
+            todo.append(child.pid)
+    return out
+
+
+def still_running(entries: Iterable[ProcessEntry]) -> List[ProcessEntry]:
+    """Those of `entries` that still run (the same process: same pid and start time)."""
+    alive = []
+    for e in entries:
+        now = process_entry(e.pid)
+        if now is not None and now.start == e.start and now.running:
+            alive.append(now)
+    return alive
+
+
 def stop_process(proc: subprocess.Popen, grace: float = 5.0) -> None:
-    """SIGINT the process group, as roslaunch does, then SIGKILL what is left."""
-    if proc.poll() is not None:
-        return
+    """SIGINT the process group as Ctrl-C does, then SIGTERM, SIGKILL; then whatever it started and left.
+
+    roslaunch puts each node and its master in a session of their own, so signalling its group does
+    not reach them: roslaunch stops them itself, but if it dies first (or is killed, its own escalation
+    being slower than ours) they are orphaned. So the tree is noted before the first signal and what
+    is left of it is stopped afterwards.
+    """
+    tree = descendants(proc.pid)
     for sig, wait in ((signal.SIGINT, grace), (signal.SIGTERM, 2.0), (signal.SIGKILL, 2.0)):
+        if proc.poll() is not None:
+            break
         try:
             os.killpg(proc.pid, sig)
         except ProcessLookupError:
-            return
+            break
         try:
             proc.wait(wait)
-            return
         except subprocess.TimeoutExpired:
             continue
+    stop_leftovers(tree)
+
+
+def stop_leftovers(entries: Sequence[ProcessEntry], grace: float = 3.0) -> None:
+    """SIGINT what still runs of `entries` (a node's second SIGINT is its hard stop), then SIGKILL."""
+    for sig, wait in ((signal.SIGINT, grace), (signal.SIGKILL, 2.0)):
+        alive = still_running(entries)
+        if not alive:
+            return
+        for e in alive:
+            try:
+                os.kill(e.pid, sig)
+            except ProcessLookupError:
+                pass
+        wait_for(lambda: not still_running(alive), wait, period=0.05)

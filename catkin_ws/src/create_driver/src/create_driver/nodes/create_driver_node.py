@@ -40,6 +40,7 @@ from std_msgs.msg import Empty, Float32, Int16
 from create_driver.driver import CreateDriver, DriverConfig, DriverStatus, Update
 from create_driver.msg import Bumper, ChargingState, Mode
 from create_driver.oi import LIGHT_BUMPER_BITS
+from mailbot_common.node_main import run_node, until_stopped
 
 POSE_COVARIANCE = [0.0] * 36
 TWIST_COVARIANCE = [0.0] * 36
@@ -91,6 +92,7 @@ class CreateDriverNode:
         rospy.Subscriber("cmd_vel", Twist, self._on_cmd_vel, queue_size=1)
         rospy.Subscriber("dock", Empty, lambda _: self._on_station("dock"), queue_size=1)
         rospy.Subscriber("undock", Empty, lambda _: self._on_station("undock"), queue_size=1)
+        rospy.on_shutdown(self.driver.close)   # the wheels stop as soon as the node is asked to
 
     def _open_port(self) -> serial.Serial:
         return serial.Serial(self.dev, self.baud, timeout=0.02)
@@ -186,32 +188,27 @@ class CreateDriverNode:
             if not self.driver.connected:
                 time.sleep(0.02)
 
+    def _publish_latest(self) -> None:
+        latest = self.driver.latest
+        if latest is not None and latest is not self._published and self.driver.connected:
+            self._published = latest
+            self._publish(latest)
+        wall = time.monotonic()
+        if wall - self._last_diag >= self.diagnostics_period:
+            self._last_diag = wall
+            self._publish_diagnostics(self.driver.status())
+
     def spin(self) -> None:
         reader = threading.Thread(target=self._read_loop, name="create_serial", daemon=True)
         reader.start()
         rate = rospy.Rate(self.loop_hz)
-        while not rospy.is_shutdown():
-            latest = self.driver.latest
-            if latest is not None and latest is not self._published and self.driver.connected:
-                self._published = latest
-                self._publish(latest)
-            wall = time.monotonic()
-            if wall - self._last_diag >= self.diagnostics_period:
-                self._last_diag = wall
-                self._publish_diagnostics(self.driver.status())
-            try:
-                rate.sleep()
-            except rospy.ROSInterruptException:
-                break
+        until_stopped(lambda: (self._publish_latest(), rate.sleep()))
         self.driver.close()
         reader.join(1.0)
 
 
 def main() -> None:
-    rospy.init_node("create_driver")
-    node = CreateDriverNode()
-    rospy.on_shutdown(lambda: node.driver.close())
-    node.spin()
+    run_node("create_driver", CreateDriverNode, CreateDriverNode.spin)
 
 
 if __name__ == "__main__":

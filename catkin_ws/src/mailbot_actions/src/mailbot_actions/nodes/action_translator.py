@@ -29,6 +29,7 @@ import rospy
 from geometry_msgs.msg import Twist
 from std_msgs.msg import Empty, String
 
+from mailbot_common.node_main import run_node
 from mailbot_actions.translation import Dock, SetDestination, Speeds, Translator, Undock, Velocity
 from mailbot_perception.literals import LiteralError, parse_literals
 
@@ -96,6 +97,4 @@ class ActionTranslatorNode:
 
 
 def main() -> None:
-    rospy.init_node("action_translator")
-    ActionTranslatorNode()
-    rospy.spin()
+    run_node("action_translator", ActionTranslatorNode)

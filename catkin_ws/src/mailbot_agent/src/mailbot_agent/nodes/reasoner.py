@@ -35,6 +35,7 @@ import rospy
 from std_msgs.msg import String
 
 from jasonpy import AslSyntaxError
+from mailbot_common.node_main import run_node
 from mailbot_agent.savi import CycleReport, LatchedPerceptions, PerceptionQueue, SaviLoop, build_agent
 
 
@@ -109,22 +110,22 @@ class Reasoner:
         return self.loop.run()
 
 
-def main() -> None:
-    rospy.init_node("reasoner")
-    try:
-        node = Reasoner()
-    except AslSyntaxError as err:
-        rospy.logfatal(f"agent program does not load: {err}")
-        raise SystemExit(1)
-    except OSError as err:
-        rospy.logfatal(f"agent program does not load: {rospy.get_param('~asl')}: "
-                       f"cannot read: {err.strerror or err}")
-        raise SystemExit(1)
-    except ValueError as err:
-        rospy.logfatal(f"reasoner: {err}")
-        raise SystemExit(1)
+def _refusal(err: BaseException) -> str:
+    if isinstance(err, AslSyntaxError):
+        return f"agent program does not load: {err}"
+    if isinstance(err, OSError):
+        return f"agent program does not load: {rospy.get_param('~asl')}: cannot read: {err.strerror or err}"
+    return str(err)
+
+
+def _spin(node: Reasoner) -> None:
     # The program, parser and rospy are loaded for good: keep them out of every later GC pass, so
     # collections during the mission stay short (they otherwise land in the action latency's tail).
     gc.freeze()
     cycles = node.spin()
     rospy.loginfo(f"reasoner: stopped after {cycles} cycles")
+
+
+def main() -> None:
+    run_node("reasoner", Reasoner, _spin, refused=(AslSyntaxError, OSError, ValueError), describe=_refusal)
+

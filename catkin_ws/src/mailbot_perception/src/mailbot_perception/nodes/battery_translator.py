@@ -11,6 +11,7 @@
 import rospy
 from std_msgs.msg import Float32, String
 
+from mailbot_common.node_main import run_node
 from mailbot_perception.battery import BadCharge, BatteryThresholds, battery_literals
 
 
@@ -31,10 +32,4 @@ class BatteryTranslator:
 
 
 def main() -> None:
-    rospy.init_node("battery_translator")
-    try:
-        BatteryTranslator()
-    except ValueError as exc:
-        rospy.logfatal(str(exc))
-        raise SystemExit(1)
-    rospy.spin()
+    run_node("battery_translator", BatteryTranslator)

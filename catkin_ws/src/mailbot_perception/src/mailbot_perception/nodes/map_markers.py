@@ -20,6 +20,7 @@ from nav_msgs.msg import Path
 from std_msgs.msg import ColorRGBA, String
 from visualization_msgs.msg import Marker, MarkerArray
 
+from mailbot_common.node_main import run_node
 from mailbot_perception.literals import LiteralError
 from mailbot_perception.maps import MapError, default_map_path, load_map
 from mailbot_perception.markers import CUBE, LINE_LIST, SPHERE, TEXT_VIEW_FACING, MarkerSpec, map_markers
@@ -101,10 +102,4 @@ class MapMarkersNode:
 
 
 def main() -> None:
-    rospy.init_node("map_markers")
-    try:
-        MapMarkersNode()
-    except MapError as exc:
-        rospy.logfatal(f"map_markers: {exc}")
-        raise SystemExit(1)
-    rospy.spin()
+    run_node("map_markers", MapMarkersNode, refused=(MapError,))

@@ -15,6 +15,7 @@ import threading
 import rospy
 from std_msgs.msg import String
 
+from mailbot_common.node_main import run_node
 from mailbot_perception.literals import LiteralError, parse_literal
 from mailbot_perception.maps import MapError, default_map_path, load_map
 from mailbot_perception.navigation import Navigator, UnknownPost
@@ -69,10 +70,4 @@ class NavigatorNode:
 
 
 def main() -> None:
-    rospy.init_node("navigator")
-    try:
-        NavigatorNode()
-    except MapError as exc:
-        rospy.logfatal(f"navigator: {exc}")
-        raise SystemExit(1)
-    rospy.spin()
+    run_node("navigator", NavigatorNode, refused=(MapError,))

@@ -33,6 +33,7 @@ import rospy
 from sensor_msgs.msg import Image
 from std_msgs.msg import String, UInt8MultiArray
 
+from mailbot_common.node_main import run_node, until_stopped
 from mailbot_perception.line_sensor import BadReading, GpioLineSensor, GpioUnavailable, line_literal, parse_reading
 from mailbot_perception.maps import MapError, default_map_path, load_map
 from mailbot_perception.post_tracker import PostTracker
@@ -164,11 +165,7 @@ class SensorNode:
     def spin(self) -> None:
         rate = rospy.Rate(self.rate)
         try:
-            while not rospy.is_shutdown():
-                self.tick()
-                rate.sleep()
-        except rospy.ROSInterruptException:
-            pass
+            until_stopped(lambda: (self.tick(), rate.sleep()))
         finally:
             if self.v4l2 is not None:
                 self.v4l2.stop()
@@ -189,10 +186,4 @@ class _RospyLog:
 
 
 def main() -> None:
-    rospy.init_node("sensor_node")
-    try:
-        node = SensorNode()
-    except (MapError, GpioUnavailable, ValueError) as exc:
-        rospy.logfatal(f"sensor_node: {exc}")
-        raise SystemExit(1)
-    node.spin()
+    run_node("sensor_node", SensorNode, SensorNode.spin, refused=(MapError, GpioUnavailable, ValueError))

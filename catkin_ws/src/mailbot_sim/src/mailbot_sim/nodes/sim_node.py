@@ -44,7 +44,6 @@ from __future__ import annotations
 
 import math
 import os
-import sys
 import time
 
 import rospy
@@ -57,6 +56,7 @@ from std_msgs.msg import UInt8MultiArray
 
 from create_driver.odometry import Pose2D
 from create_driver.virtual_create import BatteryModel, VirtualCreate
+from mailbot_common.node_main import run_node, until_stopped
 from mailbot_perception.maps import MapError, default_map_path, load_map
 
 from mailbot_sim.kinematics import OdomAlignment, Pose
@@ -149,15 +149,17 @@ class SimNode:
                             charge_ma=base.charge_ma * charge, trickle_ma=base.trickle_ma * charge)
 
     def run(self) -> None:
-        next_wall = time.monotonic()
-        while not rospy.is_shutdown():
-            self.tick()
-            next_wall += self.tick_wall
-            delay = next_wall - time.monotonic()
-            if delay > 0:
-                time.sleep(delay)
-            elif delay < -0.25:
-                next_wall = time.monotonic()   # starved of CPU: let sim time run slower, not in bursts
+        self._next_wall = time.monotonic()
+        until_stopped(self._paced_tick)
+
+    def _paced_tick(self) -> None:
+        self.tick()
+        self._next_wall += self.tick_wall
+        delay = self._next_wall - time.monotonic()
+        if delay > 0:
+            time.sleep(delay)
+        elif delay < -0.25:
+            self._next_wall = time.monotonic()   # starved of CPU: let sim time run slower, not in bursts
 
     def tick(self) -> None:
         out = self.sim.step(self.tick_sim)
@@ -197,14 +199,12 @@ class SimNode:
         self.robot.close()
 
 
-def main() -> None:
-    rospy.init_node("mailbot_sim")
-    try:
-        node = SimNode()
-    except (MapError, ValueError, OSError) as exc:
-        rospy.logfatal(f"mailbot_sim: {exc}")
-        sys.exit(1)
+def _spin(node: SimNode) -> None:
     try:
         node.run()
     finally:
         node.close()
+
+
+def main() -> None:
+    run_node("mailbot_sim", SimNode, _spin, refused=(MapError, ValueError, OSError))

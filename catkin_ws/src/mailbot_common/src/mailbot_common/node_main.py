@@ -1,0 +1,87 @@
+"""The shell every mailbot node's main() is: init, build, spin, and a stop that always happens.
+
+A node is built by a function that reads its parameters; a bad one raises (ValueError, MapError, ...)
+and is refused with one fatal line and exit 1, without a traceback. SIGINT and SIGTERM stop the node
+through `StopSignals` (the shutdown runs off the signal handler; see there why) and a second one ends
+it at once. A node whose main thread loops runs its loop body through `until_stopped`.
+"""
+from __future__ import annotations
+
+import os
+import signal
+import sys
+import threading
+import time
+from typing import Callable, Optional, Tuple, Type, TypeVar
+
+import rospy
+
+from mailbot_common.stop_signals import StopSignals
+
+N = TypeVar("N")
+LINGER_S = 3.0   # after the node is done, how long rospy's own (non-daemon) threads may take to end
+
+
+def run_node(name: str, build: Callable[[], N], spin: Optional[Callable[[N], object]] = None, *,
+             refused: Tuple[Type[BaseException], ...] = (ValueError,),
+             describe: Callable[[BaseException], str] = str, anonymous: bool = False) -> None:
+    """init_node(name), node = build(), spin(node) (default rospy.spin()); returns when the node stopped.
+
+    `refused` are the exceptions of a bad configuration: `describe(exc)` is logged as fatal, exit 1.
+    """
+    stops = StopSignals(lambda signum: rospy.signal_shutdown(signal.Signals(signum).name))
+    try:
+        rospy.init_node(name, anonymous=anonymous, disable_signals=True)
+    except rospy.ROSInitException:
+        if stops.received is not None:   # stopped while registering: nothing to clean up
+            return
+        raise
+    try:
+        node = build()
+    except refused as exc:
+        rospy.logfatal(f"{name}: {describe(exc)}")
+        raise SystemExit(1)
+    try:
+        if spin is None:
+            rospy.spin()
+        else:
+            spin(node)
+    finally:
+        if stops.received is None:
+            rospy.signal_shutdown("node done")   # from the main thread, outside any publish: safe
+        else:
+            stops.done.wait(LINGER_S)
+        why = "done" if stops.received is None else f"stopped by {signal.Signals(stops.received).name}"
+        rospy.loginfo(f"{name}: {why}")
+        _exit_if_threads_linger(LINGER_S)
+
+
+def until_stopped(step: Callable[[], object]) -> None:
+    """Call step() until the node is asked to stop.
+
+    The stop closes the node's topics while this thread may be publishing (rospy raises "publish() to
+    a closed topic" then, before is_shutdown() turns true): such a refusal ends the loop quietly.
+    """
+    while not rospy.core.is_shutdown_requested():
+        try:
+            step()
+        except rospy.ROSException:
+            if rospy.core.is_shutdown_requested():
+                return
+            raise
+
+
+def _exit_if_threads_linger(timeout: float) -> None:
+    """rospy's connection threads are not daemons: one that misses the shutdown would keep the
+    process alive after main() returns, so past `timeout` the process ends without them."""
+    deadline = time.monotonic() + timeout
+    for t in threading.enumerate():
+        if t is not threading.current_thread() and not t.daemon:
+            t.join(max(0.0, deadline - time.monotonic()))
+    lingering = [t.name for t in threading.enumerate() if t.is_alive() and not t.daemon
+                 and t is not threading.current_thread()]
+    if lingering:
+        sys.stderr.write(f"exiting with threads that did not stop: {', '.join(lingering)}\n")
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(0)
