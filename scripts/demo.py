@@ -46,7 +46,11 @@ def main(argv=None) -> int:
                        sim_timeout=1e9, wall_timeout=a.timeout, record_dir=None if a.no_record else out,
                        rviz=a.rviz, verbosity="detail" if a.verbose else "step")
     print(f"demo: running {', '.join(f'{s} -> {r}' for s, r in spec.missions)} on {spec.map.name}; output in {out}")
-    result = run(spec)
+    try:
+        result = run(spec)
+    except KeyboardInterrupt as stop:   # Ctrl-C, SIGTERM, SIGHUP: run() has stopped everything it started
+        print(f"demo: interrupted ({stop or 'SIGINT'}); every process of the run is stopped", file=sys.stderr)
+        return 130
     for line in summary_lines(result):
         print(line)
     if result.bag is not None:

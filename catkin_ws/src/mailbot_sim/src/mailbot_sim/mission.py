@@ -13,12 +13,13 @@ from __future__ import annotations
 
 import math
 import os
+import signal
 import subprocess
 import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, List, Optional, Sequence, Tuple
+from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 from mailbot_report.mission_log import MissionLog, MissionSummary
 from mailbot_agent.progress import MILESTONE, STEP, MissionWatch, describe_message, mission_messages, shown
@@ -186,9 +187,7 @@ def run(spec: MissionSpec, emit: Callable[[str], None] = print, master_uri: Opti
     cmd = ["roslaunch"] + (["-p", uri.rstrip("/").rsplit(":", 1)[-1]] if own_master else []) \
         + [str(SIM_LAUNCH)] + spec.launch_args()
     wall0 = time.monotonic()
-    with open(launch_log, "wb") as out:
-        launch = subprocess.Popen(cmd, env=env, stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
-    recorder = None
+    launch = recorder = bag = None
     listener: Optional[_Listener] = None
     lines: List[str] = []
 
@@ -197,13 +196,15 @@ def run(spec: MissionSpec, emit: Callable[[str], None] = print, master_uri: Opti
         emit(text)
 
     reason = "not started"
+    previous_handlers = _terminate_as_interrupt()
     try:
+        with open(launch_log, "wb") as out:
+            launch = subprocess.Popen(cmd, env=env, stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
         wait_for(lambda: master_is_up(uri) or launch.poll() is not None, 30.0)
         if launch.poll() is not None:
             raise RuntimeError(f"roslaunch exited with {launch.returncode} before the master was up; see {launch_log}")
         ensure_rospy()
         listener = _Listener(spec, say)
-        bag = None
         if spec.record_dir is not None:
             spec.record_dir.mkdir(parents=True, exist_ok=True)
             bag = spec.record_dir / "mission.bag"
@@ -220,6 +221,8 @@ def run(spec: MissionSpec, emit: Callable[[str], None] = print, master_uri: Opti
             f"x{spec.rate_factor:g} real time")
         reason = _run_missions(spec, listener, launch, wall0)
     finally:
+        # A second Ctrl-C must not cut the clean-up short: that is what would orphan the launch.
+        _set_handlers(dict.fromkeys(_STOP_SIGNALS, signal.SIG_IGN))
         if recorder is not None:
             stop_process(recorder, grace=8.0)
         if listener is not None:
@@ -227,15 +230,38 @@ def run(spec: MissionSpec, emit: Callable[[str], None] = print, master_uri: Opti
         if own_master and listener is not None:
             import rospy
             rospy.signal_shutdown("mission over")  # before its master goes: no "cannot reach master" noise
-        stop_process(launch, grace=10.0)
+        if launch is not None:
+            stop_process(launch, grace=10.0)
         if restore_sim_time is not None:
             restore_sim_time.restore()
+        _set_handlers(previous_handlers)
     wall = time.monotonic() - wall0
     with listener.lock:
         summary = listener.log.summary()
     return MissionResult(delivered=listener.completed == len(spec.missions), completed=listener.completed,
                          reason=reason, sim_time=listener.now, wall_time=wall, summary=summary, lines=lines,
                          bag=bag if bag is not None and bag.exists() else None, launch_log=launch_log)
+
+
+_STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+
+
+def _raise_interrupt(signum, _frame) -> None:
+    raise KeyboardInterrupt(signal.Signals(signum).name)
+
+
+def _terminate_as_interrupt() -> Dict[int, object]:
+    """SIGTERM and SIGHUP (a closed terminal, `timeout`, a CI runner) stop a run as Ctrl-C does, through
+    the clean-up, instead of ending this process at once and orphaning the launch; the old handlers."""
+    previous = {s: signal.getsignal(s) for s in _STOP_SIGNALS}
+    _set_handlers({signal.SIGTERM: _raise_interrupt, signal.SIGHUP: _raise_interrupt})
+    return previous
+
+
+def _set_handlers(handlers: Dict[int, object]) -> None:
+    if threading.current_thread() is threading.main_thread():   # Python's rule for signal handlers
+        for s, handler in handlers.items():
+            signal.signal(s, signal.SIG_DFL if handler is None else handler)
 
 
 class _SimTimeParam:
