@@ -13,7 +13,7 @@ import serial
 
 from create_driver import oi
 from create_driver.driver import DEFAULT_STREAM_IDS, CreateDriver, DriverConfig
-from mailbot_sim.processes import free_port
+from mailbot_sim.processes import free_port, stop_process
 
 TICKS = os.sysconf("SC_CLK_TCK")
 DECODE_TARGET = 6600          # frames/s: 100x what the robot sends
@@ -106,12 +106,8 @@ def bench_node(port: str) -> None:
         print(f"driver_node_cpu_percent_at_66fps: {100 * (c1 - c0) / (w1 - w0):.1f} (target <= {NODE_CPU_TARGET})")
     finally:
         for p in (node, core):
-            if p is not None and p.poll() is None:
-                os.killpg(p.pid, 2)
-                try:
-                    p.wait(10)
-                except subprocess.TimeoutExpired:
-                    os.killpg(p.pid, 9)
+            if p is not None:
+                stop_process(p, grace=10.0)
 
 
 def main() -> None:

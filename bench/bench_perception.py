@@ -14,6 +14,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from mailbot_testing.ros_graph import RosMaster  # noqa: E402  (the project's one master helper)
+from mailbot_sim.processes import stop_process  # noqa: E402
 from mailbot_perception.qr_camera import QrDecoder  # noqa: E402
 from mailbot_testing.qr_scene import draw_qr_frame  # noqa: E402
 
@@ -101,9 +102,7 @@ def _measure(master, raw, cam, images, camera: bool, seconds: float) -> float:
             time.sleep(max(0.0, t_next - time.monotonic()))
         return 100.0 * (_cpu_seconds(node.pid) - c0) / (time.monotonic() - start)
     finally:
-        if node.poll() is None:
-            os.killpg(node.pid, 2)
-            node.wait(10)
+        stop_process(node, grace=10.0)
         deadline = time.monotonic() + 10
         while (raw.get_num_connections() or cam.get_num_connections()) and time.monotonic() < deadline:
             time.sleep(0.05)  # the next node starts with no leftover connection

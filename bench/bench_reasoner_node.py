@@ -18,6 +18,8 @@ import time
 import warnings
 from pathlib import Path
 
+from mailbot_sim.processes import wait_for as _wait_for
+
 REPO = Path(__file__).resolve().parent.parent
 TRIGGERS = int(os.environ.get("BENCH_TRIGGERS", "1000"))
 PROGRAM = "+go(N) <- act(N).\n"
@@ -86,12 +88,7 @@ class Target:
 
 
 def wait_for(pred, timeout: float) -> bool:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if pred():
-            return True
-        time.sleep(0.01)
-    return pred()
+    return _wait_for(pred, timeout, period=0.01)
 
 
 def run_rate(targets, hz: float, n: int, settle: bool = True) -> None:

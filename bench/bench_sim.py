@@ -17,7 +17,7 @@ from create_driver import oi
 from create_driver.virtual_create import VirtualCreate
 from mailbot_perception.maps import default_map_path, load_map
 from mailbot_sim.kinematics import Pose
-from mailbot_sim.processes import free_port
+from mailbot_sim.processes import free_port, stop_process
 from mailbot_sim.sim import SimConfig, Simulation
 from mailbot_sim.world import World
 
@@ -104,9 +104,8 @@ def bench_node_cpu(rate_factor: float = 10.0, seconds: float = 6.0) -> float:
             return 100.0 * (_cpu_seconds(pid) - c0) / (time.monotonic() - t0)
         finally:
             for p in (node, core):
-                if p is not None and p.poll() is None:
-                    os.killpg(p.pid, 2)
-                    p.wait(10)
+                if p is not None:
+                    stop_process(p, grace=10.0)
 
 
 def _python_child(pid: int) -> int:

@@ -23,7 +23,8 @@ from typing import Callable, List
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
-from mailbot_sim.processes import stop_process as _stop  # noqa: E402
+from mailbot_sim.processes import (ignore_stop_signals, set_handlers, stop_process as _stop,  # noqa: E402
+                                  terminate_as_interrupt, wait_for)
 from mailbot_testing.ros_graph import RosMaster  # noqa: E402  (the tests' master helper)
 
 BAG_DIR = REPO / "test" / "bags"
@@ -64,11 +65,8 @@ PERCEPTION = "latched"
 
 
 def wait_until(predicate: Callable[[], bool], timeout: float, what: str, period: float = 0.05) -> None:
-    deadline = time.monotonic() + timeout
-    while not predicate():
-        if time.monotonic() > deadline:
-            raise RuntimeError(f"timed out after {timeout:g} s waiting for {what}")
-        time.sleep(period)
+    if not wait_for(predicate, timeout, period):
+        raise RuntimeError(f"timed out after {timeout:g} s waiting for {what}")
 
 
 def subscribers(uri: str, node: str) -> set:
@@ -78,6 +76,7 @@ def subscribers(uri: str, node: str) -> set:
 
 
 def record_mission(m: Mission, out: Path, log_dir: Path) -> Path:
+    previous_handlers = terminate_as_interrupt()
     master = RosMaster(log_dir)
     env = master.env
     procs = []
@@ -126,9 +125,11 @@ def record_mission(m: Mission, out: Path, log_dir: Path) -> Path:
         wait_until(lambda: bag.exists() and not Path(str(bag) + ".active").exists(), 20, f"{bag.name} closed")
         return bag
     finally:
+        ignore_stop_signals()
         for p in reversed(procs):
             _stop(p, grace=10.0)
         master.stop()
+        set_handlers(previous_handlers)
 
 
 def check_bag(bag: Path) -> str:

@@ -7,12 +7,10 @@ from __future__ import annotations
 
 import os
 import subprocess
-import time
-import xmlrpc.client
 from pathlib import Path
 from typing import List, Optional
 
-from mailbot_sim.processes import free_port, stop_process
+from mailbot_sim.processes import free_port, master_is_up, stop_process, wait_for
 
 REPO_ROOT = Path(__file__).resolve().parents[3]
 
@@ -34,20 +32,12 @@ class RosMaster:
         self._wait_up()
 
     def _wait_up(self, timeout: float = 20.0) -> None:
-        deadline = time.monotonic() + timeout
-        proxy = xmlrpc.client.ServerProxy(self.uri)
-        while time.monotonic() < deadline:
-            if self.proc.poll() is not None:
-                raise RuntimeError(f"roscore on port {self.port} exited with {self.proc.returncode}; "
-                                   f"see {self._log.name}")
-            try:
-                code, _, _ = proxy.getPid("/pytest")
-                if code == 1:
-                    return
-            except OSError:
-                pass
-            time.sleep(0.1)
-        raise RuntimeError(f"roscore on port {self.port} did not answer within {timeout} s")
+        wait_for(lambda: self.proc.poll() is not None or master_is_up(self.uri), timeout, period=0.1)
+        if self.proc.poll() is not None:
+            raise RuntimeError(f"roscore on port {self.port} exited with {self.proc.returncode}; "
+                               f"see {self._log.name}")
+        if not master_is_up(self.uri):
+            raise RuntimeError(f"roscore on port {self.port} did not answer within {timeout} s")
 
     def stop(self) -> None:
         stop_process(self.proc)

@@ -25,6 +25,7 @@ from typing import Callable, List, Optional, Sequence, Tuple
 from create_driver import oi
 from create_driver.odometry import AXLE_LENGTH_M, M_PER_COUNT, Pose2D, integrate
 from create_driver.oi import ChargingState, OIMode, Opcode
+from mailbot_common.polling import wait_for
 
 DOCK_IR_CHAR = 172          # the dock's red + green buoys and force field, as packet 17 reports them
 UNDOCK_DISTANCE_M = 0.05    # standalone: leaving the contacts by this much counts as off the dock
@@ -513,12 +514,7 @@ class VirtualCreate:
         self.close()
 
     def wait_until(self, predicate: Callable[["VirtualCreate"], bool], timeout: float = 5.0) -> bool:
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            if predicate(self):
-                return True
-            time.sleep(0.005)
-        return predicate(self)
+        return wait_for(lambda: predicate(self), timeout, period=0.005)
 
 
 def _clip16(value: int) -> int:

@@ -13,18 +13,18 @@ from __future__ import annotations
 
 import math
 import os
-import signal
 import subprocess
 import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Dict, List, Optional, Sequence, Tuple
+from typing import Callable, List, Optional, Sequence, Tuple
 
 from mailbot_report.mission_log import MissionLog, MissionSummary
 from mailbot_agent.progress import MILESTONE, STEP, MissionWatch, describe_message, mission_messages, shown
 
-from .processes import free_port, master_is_up, stop_process, wait_for
+from .processes import (free_port, ignore_stop_signals, master_is_up, set_handlers, stop_process,
+                        terminate_as_interrupt, wait_for)
 
 REPO_ROOT = Path(__file__).resolve().parents[5]
 SIM_LAUNCH = REPO_ROOT / "launch" / "sim.launch"
@@ -196,7 +196,7 @@ def run(spec: MissionSpec, emit: Callable[[str], None] = print, master_uri: Opti
         emit(text)
 
     reason = "not started"
-    previous_handlers = _terminate_as_interrupt()
+    previous_handlers = terminate_as_interrupt()
     try:
         with open(launch_log, "wb") as out:
             launch = subprocess.Popen(cmd, env=env, stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
@@ -222,7 +222,7 @@ def run(spec: MissionSpec, emit: Callable[[str], None] = print, master_uri: Opti
         reason = _run_missions(spec, listener, launch, wall0)
     finally:
         # A second Ctrl-C must not cut the clean-up short: that is what would orphan the launch.
-        _set_handlers(dict.fromkeys(_STOP_SIGNALS, signal.SIG_IGN))
+        ignore_stop_signals()
         if recorder is not None:
             stop_process(recorder, grace=8.0)
         if listener is not None:
@@ -234,34 +234,13 @@ def run(spec: MissionSpec, emit: Callable[[str], None] = print, master_uri: Opti
             stop_process(launch, grace=10.0)
         if restore_sim_time is not None:
             restore_sim_time.restore()
-        _set_handlers(previous_handlers)
+        set_handlers(previous_handlers)
     wall = time.monotonic() - wall0
     with listener.lock:
         summary = listener.log.summary()
     return MissionResult(delivered=listener.completed == len(spec.missions), completed=listener.completed,
                          reason=reason, sim_time=listener.now, wall_time=wall, summary=summary, lines=lines,
                          bag=bag if bag is not None and bag.exists() else None, launch_log=launch_log)
-
-
-_STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
-
-
-def _raise_interrupt(signum, _frame) -> None:
-    raise KeyboardInterrupt(signal.Signals(signum).name)
-
-
-def _terminate_as_interrupt() -> Dict[int, object]:
-    """SIGTERM and SIGHUP (a closed terminal, `timeout`, a CI runner) stop a run as Ctrl-C does, through
-    the clean-up, instead of ending this process at once and orphaning the launch; the old handlers."""
-    previous = {s: signal.getsignal(s) for s in _STOP_SIGNALS}
-    _set_handlers({signal.SIGTERM: _raise_interrupt, signal.SIGHUP: _raise_interrupt})
-    return previous
-
-
-def _set_handlers(handlers: Dict[int, object]) -> None:
-    if threading.current_thread() is threading.main_thread():   # Python's rule for signal handlers
-        for s, handler in handlers.items():
-            signal.signal(s, signal.SIG_DFL if handler is None else handler)
 
 
 class _SimTimeParam:

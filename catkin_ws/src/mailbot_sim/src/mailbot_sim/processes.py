@@ -1,5 +1,5 @@
-"""Process primitives for the mission runner (`make demo`) and the test support: free ports, polling,
-a master's liveness, and clean shutdown of process groups.
+"""Process primitives for the mission runner (`make demo`), `make bags` and the test support: free ports,
+polling, a master's liveness, clean shutdown of process trees, and stop signals as Ctrl-C.
 
 Never port 11311, never a fixed port, every process in its own session so that a SIGINT to its
 group stops it and its children the way Ctrl-C does, and harder signals only when it lingers.
@@ -10,21 +10,13 @@ import os
 import signal
 import socket
 import subprocess
-import time
+import threading
 import xmlrpc.client
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Dict, Iterable, List, Optional, Sequence
+from typing import Dict, Iterable, List, Optional, Sequence
 
-
-def wait_for(predicate: Callable[[], bool], timeout: float = 10.0, period: float = 0.02) -> bool:
-    """Poll until predicate() is true; False on timeout (the caller says what it waited for)."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if predicate():
-            return True
-        time.sleep(period)
-    return predicate()
+from mailbot_common.polling import wait_for  # noqa: F401 (the runners' and tests' one, named from here)
 
 
 def master_is_up(uri: str) -> bool:
@@ -136,3 +128,33 @@ def stop_leftovers(entries: Sequence[ProcessEntry], grace: float = 3.0) -> None:
             except ProcessLookupError:
                 pass
         wait_for(lambda: not still_running(alive), wait, period=0.05)
+
+
+# What stops a run: Ctrl-C, `kill`/`timeout`/a CI runner, a closed terminal.
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM, signal.SIGHUP)
+Handlers = Dict[int, object]
+
+
+def terminate_as_interrupt() -> Handlers:
+    """SIGTERM and SIGHUP raise KeyboardInterrupt as Ctrl-C does, so that a run stops through its
+    clean-up instead of ending at once and orphaning what it started; returns the old handlers."""
+    previous = {s: signal.getsignal(s) for s in STOP_SIGNALS}
+    set_handlers({signal.SIGTERM: _raise_interrupt, signal.SIGHUP: _raise_interrupt})
+    return previous
+
+
+def ignore_stop_signals() -> Handlers:
+    """For a clean-up that a second Ctrl-C must not cut short (that is what would orphan a launch)."""
+    previous = {s: signal.getsignal(s) for s in STOP_SIGNALS}
+    set_handlers(dict.fromkeys(STOP_SIGNALS, signal.SIG_IGN))
+    return previous
+
+
+def set_handlers(handlers: Handlers) -> None:
+    if threading.current_thread() is threading.main_thread():   # Python's rule for signal handlers
+        for s, handler in handlers.items():
+            signal.signal(s, signal.SIG_DFL if handler is None else handler)
+
+
+def _raise_interrupt(signum: int, _frame) -> None:
+    raise KeyboardInterrupt(signal.Signals(signum).name)
