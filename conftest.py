@@ -16,10 +16,16 @@ import pytest
 import sys
 sys.path.insert(0, str(Path(__file__).resolve().parent / "test" / "support"))  # also without env.bash
 
-from mailbot_sim.processes import free_port, stop_process, wait_for  # noqa: F401 (re-exported)
+from mailbot_sim.processes import free_port, stop_process, terminate_as_interrupt, wait_for  # noqa: F401 (re-exported)
 from mailbot_testing.ros_graph import NodeLauncher, RosMaster  # noqa: F401 (re-exported)
 
 REPO = Path(__file__).resolve().parent
+
+
+def pytest_configure(config) -> None:
+    # `kill`, `timeout` or a closed terminal end the session as Ctrl-C does: through every fixture's
+    # teardown, so that the masters and nodes it started are stopped, not orphaned.
+    terminate_as_interrupt()
 
 
 def find_shared_dir() -> Path:

@@ -9,6 +9,7 @@ from create_driver import oi
 from create_driver.driver import CreateDriver, DriverConfig
 from create_driver.oi import OIMode, Opcode
 from create_driver.virtual_create import VirtualCreate
+from mailbot_common.polling import wait_for
 
 
 class Running:
@@ -36,12 +37,7 @@ class Running:
 
 
 def wait(predicate, timeout=5.0):
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if predicate():
-            return True
-        time.sleep(0.01)
-    return predicate()
+    return wait_for(predicate, timeout, period=0.01)
 
 
 @pytest.fixture

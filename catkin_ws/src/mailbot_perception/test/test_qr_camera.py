@@ -6,6 +6,7 @@ import cv2
 import numpy as np
 import pytest
 
+from mailbot_common.polling import wait_for
 from mailbot_perception.qr_camera import (Backoff, BadFrame, LogOnce, QrDecoder, V4l2Camera, device_arg,
                                           frame_from_image, to_grey)
 from mailbot_testing.qr_scene import draw_qr_frame
@@ -96,9 +97,7 @@ def test_a_device_that_ends_is_reopened_and_frames_come_again(tmp_path, decoder)
     writer.release()
     cam = V4l2Camera(path, backoff=Backoff(0.05, 0.05)).start()
     try:
-        deadline = time.monotonic() + 5
-        while cam.opens < 2 and time.monotonic() < deadline:
-            time.sleep(0.02)
+        wait_for(lambda: cam.opens >= 2, 5)
     finally:
         cam.stop()
     assert cam.opens >= 2 and cam.failures >= 1
