@@ -102,9 +102,18 @@ class UserInterface:
 
 
 def main(argv: Optional[List[str]] = None) -> None:
+    try:
+        _main(argv)
+    except KeyboardInterrupt:   # Ctrl-C at a question or while waiting for the delivery
+        print("\nuser_interface: interrupted", file=sys.stderr)
+        raise SystemExit(130)
+
+
+def _main(argv: Optional[List[str]]) -> None:
     args = parse_args(rospy.myargv(sys.argv)[1:] if argv is None else argv)
     level = "" if args.quiet else (DETAIL if args.verbose else STEP)
-    rospy.init_node("user_interface", anonymous=True)
+    # rospy's own SIGINT handler swallows the KeyboardInterrupt, and input() would go on waiting
+    rospy.init_node("user_interface", anonymous=True, disable_signals=True)
     map_path = args.map or rospy.get_param("~map", str(default_map_path()))
     try:
         world = load_map(map_path)
