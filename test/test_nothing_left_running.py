@@ -101,3 +101,16 @@ def test_an_interrupted_demo_stops_every_process_it_started(demos, tmp_path, sig
     assert "demo: interrupted" in demo.output and "Traceback" not in demo.output
     assert not demo.said("result:"), demo.output
     assert marked_processes(demo.mark) == []
+
+
+def test_what_a_killed_roslaunch_left_is_stopped_by_the_runner(demos, tmp_path):
+    # roslaunch gone at once (SIGKILL: it stops nothing) leaves its master and nodes orphaned.
+    demo = demos(*SHORT, tmp_path=tmp_path)
+    assert wait_for(lambda: demo.said("mission sent") or demo.proc.poll() is not None, 120, period=0.1), \
+        demo.output
+    launch = [p for p in marked_processes(demo.mark) if "roslaunch" in p.command and "sim.launch" in p.command]
+    assert len(launch) == 1, marked_processes(demo.mark)
+    os.kill(launch[0].pid, signal.SIGKILL)
+    assert demo.finish(120) == 1, demo.output
+    assert "roslaunch exited with -9" in demo.output
+    assert marked_processes(demo.mark) == []

@@ -23,8 +23,8 @@ from typing import Callable, List, Optional, Sequence, Tuple
 from mailbot_report.mission_log import MissionLog, MissionSummary
 from mailbot_agent.progress import MILESTONE, STEP, MissionWatch, describe_message, mission_messages, shown
 
-from .processes import (free_port, ignore_stop_signals, master_is_up, set_handlers, stop_process,
-                        terminate_as_interrupt, wait_for)
+from .processes import (ProcessEntry, descendants, free_port, ignore_stop_signals, master_is_up, set_handlers,
+                        stop_leftovers, stop_process, terminate_as_interrupt, wait_for)
 
 REPO_ROOT = Path(__file__).resolve().parents[5]
 SIM_LAUNCH = REPO_ROOT / "launch" / "sim.launch"
@@ -188,6 +188,7 @@ def run(spec: MissionSpec, emit: Callable[[str], None] = print, master_uri: Opti
         + [str(SIM_LAUNCH)] + spec.launch_args()
     wall0 = time.monotonic()
     launch = recorder = bag = None
+    graph: List[ProcessEntry] = []   # what roslaunch started, in case it dies before it can stop them
     listener: Optional[_Listener] = None
     lines: List[str] = []
 
@@ -217,6 +218,7 @@ def run(spec: MissionSpec, emit: Callable[[str], None] = print, master_uri: Opti
         if launch.poll() is not None:
             raise RuntimeError(f"roslaunch exited with {launch.returncode} while starting; see {launch_log}")
         time.sleep(1.0)  # the recorder and the remaining subscribers connect
+        graph = descendants(launch.pid)
         say(f"simulator up: map {spec.map.name}, robot at {spec.start}, battery {spec.battery:.0%}, "
             f"x{spec.rate_factor:g} real time")
         reason = _run_missions(spec, listener, launch, wall0)
@@ -232,6 +234,7 @@ def run(spec: MissionSpec, emit: Callable[[str], None] = print, master_uri: Opti
             rospy.signal_shutdown("mission over")  # before its master goes: no "cannot reach master" noise
         if launch is not None:
             stop_process(launch, grace=10.0)
+        stop_leftovers(graph)
         if restore_sim_time is not None:
             restore_sim_time.restore()
         set_handlers(previous_handlers)
