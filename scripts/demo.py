@@ -49,7 +49,7 @@ def main(argv=None) -> int:
     try:
         result = run(spec)
     except KeyboardInterrupt as stop:   # Ctrl-C, SIGTERM, SIGHUP: run() has stopped everything it started
-        print(f"demo: interrupted ({stop or 'SIGINT'}); every process of the run is stopped", file=sys.stderr)
+        print(f"demo: interrupted ({str(stop) or 'SIGINT'}); every process of the run is stopped", file=sys.stderr)
         return 130
     for line in summary_lines(result):
         print(line)
