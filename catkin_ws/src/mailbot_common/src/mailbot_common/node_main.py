@@ -7,6 +7,7 @@ it at once. A node whose main thread loops runs its loop body through `until_sto
 """
 from __future__ import annotations
 
+import math
 import os
 import signal
 import sys
@@ -16,6 +17,7 @@ from typing import Callable, Optional, Tuple, Type, TypeVar
 
 import rospy
 
+from mailbot_common.polling import wait_for
 from mailbot_common.stop_signals import StopSignals
 
 N = TypeVar("N")
@@ -25,7 +27,7 @@ LINGER_S = 3.0   # after the node is done, how long rospy's own (non-daemon) thr
 def run_node(name: str, build: Callable[[], N], spin: Optional[Callable[[N], object]] = None, *,
              refused: Tuple[Type[BaseException], ...] = (ValueError,),
              describe: Callable[[BaseException], str] = str, anonymous: bool = False) -> None:
-    """init_node(name), node = build(), spin(node) (default rospy.spin()); returns when the node stopped.
+    """init_node(name), node = build(), spin(node) (default: until stopped); returns when the node stopped.
 
     `refused` are the exceptions of a bad configuration: `describe(exc)` is logged as fatal, exit 1.
     """
@@ -43,7 +45,9 @@ def run_node(name: str, build: Callable[[], N], spin: Optional[Callable[[N], obj
         raise SystemExit(1)
     try:
         if spin is None:
-            rospy.spin()
+            # not rospy.spin(): it returns only once the shutdown hooks are done, and one that hangs
+            # would keep the node up; the stop's start is enough for the main thread
+            wait_for(rospy.core.is_shutdown_requested, math.inf, period=0.1)
         else:
             spin(node)
     finally:
