@@ -60,8 +60,8 @@ def run_node(name: str, build: Callable[[], N], spin: Optional[Callable[[N], obj
         _exit_if_threads_linger(LINGER_S)
 
 
-def until_stopped(step: Callable[[], object]) -> None:
-    """Call step() until the node is asked to stop.
+def until_stopped(step: Callable[[], object], rate: Optional[rospy.Rate] = None) -> None:
+    """Call step() (then rate.sleep(), given a rate) until the node is asked to stop.
 
     The stop closes the node's topics while this thread may be publishing (rospy raises "publish() to
     a closed topic" then, before is_shutdown() turns true): such a refusal ends the loop quietly.
@@ -69,6 +69,10 @@ def until_stopped(step: Callable[[], object]) -> None:
     while not rospy.core.is_shutdown_requested():
         try:
             step()
+            if rate is not None:
+                rate.sleep()   # raises ROSInterruptException once the stop is under way
+        except rospy.ROSTimeMovedBackwardsException:
+            continue   # a replayed bag started over: the rate catches up with the new time by itself
         except rospy.ROSException:
             if rospy.core.is_shutdown_requested():
                 return

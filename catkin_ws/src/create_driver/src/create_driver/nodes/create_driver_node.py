@@ -202,7 +202,7 @@ class CreateDriverNode:
         reader = threading.Thread(target=self._read_loop, name="create_serial", daemon=True)
         reader.start()
         rate = rospy.Rate(self.loop_hz)
-        until_stopped(lambda: (self._publish_latest(), rate.sleep()))
+        until_stopped(self._publish_latest, rate)
         self.driver.close()
         reader.join(1.0)
 

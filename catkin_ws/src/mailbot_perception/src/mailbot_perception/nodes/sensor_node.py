@@ -165,7 +165,7 @@ class SensorNode:
     def spin(self) -> None:
         rate = rospy.Rate(self.rate)
         try:
-            until_stopped(lambda: (self.tick(), rate.sleep()))
+            until_stopped(self.tick, rate)
         finally:
             if self.v4l2 is not None:
                 self.v4l2.stop()
