@@ -3,7 +3,7 @@
   <name>mailbot_common</name>
   <version>0.1.0</version>
   <description>What every mailbot package shares and none owns: the node shell (stop on SIGINT and
-    SIGTERM within seconds, a bad configuration refused with one line) and the retry backoff.</description>
+    SIGTERM within seconds, a bad configuration refused with one line), polling and the retry backoff.</description>
   <maintainer email="team@mailbot.invalid">mailbot team</maintainer>
   <license>BSD</license>
   <buildtool_depend>catkin</buildtool_depend>
