@@ -26,7 +26,8 @@ from mailbot_perception.maps import default_map_path
 from mailbot_report.mission_log import MissionLog, MissionSummary
 from mailbot_agent.progress import MILESTONE, STEP, MissionWatch, describe_message, mission_messages, shown
 
-from .processes import free_port, master_is_up, stop_process, wait_for
+from .processes import (ProcessEntry, descendants, free_port, ignore_stop_signals, master_is_up, set_handlers,
+                        stop_leftovers, stop_process, terminate_as_interrupt, wait_for)
 
 # launch/ and asl/ are mailbot_agent's share: the repository's folders from the source tree, the copies in an install
 AGENT_SHARE = Path(rospkg.RosPack().get_path("mailbot_agent"))
@@ -190,9 +191,8 @@ def run(spec: MissionSpec, emit: Callable[[str], None] = print, master_uri: Opti
     cmd = ["roslaunch"] + (["-p", uri.rstrip("/").rsplit(":", 1)[-1]] if own_master else []) \
         + [str(SIM_LAUNCH)] + spec.launch_args()
     wall0 = time.monotonic()
-    with open(launch_log, "wb") as out:
-        launch = subprocess.Popen(cmd, env=env, stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
-    recorder = None
+    launch = recorder = bag = None
+    graph: List[ProcessEntry] = []   # what roslaunch started, in case it dies before it can stop them
     listener: Optional[_Listener] = None
     lines: List[str] = []
 
@@ -201,13 +201,15 @@ def run(spec: MissionSpec, emit: Callable[[str], None] = print, master_uri: Opti
         emit(text)
 
     reason = "not started"
+    previous_handlers = terminate_as_interrupt()
     try:
+        with open(launch_log, "wb") as out:
+            launch = subprocess.Popen(cmd, env=env, stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
         wait_for(lambda: master_is_up(uri) or launch.poll() is not None, 30.0)
         if launch.poll() is not None:
             raise RuntimeError(f"roslaunch exited with {launch.returncode} before the master was up; see {launch_log}")
         ensure_rospy()
         listener = _Listener(spec, say)
-        bag = None
         if spec.record_dir is not None:
             spec.record_dir.mkdir(parents=True, exist_ok=True)
             bag = spec.record_dir / "mission.bag"
@@ -220,10 +222,13 @@ def run(spec: MissionSpec, emit: Callable[[str], None] = print, master_uri: Opti
         if launch.poll() is not None:
             raise RuntimeError(f"roslaunch exited with {launch.returncode} while starting; see {launch_log}")
         time.sleep(1.0)  # the recorder and the remaining subscribers connect
+        graph = descendants(launch.pid)
         say(f"simulator up: map {spec.map.name}, robot at {spec.start}, battery {spec.battery:.0%}, "
             f"x{spec.rate_factor:g} real time")
         reason = _run_missions(spec, listener, launch, wall0)
     finally:
+        # A second Ctrl-C must not cut the clean-up short: that is what would orphan the launch.
+        ignore_stop_signals()
         if recorder is not None:
             stop_process(recorder, grace=8.0)
         if listener is not None:
@@ -231,9 +236,12 @@ def run(spec: MissionSpec, emit: Callable[[str], None] = print, master_uri: Opti
         if own_master and listener is not None:
             import rospy
             rospy.signal_shutdown("mission over")  # before its master goes: no "cannot reach master" noise
-        stop_process(launch, grace=10.0)
+        if launch is not None:
+            stop_process(launch, grace=10.0)
+        stop_leftovers(graph)
         if restore_sim_time is not None:
             restore_sim_time.restore()
+        set_handlers(previous_handlers)
     wall = time.monotonic() - wall0
     with listener.lock:
         summary = listener.log.summary()

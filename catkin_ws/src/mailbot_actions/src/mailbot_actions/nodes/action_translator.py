@@ -30,6 +30,7 @@ from geometry_msgs.msg import Twist
 from std_msgs.msg import Empty, String
 
 from jasonpy.wire import WireError
+from mailbot_common.node_main import run_node
 from mailbot_actions.translation import Dock, SetDestination, Speeds, Translator, Undock, Velocity
 
 _LOG = {"debug": rospy.logdebug, "info": rospy.loginfo, "warn": rospy.logwarn, "error": rospy.logerr}
@@ -90,6 +91,4 @@ class ActionTranslatorNode:
 
 
 def main() -> None:
-    rospy.init_node("action_translator")
-    ActionTranslatorNode()
-    rospy.spin()
+    run_node("action_translator", ActionTranslatorNode)
