@@ -15,14 +15,17 @@ from create_driver import oi
 from create_driver.driver import DEFAULT_STREAM_IDS, CreateDriver, DriverConfig
 from mailbot_sim.processes import free_port
 
+from _report import Scorecard
+
 TICKS = os.sysconf("SC_CLK_TCK")
 DECODE_TARGET = 6600          # frames/s: 100x what the robot sends
+CORE_FPS_TARGET = 60.0        # frames/s: the Create 2 streams 66; a few lost to startup jitter at most
 CORE_CPU_TARGET = 5.0         # % of one core
 NODE_CPU_TARGET = 15.0
 MEASURE_S = 8.0
 
 
-def bench_decode() -> None:
+def bench_decode(card: Scorecard) -> None:
     rng = random.Random(0)
     frames = []
     for _ in range(20000):
@@ -37,7 +40,7 @@ def bench_decode() -> None:
         got += len(dec.feed(data[i:i + 4096]))
     elapsed = time.perf_counter() - t0
     assert got == len(frames), (got, len(frames))
-    print(f"decode_frames_per_s: {got / elapsed:.0f} (target >= {DECODE_TARGET})")
+    card.at_least("decode_frames_per_s", got / elapsed, DECODE_TARGET, fmt="{:.0f}")
 
 
 def start_virtual_create():
@@ -57,7 +60,7 @@ def cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / TICKS
 
 
-def bench_core(port: str) -> None:
+def bench_core(card: Scorecard, port: str) -> None:
     driver = CreateDriver(lambda: serial.Serial(port, 115200, timeout=0.02), DriverConfig())
     stop = threading.Event()
     counted = []
@@ -75,12 +78,11 @@ def bench_core(port: str) -> None:
     t.join(1)
     driver.close()
     fps = (n1 - n0) / (w1 - w0)
-    print(f"driver_core_frames_per_s: {fps:.1f} (target >= 60)")
-    print(f"driver_core_cpu_percent_at_66fps: {100 * (c1 - c0) / (w1 - w0):.1f} (target <= {CORE_CPU_TARGET})")
+    card.at_least("driver_core_frames_per_s", fps, CORE_FPS_TARGET)
+    card.at_most("driver_core_cpu_percent_at_66fps", 100 * (c1 - c0) / (w1 - w0), CORE_CPU_TARGET)
 
 
-
-def bench_node(port: str) -> None:
+def bench_node(card: Scorecard, port: str) -> None:
     ros_port = free_port()
     env = dict(os.environ, ROS_MASTER_URI=f"http://localhost:{ros_port}/", ROS_HOSTNAME="localhost")
     log = tempfile.TemporaryFile()
@@ -103,7 +105,7 @@ def bench_node(port: str) -> None:
         c0, w0 = cpu_seconds(node.pid), time.monotonic()
         time.sleep(MEASURE_S)
         c1, w1 = cpu_seconds(node.pid), time.monotonic()
-        print(f"driver_node_cpu_percent_at_66fps: {100 * (c1 - c0) / (w1 - w0):.1f} (target <= {NODE_CPU_TARGET})")
+        card.at_most("driver_node_cpu_percent_at_66fps", 100 * (c1 - c0) / (w1 - w0), NODE_CPU_TARGET)
     finally:
         for p in (node, core):
             if p is not None and p.poll() is None:
@@ -114,16 +116,18 @@ def bench_node(port: str) -> None:
                     os.killpg(p.pid, 9)
 
 
-def main() -> None:
-    bench_decode()
+def main() -> int:
+    card = Scorecard()
+    bench_decode(card)
     vc, port = start_virtual_create()
     try:
-        bench_core(port)
-        bench_node(port)
+        bench_core(card, port)
+        bench_node(card, port)
     finally:
         vc.terminate()
         vc.wait(5)
+    return card.exit_code()
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

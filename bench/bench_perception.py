@@ -17,6 +17,8 @@ from mailbot_testing.ros_graph import RosMaster  # noqa: E402  (the project's on
 from mailbot_perception.qr_camera import QrDecoder  # noqa: E402
 from mailbot_testing.qr_scene import draw_qr_frame  # noqa: E402
 
+from _report import Scorecard  # noqa: E402
+
 
 def bench_decode(width: int, height: int, rounds: int = 5):
     """(median ms, p95 ms) per frame over codes at several angles and bare floor, all decoded right."""
@@ -110,13 +112,15 @@ def _measure(master, raw, cam, images, camera: bool, seconds: float) -> float:
 
 
 def main() -> int:
+    card = Scorecard()
     for w, h, target in ((640, 480, 30), (320, 240, 15)):
         med, p95 = bench_decode(w, h)
-        print(f"qr_decode_ms_per_frame_{w}x{h}: {med:.1f} median, {p95:.1f} p95 (target <= {target})")
+        card.at_most(f"qr_decode_ms_per_frame_{w}x{h}", med, target, detail=f"median; p95 {p95:.1f}",
+                     target_fmt="{:g}")
     with_camera, line_only = bench_sensor_node_cpu([True, False])
-    print(f"sensor_node_cpu_percent_at_10hz_320x240: {with_camera:.1f} (target <= 15)")
-    print(f"sensor_node_cpu_percent_at_10hz_line_only: {line_only:.1f} (target <= 5)")
-    return 0
+    card.at_most("sensor_node_cpu_percent_at_10hz_320x240", with_camera, 15, target_fmt="{:g}")
+    card.at_most("sensor_node_cpu_percent_at_10hz_line_only", line_only, 5, target_fmt="{:g}")
+    return card.exit_code()
 
 
 if __name__ == "__main__":

@@ -16,6 +16,8 @@ sys.path.insert(0, str(REPO))
 from conftest import CONFORMANCE  # noqa: E402
 from jasonpy import Agent, ScriptedArchitecture  # noqa: E402
 
+from _report import Scorecard  # noqa: E402
+
 SCENARIO = "a_full_mission_L"
 RECURSION_CYCLES = int(os.environ.get("BENCH_RECURSION_CYCLES", "1000000"))
 
@@ -26,17 +28,24 @@ def scenario_files():
             conf / "scenarios" / f"{SCENARIO}.inbox")
 
 
-def cycle_times(program_text: str, lines, inbox_text: str, runs: int, extra=None):
-    """Per-cycle times (µs) over `runs` replays; percept strings are parsed inside each cycle."""
+def cycle_times(program_text: str, lines, inbox_text: str, runs: int, extra=None, cold: bool = True):
+    """Per-cycle times (µs) over `runs` replays; percept strings are parsed inside each cycle.
+
+    cold: the agent's percept cache (strings -> literals, jasonpy's Agent.parse_percepts) is emptied
+    before every cycle, outside the timed window, so every percept of every sample is really parsed;
+    warm: the cache fills within a run, as in a node whose sensors repeat the same strings.
+    """
     times = []
     for _ in range(runs):
         arch = ScriptedArchitecture(lines, ScriptedArchitecture.read_inbox(inbox_text))
         ag = Agent.from_text(program_text, arch=arch)
         if extra is not None:
             extra(ag)
-        ag._percept_cache.clear()  # each run parses its percept strings again (cache warms within the run)
+        ag._percept_cache.clear()
         gc.disable()
         for _ in range(len(lines)):
+            if cold:
+                ag._percept_cache.clear()
             t0 = time.perf_counter_ns()
             ag.reasoning_cycle()
             times.append((time.perf_counter_ns() - t0) / 1000.0)
@@ -50,7 +59,8 @@ def p99(xs):
 
 
 def fresh_process_ms(asl: Path, percepts: Path, inbox: Path, runs: int = 5) -> float:
-    env = dict(os.environ, PYTHONPATH=str(REPO / "catkin_ws" / "src" / "mailbot_agent" / "src"))
+    # the interpreter alone, as `pip install catkin_ws/src/jasonpy` has it: no devel space, no ROS
+    env = dict(os.environ, PYTHONPATH=str(REPO / "catkin_ws" / "src" / "jasonpy" / "src"))
     out = []
     for _ in range(runs):
         t0 = time.perf_counter()
@@ -91,6 +101,7 @@ def add_load(ag: Agent) -> None:
 
 
 def main() -> int:
+    card = Scorecard()
     asl, percepts, inbox = scenario_files()
     text = asl.read_text()
     lines = percepts.read_text().split("\n")
@@ -100,20 +111,26 @@ def main() -> int:
     cycle_times(text, lines, inbox_text, 5)  # warm-up
     t = cycle_times(text, lines, inbox_text, 100)
     med, tail = statistics.median(t), p99(t)
-    print(f"cycle_median_us ({SCENARIO}, {len(lines)} cycles, percepts parsed): {med:.1f} (target <= 20)")
-    print(f"cycle_p99_us: {tail:.1f} (target <= 150)")
-    print(f"fresh_process_run_ms (load included): {fresh_process_ms(asl, percepts, inbox):.0f} (target <= 150)")
+    card.at_most("cycle_median_us", med, 20, target_fmt="{:g}",
+                 detail=f"{SCENARIO}, {len(lines)} cycles, percepts parsed, cache cold")
+    card.at_most("cycle_p99_us", tail, 150, target_fmt="{:g}", detail="cache cold")
+    warm = statistics.median(cycle_times(text, lines, inbox_text, 100, cold=False))
+    # The same 20 µs: before the cold figure existed this one was reported as "percepts parsed".
+    card.at_most("cycle_median_us_cache_warm", warm, 20, target_fmt="{:g}",
+                 detail="percept strings seen before, as a node's sensors repeat them")
+    card.at_most("fresh_process_run_ms", fresh_process_ms(asl, percepts, inbox), 150, fmt="{:.0f}",
+                 detail="load included")
     t0 = time.perf_counter()
     base, end, depth = memory_growth(RECURSION_CYCLES)
     el = time.perf_counter() - t0
-    print(f"memory_growth_pct over {RECURSION_CYCLES} cycles of +!followPath <- !followPath: "
-          f"{100.0 * (end - base) / base:+.1f} (rss {base} -> {end} kB, stack depth {depth}, "
-          f"{el:.1f} s; target within +-5)")
+    card.within("memory_growth_pct", 100.0 * (end - base) / base, -5, 5, fmt="{:+.1f}",
+                detail=f"over {RECURSION_CYCLES} cycles of +!followPath <- !followPath: rss {base} -> {end} kB, "
+                       f"stack depth {depth}, {el:.1f} s")
     t_big = cycle_times(text, lines, inbox_text, 30, extra=add_load)
     med_big = statistics.median(t_big)
-    print(f"cycle_median_us with 10000 extra plans and 100000 beliefs: {med_big:.1f} "
-          f"(ratio {med_big / med:.2f}, target <= 1.5)")
-    return 0
+    card.at_most("cycle_median_ratio_with_10000_plans_100000_beliefs", med_big / med, 1.5, fmt="{:.2f}",
+                 detail=f"cycle median {med_big:.1f} us, cache cold")
+    return card.exit_code()
 
 
 if __name__ == "__main__":
