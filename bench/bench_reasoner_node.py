@@ -19,8 +19,15 @@ import warnings
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _report import Scorecard  # noqa: E402
+
 TRIGGERS = int(os.environ.get("BENCH_TRIGGERS", "1000"))
 PROGRAM = "+go(N) <- act(N).\n"
+# Half a core at 1 kHz: ~30 times the robot's perception rate (sensor node, battery, navigator at
+# 10 Hz each), so a reasoner within it leaves the rest of a 2-core Raspberry Pi-class machine to the
+# perception nodes; measured here: 18-26 % (relay 7 %) on the shared 2-core bench machine.
+CPU_1KHZ_TARGET = 50.0
 
 
 def relay_main() -> None:
@@ -112,33 +119,35 @@ def run_rate(targets, hz: float, n: int, settle: bool = True) -> None:
             wait_for(lambda: len(t.got) >= n, 2)
 
 
-def report(label: str, reasoner: Target, relay: Target) -> None:
+def report(card: Scorecard, label: str, reasoner: Target, relay: Target) -> None:
     r, f = reasoner.latencies_ms(), relay.latencies_ms()
     rp50, rp99, fp50, fp99 = pct(r, .5), pct(r, .99), pct(f, .5), pct(f, .99)
-    print(f"{label}_triggers: {len(reasoner.sent)} reasoner / {len(relay.sent)} relay (target >= 1000), "
-          f"actions received {len(reasoner.got)} / {len(relay.got)}")
-    print(f"{label}_relay_p50_ms: {fp50:.3f} (the floor)")
-    print(f"{label}_relay_p99_ms: {fp99:.3f} (the floor)")
-    print(f"{label}_reasoner_p50_ms: {rp50:.3f} (target <= relay + 0.5 = {fp50 + 0.5:.3f}; "
-          f"difference {rp50 - fp50:+.3f})")
-    print(f"{label}_reasoner_p99_ms: {rp99:.3f} (target <= 2 x relay = {2 * fp99:.3f}; ratio {rp99 / fp99:.2f})")
+    card.at_least(f"{label}_triggers", min(len(reasoner.sent), len(relay.sent)), 1000, fmt="{:d}",
+                  detail=f"{len(reasoner.sent)} reasoner / {len(relay.sent)} relay, "
+                         f"actions received {len(reasoner.got)} / {len(relay.got)}")
+    card.info(f"{label}_relay_p50_ms", f"{fp50:.3f}", "the floor")
+    card.info(f"{label}_relay_p99_ms", f"{fp99:.3f}", "the floor")
+    card.at_most(f"{label}_reasoner_p50_ms", rp50, fp50 + 0.5, fmt="{:.3f}",
+                 detail=f"relay + 0.5; difference {rp50 - fp50:+.3f}")
+    card.at_most(f"{label}_reasoner_p99_ms", rp99, 2 * fp99, fmt="{:.3f}", detail=f"2 x relay; ratio {rp99 / fp99:.2f}")
 
 
-def backlog(label: str, t: Target) -> bool:
+def backlog(card: Scorecard, label: str, t: Target) -> bool:
     """Whether the node kept up at 1 kHz (every trigger answered, latency not growing); prints the figures."""
     lat = t.latencies_ms()
     tenth = max(1, len(lat) // 10)
     first, last = statistics.median(lat[:tenth]), statistics.median(lat[-tenth:])
     answered = len(t.by_n)
     keeps_up = answered == len(t.sent) and last <= max(2 * first, first + 0.5)
-    print(f"{label}_keeps_up: {'yes' if keeps_up else 'NO'} (target yes): answered {answered}/{len(t.sent)}, "
-          f"p50 first tenth {first:.3f} ms, last tenth {last:.3f} ms, {t.cycles} cycles")
-    return keeps_up
+    return card.expect(f"{label}_keeps_up", "yes" if keeps_up else "NO", keeps_up, "yes",
+                       f"answered {answered}/{len(t.sent)}, p50 first tenth {first:.3f} ms, "
+                       f"last tenth {last:.3f} ms, {t.cycles} cycles")
 
 
 def main() -> int:
     from mailbot_testing.ros_graph import NodeLauncher, RosMaster
 
+    card = Scorecard()
     logs = Path(tempfile.mkdtemp(prefix="bench_reasoner_node_"))
     master = RosMaster(logs)
     os.environ["ROS_MASTER_URI"] = master.uri
@@ -166,7 +175,7 @@ def main() -> int:
             t.reset()
 
         run_rate([reasoner, relay], 10.0, TRIGGERS)
-        report("10hz", reasoner, relay)
+        report(card, "10hz", reasoner, relay)
 
         for t in (relay, reasoner, busy):  # one at a time: at 1 kHz they would compete for the 2 cores
             t.reset()
@@ -174,18 +183,20 @@ def main() -> int:
             run_rate([t], 1000.0, TRIGGERS, settle=False)
             t.cpu = (cpu_seconds(t.proc.pid) - cpu0) / (time.monotonic() - wall0) * 100.0
             wait_for(lambda: len(t.got) >= TRIGGERS, 2)
-        report("1khz", reasoner, relay)
-        keeps_up = backlog("1khz_reasoner", reasoner)
-        report("1khz_cycle_while_busy", busy, relay)
-        backlog("1khz_cycle_while_busy", busy)
-        print(f"1khz_cpu_percent_of_one_core: reasoner {reasoner.cpu:.0f}, cycle_while_busy {busy.cpu:.0f}, "
-              f"relay {relay.cpu:.0f}")
-        print("paper_jason_cycle_ms: 100-106 (the paper's robot, for comparison)")
+        report(card, "1khz", reasoner, relay)
+        keeps_up = backlog(card, "1khz_reasoner", reasoner)
+        report(card, "1khz_cycle_while_busy", busy, relay)
+        backlog(card, "1khz_cycle_while_busy", busy)
+        card.at_most("1khz_reasoner_cpu_percent_of_one_core", reasoner.cpu, CPU_1KHZ_TARGET, fmt="{:.0f}",
+                     target_fmt="{:g}", detail=f"relay {relay.cpu:.0f}")
+        card.at_most("1khz_cycle_while_busy_cpu_percent_of_one_core", busy.cpu, CPU_1KHZ_TARGET, fmt="{:.0f}",
+                     target_fmt="{:g}", detail=f"relay {relay.cpu:.0f}")
+        card.info("paper_jason_cycle_ms", "100-106", "the paper's robot, for comparison")
         if not keeps_up:
             print("note: with SAVI's semantics a cycle runs only when perceptions arrive and Jason handles one "
                   "event per cycle, so two triggers taken by one cycle leave one event behind for good; "
                   "~cycle_while_busy:=true (Jason's own loop) drains them")
-        return 0
+        return card.exit_code()
     finally:
         nodes.stop_all()
         master.stop()

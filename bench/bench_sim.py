@@ -1,5 +1,10 @@
 #!/usr/bin/env python3
-"""mailbot_sim speed: sim step rate, camera render (+ Image serialisation) per frame, node CPU sped up."""
+"""mailbot_sim speed: sim step rate, camera render (+ Image serialisation) per frame, node CPU sped up.
+
+The node is measured with a subscriber on each of its output topics (rospy serialises a message only
+for the connections it has, so a node nobody listens to does a fraction of its real work), and the
+figure counts only if every topic delivered what its rate promises over the window's sim time.
+"""
 from __future__ import annotations
 
 import io
@@ -17,10 +22,18 @@ from create_driver import oi
 from create_driver.virtual_create import VirtualCreate
 from mailbot_perception.maps import default_map_path, load_map
 from mailbot_sim.kinematics import Pose
-from mailbot_sim.processes import free_port
+from mailbot_sim.processes import free_port, wait_for
 from mailbot_sim.sim import SimConfig, Simulation
 from mailbot_sim.world import World
 
+from _report import Scorecard
+
+# The node's outputs and their sim-time rates (its ~line_hz, ~camera_hz, ~tf_hz defaults).
+OUTPUT_HZ = {"/line_sensor/raw": 20.0, "/camera/image_raw": 10.0, "/tf": 20.0}
+# A connected subscriber must get this share of what the rates promise over the window: not all,
+# because the window's edges cut a period and a tick can skip a camera frame when it overruns.
+DELIVERED_SHARE = 0.9
+RATE_FACTOR = 10.0
 
 
 def _driving_sim(config: SimConfig, map_path: Optional[Path] = None):
@@ -83,8 +96,36 @@ def _cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
-def bench_node_cpu(rate_factor: float = 10.0, seconds: float = 6.0) -> float:
-    """CPU % of one core used by the mailbot_sim node at rate_factor, with nobody subscribed."""
+class Outputs:
+    """The bench's subscribers to the node's topics: raw messages counted, sim time from /clock."""
+
+    def __init__(self) -> None:
+        import rospy
+        from rosgraph_msgs.msg import Clock
+        self.counts = dict.fromkeys(OUTPUT_HZ, 0)
+        self.sim_time = None
+        # AnyMsg: the bytes arrive as the node serialised them, and this process spends nothing on
+        # deserialising images (the 2 cores are shared with the node under test).
+        self.subs = [rospy.Subscriber(t, rospy.AnyMsg, self._count, callback_args=t, queue_size=1000)
+                     for t in OUTPUT_HZ]
+        self.subs.append(rospy.Subscriber("/clock", Clock, self._clock, queue_size=1000))
+
+    def _count(self, _msg, topic: str) -> None:
+        self.counts[topic] += 1
+
+    def _clock(self, msg) -> None:
+        self.sim_time = msg.clock.to_sec()
+
+    def connected(self) -> bool:
+        return self.sim_time is not None and all(s.get_num_connections() > 0 for s in self.subs)
+
+    def snapshot(self):
+        return dict(self.counts), self.sim_time
+
+
+def bench_node_cpu(rate_factor: float = 10.0, seconds: float = 6.0):
+    """(CPU % of one core used by the mailbot_sim node at rate_factor, sim seconds per wall second,
+    {topic: (received, promised)}) with a subscriber on every output topic."""
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI=f"http://localhost:{port}/", ROS_HOSTNAME="localhost")
     with tempfile.TemporaryDirectory() as logs:
@@ -97,11 +138,19 @@ def bench_node_cpu(rate_factor: float = 10.0, seconds: float = 6.0) -> float:
             node = subprocess.Popen(["rosrun", "mailbot_sim", "mailbot_sim", f"_rate_factor:={rate_factor}",
                                      "_start:=post1"], env=env, stdout=subprocess.DEVNULL,
                                     stderr=subprocess.DEVNULL, start_new_session=True)
+            os.environ.update(ROS_MASTER_URI=env["ROS_MASTER_URI"], ROS_HOSTNAME="localhost")
+            import rospy
+            rospy.init_node("bench_sim", anonymous=True, disable_signals=True)
+            outputs = Outputs()
+            if not wait_for(outputs.connected, 30.0):
+                raise SystemExit(f"bench_sim: the node's topics did not connect: {outputs.counts}")
             time.sleep(3.0)   # startup (imports, QR cache) is not steady state
             pid = _python_child(node.pid)
-            c0, t0 = _cpu_seconds(pid), time.monotonic()
+            (n0, s0), c0, t0 = outputs.snapshot(), _cpu_seconds(pid), time.monotonic()
             time.sleep(seconds)
-            return 100.0 * (_cpu_seconds(pid) - c0) / (time.monotonic() - t0)
+            (n1, s1), c1, t1 = outputs.snapshot(), _cpu_seconds(pid), time.monotonic()
+            delivered = {topic: (n1[topic] - n0[topic], hz * (s1 - s0)) for topic, hz in OUTPUT_HZ.items()}
+            return 100.0 * (c1 - c0) / (t1 - t0), (s1 - s0) / (t1 - t0), delivered
         finally:
             for p in (node, core):
                 if p is not None and p.poll() is None:
@@ -120,14 +169,22 @@ def _python_child(pid: int) -> int:
 
 
 def main() -> int:
-    steps = bench_steps()
-    print(f"sim_steps_per_s (10 ms physics + line sensor): {steps:.0f} (target >= 5000)")
+    card = Scorecard()
+    card.at_least("sim_steps_per_s", bench_steps(), 5000, fmt="{:.0f}", detail="10 ms physics + line sensor")
     code_ms, plain_ms = bench_camera()
-    print(f"camera_render_publish_ms_per_frame (code in view): {code_ms:.2f} (target <= 3)")
-    print(f"camera_render_publish_ms_per_frame (plain floor): {plain_ms:.2f} (target <= 1)")
-    cpu = bench_node_cpu()
-    print(f"sim_node_cpu_percent_at_rate_factor_10: {cpu:.1f} (target <= 35)")
-    return 0
+    card.at_most("camera_render_publish_ms_per_frame_code_in_view", code_ms, 3, fmt="{:.2f}", target_fmt="{:g}")
+    card.at_most("camera_render_publish_ms_per_frame_plain_floor", plain_ms, 1, fmt="{:.2f}", target_fmt="{:g}")
+    cpu, ratio, delivered = bench_node_cpu(RATE_FACTOR)
+    for topic, (got, promised) in delivered.items():
+        card.at_least(f"sim_node_delivered{topic.replace('/', '_')}", got, DELIVERED_SHARE * promised,
+                      fmt="{:.0f}", detail=f"{DELIVERED_SHARE:g} x {promised:.0f} promised by the sim time")
+    # The CPU figure is worth only as much as the speed it was measured at: the node paces sim time
+    # against the wall clock and lets it run slower when starved, so a slow node would look cheap.
+    card.at_least("sim_node_sim_seconds_per_wall_second", ratio, 0.9 * RATE_FACTOR, fmt="{:.2f}",
+                  detail=f"asked x{RATE_FACTOR:g}")
+    card.at_most("sim_node_cpu_percent_at_rate_factor_10", cpu, 35, target_fmt="{:g}",
+                 detail="a subscriber on each output")
+    return card.exit_code()
 
 
 if __name__ == "__main__":
