@@ -8,7 +8,7 @@ from create_driver import oi
 from create_driver.virtual_create import VirtualCreate
 from mailbot_perception.maps import default_map_path, load_map
 from mailbot_sim.kinematics import AXLE_M, Pose, body_twist, integrate, map_to_odom, wrap
-from mailbot_sim.sim import SimConfig, Simulation
+from mailbot_sim.sim import SimConfig, Simulation, next_tick
 from mailbot_sim.world import CENTER
 
 
@@ -38,6 +38,19 @@ def test_subdividing_time_gives_the_same_pose():
     for _ in range(300):
         p = integrate(p, 0.15, 0.27, 0.01)
     assert (p.x, p.y, p.yaw) == pytest.approx((once.x, once.y, once.yaw), abs=1e-9)
+
+
+@pytest.mark.parametrize("tick", [0.01, 0.02, 0.03, 0.07])
+def test_a_period_keeps_its_rate_when_ticks_do_not_divide_it(tick):
+    # the sim node's tf (50 ms) at x10 ticks every 20 ms: scheduling from the tick gave 60 ms
+    scheduled, t, samples = 0.0, 0.0, 0
+    for _ in range(round(60.0 / tick)):
+        t += tick
+        if t + 1e-9 >= scheduled:
+            samples += 1
+            scheduled = next_tick(scheduled, 0.05, t)
+    expected = 60.0 / max(0.05, tick)   # a tick longer than the period gives one sample per tick
+    assert abs(samples - expected) <= 1
 
 
 def test_body_twist_and_wrap():

@@ -89,10 +89,10 @@ class Simulation:
             self.time += h
         if self.time + 1e-9 >= self._next_line:
             out.line = self.line_reading()
-            self._next_line = _next_tick(self._next_line, self.config.line_period, self.time)
+            self._next_line = next_tick(self._next_line, self.config.line_period, self.time)
         if self.time + 1e-9 >= self._next_frame:
             out.frame, out.frame_post = self.camera_frame()
-            self._next_frame = _next_tick(self._next_frame, self.config.camera_period, self.time)
+            self._next_frame = next_tick(self._next_frame, self.config.camera_period, self.time)
         return out
 
     def _physics(self, h: float) -> bool:
@@ -158,7 +158,7 @@ class Simulation:
         return self.camera.render(self.pose, post), (post.name if post else None)
 
 
-def _next_tick(scheduled: float, period: float, now: float) -> float:
+def next_tick(scheduled: float, period: float, now: float) -> float:
     """The next sample time after `now` on the period grid (skipping samples a long step jumped over)."""
     nxt = scheduled + period
     if nxt <= now + 1e-9:

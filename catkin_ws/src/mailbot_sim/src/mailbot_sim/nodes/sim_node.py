@@ -60,7 +60,7 @@ from create_driver.virtual_create import BatteryModel, VirtualCreate
 from mailbot_perception.maps import MapError, default_map_path, load_map
 
 from mailbot_sim.kinematics import OdomAlignment, Pose
-from mailbot_sim.sim import SimConfig, Simulation
+from mailbot_sim.sim import SimConfig, Simulation, next_tick
 from mailbot_sim.world import World
 
 
@@ -175,7 +175,9 @@ class SimNode:
             rospy.loginfo(f"mailbot_sim: {'docked' if self.robot.docked else 'undocked'} at "
                           f"t={self.sim.time:.1f} s, charge {self.robot.charge_ratio:.3f}")
         if self.sim.time + 1e-9 >= self._next_tf:
-            self._next_tf = self.sim.time + self.tf_period
+            # on the period's grid, as the sensors: from this tick, ticks coarser than the
+            # period (x10: 20 ms) stretched the 50 ms tf period to 60 ms
+            self._next_tf = next_tick(self._next_tf, self.tf_period, self.sim.time)
             self.publish_tf(stamp)
 
     def _on_odom(self, msg: Odometry) -> None:
