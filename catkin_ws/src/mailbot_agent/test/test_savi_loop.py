@@ -264,3 +264,63 @@ def test_latched_perceptions_refuse_a_useless_age():
     from mailbot_agent.savi import LatchedPerceptions
     with pytest.raises(ValueError, match="max_age"):
         LatchedPerceptions(max_age=0.0)
+
+
+# -- whether the agent keeps up: arrivals per cycle and how long the first one waited ----------------
+
+def test_take_batch_counts_arrivals_and_the_wait_of_the_oldest():
+    now = [10.0]
+    q = PerceptionQueue(clock=lambda: now[0])
+    q.put("a(1)")
+    now[0] = 10.03
+    q.put("b(1)")
+    now[0] = 10.05
+    b = q.take_batch()
+    assert b.texts == ["a(1)", "b(1)"] and b.arrived == 2 and b.oldest_age == pytest.approx(0.05)
+    q.put("c(1)")
+    b = q.take_batch()
+    assert b.arrived == 1 and b.oldest_age == pytest.approx(0.0)
+
+
+def test_latched_batch_counts_only_what_arrived_since_the_last_take():
+    from mailbot_agent.savi import LatchedPerceptions
+    now = [0.0]
+    q = LatchedPerceptions(max_age=0.25, clock=lambda: now[0])
+    q.put("line(center)", "/sensor_node")
+    q.put("battery(ok)", "/battery_translator")
+    q.take_batch()
+    now[0] = 0.1
+    q.put("battery(low)", "/battery_translator")
+    now[0] = 0.12
+    b = q.take_batch()
+    # both are perceived (the line is latched), but one message arrived, 20 ms before the take
+    assert b.texts == ["line(center)", "battery(low)"] and b.arrived == 1
+    assert b.oldest_age == pytest.approx(0.02)
+
+
+def test_cycle_report_says_how_many_messages_arrived_and_how_long_the_first_waited(tmp_path):
+    path = tmp_path / "prog.asl"
+    path.write_text("")
+    now = [5.0]
+    q = PerceptionQueue(clock=lambda: now[0])
+    loop = SaviLoop(build_agent(path, "0", ("user",), [].append, [].append), q)
+    q.put("a(1)")
+    now[0] = 5.25
+    q.put("a(2)")
+    now[0] = 5.5
+    q.put("a(3)")
+    r = loop.step(timeout=1)
+    assert r.arrived == 3 and r.messages == 3 and r.oldest_age_ms == pytest.approx(500.0)
+
+
+def test_performance_message_is_json_with_the_perception_fields(tmp_path):
+    import json
+    from mailbot_agent.savi import performance_message
+    loop, q, _, _, _ = make(tmp_path, "+go(N) <- act(N); act(N+10).\n")
+    loop.cycle_while_busy = True
+    q.put("go(1)")
+    first = json.loads(performance_message(loop.step(timeout=1)))
+    assert first["perceptions"] == 1 and first["oldest_age_ms"] >= 0.0 and first["ms"] >= 0.0
+    # a cycle_while_busy cycle took no perception: nothing waited, and it says so (null, not 0)
+    busy = json.loads(performance_message(loop.step(timeout=1)))
+    assert busy["perceptions"] == 0 and busy["oldest_age_ms"] is None

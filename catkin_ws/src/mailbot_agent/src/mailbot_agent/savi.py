@@ -8,15 +8,18 @@ what the agent sees and what leaves it is here and unit-tested without a master:
   that arrived since the previous cycle; their literals together are that cycle's percepts (so a
   sensor that did not publish since the last cycle is not perceived: SAVI's semantics, which the
   paper's section 8.2 discusses). With nothing arrived, `take` blocks until something does or the
-  queue is closed: no spinning.
+  queue is closed: no spinning. It also says how many messages a cycle took and how long the first
+  of them had waited, which is what tells whether the agent kept up with its sensors.
 * `Inbox`: messages for `BROADCAST` or the agent's name, from trusted senders, parsed; the rest is
   dropped (untrusted senders and malformed strings with a warning).
 * `SaviArchitecture`: an action is published and reported successful at once; `.send` and
   `.broadcast` publish the message text.
-* `SaviLoop`: one cycle = take perceptions, run Jason's reasoning cycle, report its wall-clock length.
+* `SaviLoop`: one cycle = take perceptions, run Jason's reasoning cycle, report its wall-clock length
+  (`performance_message`: the `reasoningPerformance` text).
 """
 from __future__ import annotations
 
+import json
 import logging
 import threading
 import time
@@ -37,19 +40,40 @@ def split_literals(text: str) -> List[str]:
     return text.split()
 
 
-class PerceptionQueue:
-    """Perception messages from any number of threads; `take()` drains them all at once, in arrival order."""
+@dataclass(frozen=True)
+class Batch:
+    """What one take hands to a cycle."""
+    texts: List[str]              # the messages the cycle perceives
+    arrived: int                  # perception messages that arrived since the previous take
+    oldest_age: Optional[float]   # s the first of those had waited at the take (queue's clock)
 
-    def __init__(self) -> None:
-        self._items: Deque[str] = deque()
+
+class PerceptionQueue:
+    """Perception messages from any number of threads; `take()` drains them all at once, in arrival order.
+
+    `clock` stamps arrivals (the node gives ROS time, so ages compare with the bag's periods).
+    """
+
+    def __init__(self, clock: Callable[[], float] = time.monotonic) -> None:
+        self.clock = clock
+        self._items: Deque[Tuple[float, str]] = deque()   # (arrival time, text)
         self._cond = threading.Condition()
         self._closed = False
 
     def put(self, text: str, source: str = "") -> None:
         """Queue one message; `source` (its publisher) matters only to LatchedPerceptions."""
         with self._cond:
-            self._items.append(text)
+            now = self.clock()
+            self._remember(source, now, text)
+            self._items.append((now, text))
             self._cond.notify()
+
+    def _remember(self, source: str, now: float, text: str) -> None:
+        """Hook for LatchedPerceptions: what else to keep of an arrival."""
+
+    def _perceived(self, now: float) -> List[str]:
+        """What a cycle taking now perceives: every message since the last take."""
+        return [text for _, text in self._items]
 
     def close(self) -> None:
         """Wake a blocked `take` for good (shutdown); later takes return None at once."""
@@ -69,12 +93,18 @@ class PerceptionQueue:
 
         Returns None when closed, or when `timeout` (seconds) passes with nothing queued.
         """
+        batch = self.take_batch(timeout)
+        return None if batch is None else batch.texts
+
+    def take_batch(self, timeout: Optional[float] = None) -> Optional[Batch]:
+        """As `take`, with how many messages arrived and how long the oldest of them waited."""
         with self._cond:
             if not self._items and not self._closed:
                 self._cond.wait_for(lambda: self._items or self._closed, timeout)
             if self._closed or not self._items:
                 return None
-            batch = list(self._items)
+            now = self.clock()
+            batch = Batch(self._perceived(now), len(self._items), max(0.0, now - self._items[0][0]))
             self._items.clear()
             return batch
 
@@ -92,29 +122,18 @@ class LatchedPerceptions(PerceptionQueue):
     """
 
     def __init__(self, max_age: float, clock: Callable[[], float] = time.monotonic) -> None:
-        super().__init__()
+        super().__init__(clock)
         if max_age <= 0:
             raise ValueError(f"max_age must be positive, not {max_age}")
         self.max_age = max_age
-        self.clock = clock
         self._latest: dict = {}   # source -> (arrival time, text); dicts keep first-seen order
 
-    def put(self, text: str, source: str = "") -> None:
-        with self._cond:
-            self._latest[source] = (self.clock(), text)
-            self._items.append(text)
-            self._cond.notify()
+    def _remember(self, source: str, now: float, text: str) -> None:
+        self._latest[source] = (now, text)
 
-    def take(self, timeout: Optional[float] = None) -> Optional[List[str]]:
-        """The latest fresh message of each publisher, once something new arrived (waiting for it)."""
-        with self._cond:
-            if not self._items and not self._closed:
-                self._cond.wait_for(lambda: self._items or self._closed, timeout)
-            if self._closed or not self._items:
-                return None
-            self._items.clear()
-            now = self.clock()
-            return [text for t, text in self._latest.values() if now - t <= self.max_age]
+    def _perceived(self, now: float) -> List[str]:
+        """The latest fresh message of each publisher (a take still waits for something new)."""
+        return [text for t, text in self._latest.values() if now - t <= self.max_age]
 
 
 class Inbox:
@@ -211,6 +230,21 @@ class CycleReport:
     actions: Tuple[str, ...]
     sent: Tuple[str, ...]
     ms: float
+    # Whether the agent keeps up: perception messages that arrived since the previous cycle (with
+    # LatchedPerceptions, not the same as `messages`), and how long the first of them had waited
+    # when this cycle took them (None when none arrived: a cycle_while_busy cycle).
+    arrived: int = 0
+    oldest_age_ms: Optional[float] = None
+
+
+def rounded_ms(ms: Optional[float]) -> Optional[float]:
+    return None if ms is None else round(ms, 3)
+
+
+def performance_message(r: CycleReport) -> str:
+    """A cycle's `reasoningPerformance` text: JSON, so that the bare length older nodes published
+    (``0.084``) still reads as a number and the perception fields can be told apart from their absence."""
+    return json.dumps({"ms": rounded_ms(r.ms), "perceptions": r.arrived, "oldest_age_ms": rounded_ms(r.oldest_age_ms)})
 
 
 class SaviLoop:
@@ -235,18 +269,28 @@ class SaviLoop:
     def step(self, timeout: Optional[float] = None) -> Optional[CycleReport]:
         """One cycle (after waiting for perceptions); None if closed or timed out before any arrived."""
         if self.cycle_while_busy and self.busy() and not self.perceptions.closed:
-            return self.cycle(self.perceptions.take(0))
-        batch = self.perceptions.take(timeout)
+            return self._cycle_on(self.perceptions.take_batch(0))
+        batch = self.perceptions.take_batch(timeout)
         if batch is None:
             return None
-        return self.cycle(batch)
+        return self._cycle_on(batch)
+
+    def _cycle_on(self, batch: Optional[Batch]) -> CycleReport:
+        if batch is None:
+            return self.cycle(None)
+        age = None if batch.oldest_age is None else batch.oldest_age * 1000.0
+        return self.cycle(batch.texts, batch.arrived, age)
 
     def busy(self) -> bool:
         C = self.agent.C
         return bool(C.E or C.I or C.MB or C.FA or C.AI is not None or len(self.arch.inbox))
 
-    def cycle(self, messages: Optional[Sequence[str]]) -> CycleReport:
-        """One reasoning cycle on these perception messages (None: no belief update, as Jason's null)."""
+    def cycle(self, messages: Optional[Sequence[str]], arrived: Optional[int] = None,
+              oldest_age_ms: Optional[float] = None) -> CycleReport:
+        """One reasoning cycle on these perception messages (None: no belief update, as Jason's null).
+
+        `arrived` defaults to the number of messages (a replay hands each cycle what it took).
+        """
         literals = None if messages is None else [lit for text in messages for lit in split_literals(text)]
         self.arch.percepts = literals
         # Wall time on purpose: under /use_sim_time this is still the reasoning's own cost.
@@ -256,7 +300,8 @@ class SaviLoop:
         arch = self.arch
         report = CycleReport(self.agent.cycle, len(messages or ()), tuple(literals or ()),
                              tuple(str(m) for m in arch.mail),
-                             tuple(arch.acted), tuple(arch.sent), ms)
+                             tuple(arch.acted), tuple(arch.sent), ms,
+                             len(messages or ()) if arrived is None else arrived, oldest_age_ms)
         arch.mail, arch.acted, arch.sent = [], [], []
         if self.on_cycle is not None:
             self.on_cycle(report)

@@ -22,10 +22,15 @@
 :Publishes:
     actions (std_msgs/String): each action when the agent executes it (reported successful at once).
     outbox (std_msgs/String): ``.send``/``.broadcast`` messages, e.g. ``<mid1,0,tell,BROADCAST,...>``.
-    reasoningPerformance (std_msgs/String): each cycle's length in milliseconds (wall time, also
-        under /use_sim_time: it is the reasoning's own cost), e.g. ``0.084``.
+    reasoningPerformance (std_msgs/String): one JSON object per cycle, e.g.
+        ``{"ms": 0.084, "perceptions": 1, "oldest_age_ms": 3.0}``: ``ms`` the cycle's length (wall
+        time, also under /use_sim_time: it is the reasoning's own cost); ``perceptions`` the
+        perception messages that arrived since the previous cycle; ``oldest_age_ms`` how long the
+        first of them had waited when the cycle took them, in ROS time (simulated under
+        /use_sim_time, as the bag's stamps), null when none arrived. Bags recorded before these
+        fields carry the bare length (``0.084``), which is also JSON.
     ~cycles (std_msgs/String): with ~publish_cycles, one JSON object per cycle
-        (cycle, messages, percepts, mail, actions, sent, ms).
+        (cycle, messages, arrived, oldest_age_ms, percepts, mail, actions, sent, ms).
 """
 import gc
 import json
@@ -35,7 +40,8 @@ import rospy
 from std_msgs.msg import String
 
 from jasonpy import AslSyntaxError
-from mailbot_agent.savi import CycleReport, LatchedPerceptions, PerceptionQueue, SaviLoop, build_agent
+from mailbot_agent.savi import (CycleReport, LatchedPerceptions, PerceptionQueue, SaviLoop, build_agent,
+                                performance_message, rounded_ms)
 
 
 def _publisher(topic: str) -> rospy.Publisher:
@@ -75,7 +81,7 @@ class Reasoner:
                             warn=rospy.logwarn, info=rospy.loginfo, debug=rospy.logdebug)
         mode = str(rospy.get_param("~perception_mode", "savi"))
         if mode == "savi":
-            self.queue = PerceptionQueue()
+            self.queue = PerceptionQueue(rospy.get_time)
         elif mode == "latched":
             self.queue = LatchedPerceptions(float(rospy.get_param("~latch_max_age", 0.25)), rospy.get_time)
         else:
@@ -98,9 +104,10 @@ class Reasoner:
             rospy.logdebug(f"not published ({exc}): {text}")
 
     def _on_cycle(self, r: CycleReport) -> None:
-        self._publish(self.pub_perf, f"{r.ms:.3f}")
+        self._publish(self.pub_perf, performance_message(r))
         if self.pub_cycles is not None:
             self._publish(self.pub_cycles, json.dumps({"cycle": r.cycle, "messages": r.messages,
+                                                       "arrived": r.arrived, "oldest_age_ms": rounded_ms(r.oldest_age_ms),
                                                        "percepts": list(r.percepts), "mail": list(r.mail),
                                                        "actions": list(r.actions), "sent": list(r.sent),
                                                        "ms": round(r.ms, 3)}))
