@@ -97,7 +97,9 @@ def test_conformance_scenario_through_ros(conformance_dir, nodes, wait, graph, n
     # what actually went out on `actions`, in order
     assert wait(lambda: len(graph.actions) >= len(golden_actions), 5)
     assert graph.actions == [g.split(" action ", 1)[1] for g in golden_actions]
-    assert all(float(p) >= 0 for p in graph.perf)
+    # one message per cycle (each line waited for its cycle), which had waited a non-negative time
+    perf = [json.loads(p) for p in graph.perf]
+    assert all(p["ms"] >= 0 and p["perceptions"] == 1 and p["oldest_age_ms"] >= 0 for p in perf), perf
 
 
 def test_burst_of_perceptions_loses_nothing_and_keeps_order(nodes, wait, rospy_node, tmp_path):
@@ -123,7 +125,13 @@ def _burst(nodes, wait, graph, asl):
     assert [lit for r in reports for lit in r["percepts"]] == [f"b({i})" for i in range(n)]
     assert sum(r["messages"] for r in reports) == n
     assert len(reports) < n, "every message got its own cycle: this was not a burst"
-    assert len(graph.perf) == len(reports)
+    assert wait(lambda: len(graph.perf) >= len(reports), 5)
+    perf = [json.loads(p) for p in graph.perf]
+    assert len(perf) == len(reports)
+    # reasoningPerformance says what each cycle took, and that messages waited for the slow agent
+    assert [p["perceptions"] for p in perf] == [r["arrived"] for r in reports] == [r["messages"] for r in reports]
+    assert sum(p["perceptions"] for p in perf) == n
+    assert any(p["perceptions"] > 1 and p["oldest_age_ms"] > 0 for p in perf)
 
 
 def _feed(graph, text, stop, period=0.02):

@@ -1,4 +1,5 @@
 """Unit tests of mission_log: the section 6.4 statistics from timestamped agent-topic messages."""
+import json
 import math
 
 import pytest
@@ -56,16 +57,42 @@ def test_perception_period_and_cycle_lengths():
     assert s.perception_period_median_ms == pytest.approx(50.0)
     assert s.cycles == 4
     assert s.cycle_length_median_ms == pytest.approx(0.042)
-    assert s.reasoner_kept_up is True
     assert s.topics_seen == ("perceptions", "reasoningPerformance")
+    # bare lengths (an older reasoner): what the cycles took is not known, and not made up
+    assert s.cycles_without_perception_fields == 4 and not s.perception_fields_recorded
+    assert s.perceptions_per_cycle.p50 is None and s.oldest_perception_age_ms.max is None
 
 
-def test_reasoner_slower_than_perceptions_did_not_keep_up():
+def test_cycles_say_how_many_perceptions_they_took_and_how_long_the_oldest_waited():
     log = MissionLog()
-    for i in range(5):
-        log.add(0.01 * i, "perceptions", "line(center)")
-        log.add(0.01 * i, "reasoningPerformance", 100.0 + i)
-    assert log.summary().reasoner_kept_up is False
+    taken = [1] * 97 + [3, 5, 0]
+    ages = [float(i) for i in range(97)] + [250.0, 400.0, None]
+    for i, (n, age) in enumerate(zip(taken, ages)):
+        log.add(0.01 * i, "reasoningPerformance", json.dumps({"ms": 0.05, "perceptions": n, "oldest_age_ms": age}))
+    s = log.summary()
+    assert s.cycles == 100 and s.cycles_without_perception_fields == 0 and s.perception_fields_recorded
+    per, age = s.perceptions_per_cycle, s.oldest_perception_age_ms
+    assert (per.n, per.p50, per.p99, per.max) == (100, 1, 3, 5)
+    assert per.mean == pytest.approx(105 / 100)
+    # the cycle that took nothing has no age: 99 ages, nearest-rank p99 is the 99th smallest
+    assert (age.n, age.p50, age.p99, age.max) == (99, 49.0, 400.0, 400.0)
+    assert s.cycle_length_median_ms == pytest.approx(0.05)
+
+
+@pytest.mark.parametrize("fields, reason", [
+    ({"perceptions": 1, "oldest_age_ms": 1.0}, "cycle length"),
+    ({"ms": -1, "perceptions": 1, "oldest_age_ms": 1.0}, "cycle length"),
+    ({"ms": 0.1, "perceptions": -1, "oldest_age_ms": 1.0}, "perceptions"),
+    ({"ms": 0.1, "perceptions": 1.5, "oldest_age_ms": 1.0}, "perceptions"),
+    ({"ms": 0.1, "perceptions": True, "oldest_age_ms": 1.0}, "perceptions"),
+    ({"ms": 0.1, "perceptions": 2, "oldest_age_ms": "soon"}, "oldest_age_ms"),
+    ({"ms": 0.1, "perceptions": 2, "oldest_age_ms": None}, "oldest_age_ms"),
+])
+def test_bad_perception_fields_are_malformed_not_counted(fields, reason):
+    log = MissionLog()
+    log.add(0.0, "reasoningPerformance", json.dumps(fields))
+    s = log.summary()
+    assert s.cycles == 0 and len(s.malformed) == 1 and reason in s.malformed[0].reason
 
 
 def test_plan_usage_goals_milestones_and_counts():
@@ -159,7 +186,7 @@ def test_path_distance_and_missing_topics():
     assert s.distance_m == pytest.approx(9.0)
     assert s.duration_s == pytest.approx(2.0)
     assert "actions" not in s.missing() and "perceptions" in s.missing()
-    assert s.perception_period_median_ms is None and s.reasoner_kept_up is None
+    assert s.perception_period_median_ms is None and not s.perception_fields_recorded
 
 
 def test_empty_log_summary():

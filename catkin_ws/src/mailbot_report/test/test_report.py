@@ -1,4 +1,5 @@
 """Tests of the bag report: bags written here with rosbags, figures' numbers, PNGs, missing topics, the CLI."""
+import json
 import math
 import subprocess
 
@@ -21,6 +22,9 @@ FIGS = ("fig7_perception_period.png", "fig8_cycle_length.png", "fig9_plan_usage.
 PERIOD_S = 0.1
 N_PERCEPTIONS = 50                     # + one start-up perception 3 s earlier (an outlier)
 CYCLES = [0.040, 0.044] * 20 + [5.0]   # 5.0 ms is the outlier to remove; median of the rest 0.042
+# what each cycle took (reasoningPerformance's JSON fields); the last one took none (null age)
+TAKEN = [1, 2] * 20 + [0]
+AGES_MS = [5.0, 20.0] * 20 + [None]
 ACTIONS = (["setDestination(post1)"] + ["drive(forward)"] * 10 + ["drive(spiral)"] * 3
            + ["drive(forward)"] + ["drive(spiral)"] * 2 + ["turn(left)", "drive(forward)", "station(dock)"])
 PLANS = (["collectAndDeliverMail(receivedMission,post1,post4)", "collectMail(goingToSender,post1)",
@@ -53,8 +57,9 @@ def _tf(t, parent, child, x, y, yaw):
     return TS.serialize_ros1(M(transforms=[tr]), M.__msgtype__)
 
 
-def write_bag(path, delivered=True, topics=None, cycle_type="String", malformed=True):
-    """A mission bag with known content; `topics` limits which topics it has."""
+def write_bag(path, delivered=True, topics=None, cycle_type="String", malformed=True, bare_cycles=False):
+    """A mission bag with known content; `topics` limits which topics it has. Cycles are the reasoner's
+    JSON, or with `bare_cycles` (or a numeric `cycle_type`) the bare length of an older reasoner."""
     records = []  # (t, topic, msgtype, raw)
 
     def put(t, topic, msgtype, raw):
@@ -66,7 +71,12 @@ def write_bag(path, delivered=True, topics=None, cycle_type="String", malformed=
     for i in range(N_PERCEPTIONS):
         put(T0 + PERIOD_S * i, "/perceptions", S, _string("line(center) direction(post1,forward)"))
     for i, ms in enumerate(CYCLES):
-        raw = _string(f"{ms}") if cycle_type == "String" else _float(ms, cycle_type)
+        if cycle_type != "String":
+            raw = _float(ms, cycle_type)
+        elif bare_cycles:
+            raw = _string(f"{ms}")
+        else:
+            raw = _string(json.dumps({"ms": ms, "perceptions": TAKEN[i], "oldest_age_ms": AGES_MS[i]}))
         put(T0 + 0.1 * i + 0.01, "reasoningPerformance", f"std_msgs/msg/{cycle_type}", raw)
     for i, a in enumerate(ACTIONS):
         put(T0 + 0.2 * i + 0.02, "/actions", S, _string(a))
@@ -144,14 +154,26 @@ def test_summary_key_values(full_report):
     assert kv["delivered"] == "true"
     assert kv["watchdog_overflows"] == "1"
     assert kv["spiral_searches"] == "2"
-    assert kv["reasoner_kept_up"] == "true"
+    # what the cycles took: 60 messages in 41 cycles; the oldest waited 5 or 20 ms
+    assert float(kv["perception_messages_per_cycle_mean"]) == pytest.approx(60 / 41, rel=1e-5)
+    assert (kv["perception_messages_per_cycle_p50"], kv["perception_messages_per_cycle_p99"],
+            kv["perception_messages_per_cycle_max"]) == ("1", "2", "2")
+    assert (kv["oldest_perception_age_ms_p50"], kv["oldest_perception_age_ms_p99"],
+            kv["oldest_perception_age_ms_max"]) == ("5", "20", "20")
+    assert kv["cycles_without_perception_fields"] == "0"
+    assert "reasoner_kept_up" not in kv
     assert kv["top_plan"] == "followPath(center)"
     assert kv["top_action"] == "drive(forward)"
     assert kv["malformed"] == "2"
     assert kv["missing_topics"] == "none"
     assert text.splitlines()[0].startswith("perception_period_median_ms: ")
     # the paper's observations, measured
-    assert "kept up" in text and "!followPath(center) 42.9%" in text
+    assert "under the median perception period (100 ms), so the reasoner kept up" in text
+    assert "!followPath(center) 42.9%" in text
+    # Figure 8's caption, in the summary under the figure
+    caption = text.split("](fig8_cycle_length.png)\n")[1].splitlines()[0]
+    assert caption == ("  41 cycles; perception messages per cycle: mean 1.46, p50 1, p99 2, max 2; "
+                       "oldest perception's age at cycle start: p50 5 ms, p99 20 ms, max 20 ms.")
     assert "fired 1 time." in text and "2 searches, 5 drive(spiral) actions" in text
     assert "`drive(`" in text  # the malformed action is listed
 
@@ -165,6 +187,34 @@ def test_pngs_are_written_and_are_images(full_report):
         with Image.open(path) as im:
             assert im.format == "PNG" and im.size[0] > 100 and im.size[1] > 100
         assert f"]({name})" in summary.read_text()
+
+
+def test_a_bag_of_bare_cycle_lengths_says_the_perception_fields_are_not_recorded(tmp_path):
+    bag = write_bag(tmp_path / "old.bag", bare_cycles=True)
+    s, figures, summary = write_report(bag, tmp_path / "out")
+    text = summary.read_text()
+    kv = parse_key_values(text)
+    assert float(kv["cycle_length_median_ms"]) == pytest.approx(0.042)
+    assert kv["cycles_without_perception_fields"] == str(len(CYCLES))
+    for key in ("perception_messages_per_cycle_mean", "perception_messages_per_cycle_p99",
+                "oldest_perception_age_ms_p50", "oldest_perception_age_ms_max"):
+        assert kv[key] == "none", key
+    assert "Whether the reasoner kept up is not known from this bag" in text
+    assert "fig8_cycle_length.png" in figures
+    assert "perception messages per cycle and their wait not recorded" in text.split("## Figures")[1]
+    assert kv["malformed"] == "2"      # the bare lengths are not malformed: only the planted two
+
+
+def test_a_reasoner_whose_perceptions_wait_a_whole_period_did_not_keep_up(tmp_path):
+    from mailbot_report.mission_log import MissionLog
+    from mailbot_report.report import observations
+    log = MissionLog()
+    for i in range(20):
+        log.add(0.1 * i, "perceptions", "line(center)")
+        log.add(0.1 * i + 0.05, "reasoningPerformance", json.dumps({"ms": 150.0, "perceptions": 2,
+                                                                    "oldest_age_ms": 150.0}))
+    text = "\n".join(observations(log.summary()))
+    assert "so perceptions queued between cycles" in text and "kept up" not in text
 
 
 def test_float64_cycle_lengths_and_not_delivered(tmp_path):

@@ -5,7 +5,8 @@ the same way::
 
     log = MissionLog()
     log.add(12.30, "perceptions", "line(center) postPoint(post3,post2)")
-    log.add(12.31, "reasoningPerformance", "0.042")        # cycle length in ms (str or number)
+    log.add(12.31, "reasoningPerformance", '{"ms": 0.042, "perceptions": 1, "oldest_age_ms": 2.0}')
+    log.add(12.32, "reasoningPerformance", "0.042")        # an older reasoner's bare length (ms)
     log.add(12.31, "actions", "drive(forward)")
     log.add(12.31, "outbox", "<mid7,0,tell,BROADCAST,followPath(center)>")
     log.add(12.40, "battery/charge_ratio", 0.83)
@@ -28,11 +29,19 @@ Definitions (what the report's numbers mean):
   `spiral_actions` counts the actions themselves;
 - watchdog overflow: an execution of goTo's watchdogOverflow plan;
 - delivered: a `mailUpdate(delivered, ...)` milestone was sent;
-- reasoner kept up: the median cycle length is not longer than the median perception period, so
-  each perception message gets a cycle of its own (otherwise perceptions queue between cycles).
+- perception messages per cycle: the `perceptions` field of each cycle's `reasoningPerformance`,
+  the messages that arrived since the previous cycle (1 when every message gets a cycle of its own);
+- oldest perception's age: its `oldest_age_ms` field, how long the first of those messages had
+  waited when the cycle took them, in ROS time (simulated time in a simulator bag, like the bag's
+  stamps), over the cycles that took at least one. Together they say whether the agent kept up: an
+  age well under the perception period means no message waited for a busy reasoner. A bag from a
+  reasoner that published only the bare cycle length has neither (`None`, never a made-up value);
+  `cycles_without_perception_fields` counts such cycles;
+- p50 / p99: nearest-rank percentiles.
 """
 from __future__ import annotations
 
+import json
 import math
 import statistics
 from collections import Counter
@@ -99,6 +108,26 @@ class Outliers:
 
 
 @dataclass(frozen=True)
+class Spread:
+    """Nearest-rank percentiles of some values (all None when there are none)."""
+    n: int
+    mean: Optional[float]
+    p50: Optional[float]
+    p99: Optional[float]
+    max: Optional[float]
+
+
+def spread(values: Sequence[float]) -> Spread:
+    xs = sorted(values)
+    if not xs:
+        return Spread(0, None, None, None, None)
+
+    def rank(q: float) -> float:
+        return xs[max(0, math.ceil(q * len(xs)) - 1)]
+    return Spread(len(xs), sum(xs) / len(xs), rank(0.5), rank(0.99), xs[-1])
+
+
+@dataclass(frozen=True)
 class MissionSummary:
     start: Optional[float]
     end: Optional[float]
@@ -107,6 +136,9 @@ class MissionSummary:
     perception_periods_ms: Outliers
     cycles: int
     cycle_lengths_ms: Outliers
+    perceptions_per_cycle: Spread              # over the cycles that say how many they took
+    oldest_perception_age_ms: Spread           # over the cycles that took at least one
+    cycles_without_perception_fields: int      # bare-length cycles (an older reasoner)
     actions: int
     actions_by_kind: Dict[str, int]            # most used first
     plan_executions: int
@@ -143,9 +175,9 @@ class MissionSummary:
         return self.cycle_lengths_ms.median
 
     @property
-    def reasoner_kept_up(self) -> Optional[bool]:
-        p, c = self.perception_period_median_ms, self.cycle_length_median_ms
-        return None if p is None or c is None else c <= p
+    def perception_fields_recorded(self) -> bool:
+        """Whether the bag's cycles say how many perceptions they took (a newer reasoner's)."""
+        return self.perceptions_per_cycle.n > 0
 
     def missing(self, topics: Sequence[str] = AGENT_TOPICS) -> List[str]:
         return [t for t in topics if t not in self.topics_seen]
@@ -190,6 +222,9 @@ class MissionLog:
     _seen: Dict[str, int] = field(default_factory=dict)
     _perception_times: List[float] = field(default_factory=list)
     _cycle_ms: List[float] = field(default_factory=list)
+    _cycle_perceptions: List[int] = field(default_factory=list)
+    _cycle_ages_ms: List[float] = field(default_factory=list)
+    _bare_cycles: int = 0
     _actions: List[Tuple[float, str]] = field(default_factory=list)
     _plans: List[Tuple[float, str, str]] = field(default_factory=list)
     _milestones: List[Milestone] = field(default_factory=list)
@@ -230,13 +265,32 @@ class MissionLog:
         self._perception_times.append(t)
 
     def _cycle(self, t: float, topic: str, value: Value) -> None:
+        """A bare cycle length in ms (older reasoners, numeric topics) or the JSON object of a newer one."""
+        fields = None
         try:
             ms = float(value)
         except (TypeError, ValueError):
-            return self._bad(t, topic, value, "cycle length is not a number")
-        if not math.isfinite(ms) or ms < 0:
+            fields = _json_object(value)
+            if fields is None:
+                return self._bad(t, topic, value, "neither a cycle length nor a JSON object")
+            ms = fields.get("ms")
+        if not _non_negative(ms):
             return self._bad(t, topic, value, "cycle length is not a finite non-negative number")
-        self._cycle_ms.append(ms)
+        if fields is None or "perceptions" not in fields:
+            self._bare_cycles += 1
+            self._cycle_ms.append(float(ms))
+            return
+        n, age = fields["perceptions"], fields.get("oldest_age_ms")
+        if type(n) is not int or n < 0:
+            return self._bad(t, topic, value, "perceptions is not a whole number >= 0")
+        if age is not None and not _non_negative(age):
+            return self._bad(t, topic, value, "oldest_age_ms is not a finite non-negative number or null")
+        if n > 0 and age is None:
+            return self._bad(t, topic, value, "perceptions taken but no oldest_age_ms")
+        self._cycle_ms.append(float(ms))
+        self._cycle_perceptions.append(n)
+        if n > 0:
+            self._cycle_ages_ms.append(float(age))
 
     def _action(self, t: float, topic: str, value: Value) -> None:
         term = self._term(t, topic, value)
@@ -312,6 +366,9 @@ class MissionLog:
             perception_periods_ms=remove_outliers(periods),
             cycles=len(self._cycle_ms),
             cycle_lengths_ms=remove_outliers(self._cycle_ms),
+            perceptions_per_cycle=spread(self._cycle_perceptions),
+            oldest_perception_age_ms=spread(self._cycle_ages_ms),
+            cycles_without_perception_fields=self._bare_cycles,
             actions=len(kinds),
             actions_by_kind=dict(Counter(kinds).most_common()),
             plan_executions=len(self._plans),
@@ -346,6 +403,18 @@ class MissionLog:
             name, start = new, t
         out.append(Phase(name, start, self._t1))
         return tuple(out)
+
+
+def _json_object(value: Value) -> Optional[dict]:
+    try:
+        d = json.loads(str(value))
+    except ValueError:
+        return None
+    return d if isinstance(d, dict) else None
+
+
+def _non_negative(x) -> bool:
+    return type(x) in (int, float) and math.isfinite(x) and x >= 0
 
 
 _HANDLERS = {

@@ -18,11 +18,12 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+import textwrap
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Dict, List, Optional, Sequence, Tuple
 
-from .mission_log import AGENT_TOPICS, PHASES, MissionLog, MissionSummary, normalise_topic
+from .mission_log import AGENT_TOPICS, PHASES, MissionLog, MissionSummary, Spread, normalise_topic
 
 POSE_TOPICS = ("tf", "tf_static", "odom")
 FIGURES = {  # file name -> (what it shows, the topics it needs)
@@ -143,8 +144,9 @@ def _figure(width: float = 6.4, height: float = 4.0):
     return Figure(figsize=(width, height), dpi=100, layout="tight")
 
 
-def _histogram(values: Sequence[float], title: str, xlabel: str, out: Path, removed: int) -> Path:
-    fig = _figure()
+def _histogram(values: Sequence[float], title: str, xlabel: str, out: Path, removed: int,
+               caption: str = "") -> Path:
+    fig = _figure(height=4.6 if caption else 4.0)
     ax = fig.add_subplot()
     ax.hist(values, bins=min(40, max(5, int(math.sqrt(len(values))) + 1)), color="tab:blue",
             edgecolor="white")
@@ -153,6 +155,8 @@ def _histogram(values: Sequence[float], title: str, xlabel: str, out: Path, remo
     ax.set_ylabel("count")
     ax.text(0.98, 0.95, f"n = {len(values)}, outliers removed = {removed}", ha="right", va="top",
             transform=ax.transAxes, fontsize=8)
+    if caption:
+        fig.supxlabel(textwrap.fill(caption, 110), fontsize=7)
     fig.savefig(out)
     return out
 
@@ -186,7 +190,29 @@ def fig_cycle_length(s: MissionSummary, out: Path) -> Optional[Path]:
     c = s.cycle_lengths_ms
     if not c.kept:
         return None
-    return _histogram(c.kept, "Reasoning-cycle length", "cycle length (ms)", out, len(c.removed))
+    return _histogram(c.kept, "Reasoning-cycle length", "cycle length (ms)", out, len(c.removed),
+                      cycle_caption(s))
+
+
+def _spread_text(x: Spread, unit: str = "") -> str:
+    return f"p50 {x.p50:.4g}{unit}, p99 {x.p99:.4g}{unit}, max {x.max:.4g}{unit}"
+
+
+def kept_up_text(s: MissionSummary) -> str:
+    """Whether the agent kept up with its perceptions, from what the cycles took and how long it waited."""
+    if not s.perception_fields_recorded:
+        return ("perception messages per cycle and their wait not recorded (this bag's "
+                "reasoningPerformance carries only the cycle length)")
+    per, age = s.perceptions_per_cycle, s.oldest_perception_age_ms
+    text = f"perception messages per cycle: mean {per.mean:.3g}, {_spread_text(per)}"
+    if age.n:
+        text += f"; oldest perception's age at cycle start: {_spread_text(age, ' ms')}"
+    return text
+
+
+def cycle_caption(s: MissionSummary) -> str:
+    """Figure 8's caption: the cycle lengths beside what says whether the agent kept up."""
+    return f"{s.cycles} cycles; {kept_up_text(s)}."
 
 
 def fig_plan_usage(s: MissionSummary, out: Path) -> Optional[Path]:
@@ -283,7 +309,7 @@ def key_values(s: MissionSummary, missing: Sequence[str], figures: Sequence[str]
     p, c = s.perception_periods_ms, s.cycle_lengths_ms
     top_plan = next(iter(s.plan_usage), None)
     top_action = next(iter(s.actions_by_kind), None)
-    kept = s.reasoner_kept_up
+    per, age = s.perceptions_per_cycle, s.oldest_perception_age_ms
     return [
         ("perception_period_median_ms", _num(p.median)),
         ("cycle_length_median_ms", _num(c.median)),
@@ -298,7 +324,14 @@ def key_values(s: MissionSummary, missing: Sequence[str], figures: Sequence[str]
         ("cycle_outliers_removed", str(len(c.removed))),
         ("cycle_length_min_ms", _num(min(c.kept) if c.kept else None)),
         ("cycle_length_max_ms", _num(max(c.kept) if c.kept else None)),
-        ("reasoner_kept_up", "none" if kept is None else str(kept).lower()),
+        ("perception_messages_per_cycle_mean", _num(per.mean)),
+        ("perception_messages_per_cycle_p50", _num(per.p50)),
+        ("perception_messages_per_cycle_p99", _num(per.p99)),
+        ("perception_messages_per_cycle_max", _num(per.max)),
+        ("oldest_perception_age_ms_p50", _num(age.p50)),
+        ("oldest_perception_age_ms_p99", _num(age.p99)),
+        ("oldest_perception_age_ms_max", _num(age.max)),
+        ("cycles_without_perception_fields", str(s.cycles_without_perception_fields)),
         ("plan_executions", str(s.plan_executions)),
         ("top_plan", "none" if top_plan is None else f"{top_plan[0]}({top_plan[1]})"),
         ("top_action", top_action or "none"),
@@ -342,14 +375,7 @@ def observations(s: MissionSummary) -> List[str]:
                      f"a {hi - lo:.4g} ms range (the paper: 100-106 ms, a 6 ms range).")
     else:
         lines.append("- Reasoning-cycle length: not measurable (no `reasoningPerformance` messages).")
-    if s.reasoner_kept_up is True:
-        lines.append(f"- The reasoner kept up: its median cycle ({c.median:.4g} ms) is shorter than the "
-                     f"median perception period ({p.median:.4g} ms), so it waited for the next "
-                     "perception between cycles rather than queueing them.")
-    elif s.reasoner_kept_up is False:
-        lines.append(f"- Perceptions came faster than the reasoner cycled (about {c.median / p.median:.2g} "
-                     "perception messages per cycle), so they queued between cycles, as the paper "
-                     "observed.")
+    lines.append(f"- {_observe_kept_up(s)}")
     if s.missions_requested or s.deliveries:
         done = "was delivered" if s.delivered else "was not delivered"
         lines.append(f"- Missions requested: {s.missions_requested}; the mail {done} "
@@ -379,6 +405,28 @@ def observations(s: MissionSummary) -> List[str]:
     if s.battery_lows:
         lines.append(f"- Battery low fired {_n(s.battery_lows, 'time')}.")
     return lines
+
+
+def _observe_kept_up(s: MissionSummary) -> str:
+    if s.cycles and not s.perception_fields_recorded:
+        return ("Whether the reasoner kept up is not known from this bag: its `reasoningPerformance` "
+                "messages carry only the cycle length (a reasoner from before the perception fields), "
+                "not how many perception messages each cycle took nor how long they had waited.")
+    if not s.perception_fields_recorded:
+        return "Whether the reasoner kept up: not measurable (no reasoning cycles)."
+    per, age = s.perceptions_per_cycle, s.oldest_perception_age_ms
+    text = f"Each cycle took {per.mean:.3g} perception messages on average ({_spread_text(per)})"
+    if not age.n:
+        return text + ", so no perception ever waited for a cycle."
+    text += f"; the oldest had waited {_spread_text(age, ' ms')} when its cycle started"
+    period = s.perception_period_median_ms
+    if period is None:
+        return text + "."
+    if age.p99 < period:
+        return (text + f": under the median perception period ({period:.4g} ms), so the reasoner kept up "
+                "(a message seldom waited as long as the gap to the next one).")
+    return (text + f": as long as the median perception period ({period:.4g} ms) or longer, so perceptions "
+            "queued between cycles, as the paper observed.")
 
 
 def write_report(bag, out_dir=None, map_path=None, map_frame: str = "map",
@@ -433,6 +481,8 @@ def _markdown(bag: Path, s: MissionSummary, contents: BagContents, missing: Sequ
     for name, (what, needs) in FIGURES.items():
         if name in figures:
             lines.append(f"- {what}: ![{what}]({name})")
+            if name == "fig8_cycle_length.png":
+                lines.append(f"  {cycle_caption(s)}")
         else:
             lines.append(f"- {what}: not drawn (needs {', '.join(needs)}: no data in the bag)")
     if s.phases:
