@@ -74,6 +74,26 @@ def _pose_matrix_inverse(pose: Pose) -> np.ndarray:
                      [0.0, 0.0, 1.0]])
 
 
+def code_sheet(text: str, module_px: int = 10, border_modules: int = 2, dark: int = 20, light: int = 235,
+               error: Optional[str] = None) -> np.ndarray:
+    """The QR code of `text` printed on a sheet (quiet zone of `border_modules`), as a grey image.
+
+    The one QR renderer: the simulated camera draws it, and so do the test scenes (mailbot_testing).
+    """
+    # make_qr, not make: segno picks Micro QR for short texts, which OpenCV cannot read
+    matrix = np.pad(np.array(segno.make_qr(text, error=error).matrix, dtype=np.uint8), border_modules)
+    img = np.where(matrix == 1, dark, light).astype(np.uint8)
+    return np.repeat(np.repeat(img, module_px, axis=0), module_px, axis=1)
+
+
+def draw_sheet(frame: np.ndarray, sheet: np.ndarray, sheet_to_frame: np.ndarray) -> np.ndarray:
+    """Draws `sheet` into `frame` in place through a homography (sheet pixel -> frame pixel); the
+    frame shows through everywhere else. Returns the frame."""
+    cv2.warpPerspective(sheet, sheet_to_frame, (frame.shape[1], frame.shape[0]), dst=frame,
+                        flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_TRANSPARENT)
+    return frame
+
+
 class CodeImages:
     """Each post's QR code as a cached grey image (white sheet with a quiet zone)."""
 
@@ -85,12 +105,7 @@ class CodeImages:
     def image(self, text: str) -> np.ndarray:
         img = self._cache.get(text)
         if img is None:
-            # make_qr, not make: segno picks Micro QR for short texts, which OpenCV cannot read
-            matrix = np.array(segno.make_qr(text).matrix, dtype=np.uint8)
-            matrix = np.pad(matrix, self.border)
-            img = np.where(matrix == 1, 20, 235).astype(np.uint8)
-            img = np.repeat(np.repeat(img, self.module_px, axis=0), self.module_px, axis=1)
-            self._cache[text] = img
+            img = self._cache[text] = code_sheet(text, self.module_px, self.border)
         return img
 
 
@@ -155,6 +170,5 @@ class CameraRenderer:
             a = np.array([[(corners[1, 0] - corners[0, 0]) / n, 0.0, corners[0, 0]],
                           [0.0, (corners[3, 1] - corners[0, 1]) / n, corners[0, 1]],
                           [0.0, 0.0, 1.0]])
-            cv2.warpPerspective(img, self.homography(pose) @ a, (self.model.width, self.model.height),
-                                dst=self.frame, flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_TRANSPARENT)
+            draw_sheet(self.frame, img, self.homography(pose) @ a)
         return self.frame
