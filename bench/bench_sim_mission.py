@@ -14,6 +14,8 @@ from types import SimpleNamespace
 
 from mailbot_sim.mission import MissionSpec, run
 
+from _report import Scorecard
+
 FACTORS = (2.0, 3.0, 4.0, 6.0, 8.0)
 
 
@@ -41,32 +43,35 @@ def one(factor: float) -> int:
 def main() -> int:
     if len(sys.argv) == 3 and sys.argv[1] == "--one":
         return one(float(sys.argv[2]))
+    card = Scorecard()
     best = None
     for factor in FACTORS:
         t0 = time.monotonic()
         out = subprocess.run([sys.executable, __file__, "--one", str(factor)], capture_output=True, text=True)
         lines = [l for l in out.stdout.splitlines() if l.startswith("{")]
         if not lines:
-            print(f"figure6_at_x{factor:g}: run failed: {out.stderr.strip().splitlines()[-1:]}")
+            card.info(f"figure6_at_x{factor:g}", f"run failed: {out.stderr.strip().splitlines()[-1:]}")
             break
         d = json.loads(lines[-1])
         result = SimpleNamespace(delivered=d["delivered"], reason=d["reason"], sim_time=d["sim"], wall_time=d["wall"])
         cpu = d["cpu"]
         ratio = result.sim_time / result.wall_time if result.wall_time else 0.0
-        print(f"figure6_at_x{factor:g}: {'delivered' if result.delivered else 'NOT delivered (' + result.reason + ')'}, "
-              f"sim {result.sim_time:.1f} s in {time.monotonic() - t0:.1f} s wall (ratio {ratio:.2f}), "
-              f"graph cpu {cpu:.1f} s = {cpu / max(result.sim_time, 1e-9):.3f} cpu-s per sim s", flush=True)
+        card.info(f"figure6_at_x{factor:g}",
+                  f"{'delivered' if result.delivered else 'NOT delivered (' + result.reason + ')'}, "
+                  f"sim {result.sim_time:.1f} s in {time.monotonic() - t0:.1f} s wall (ratio {ratio:.2f}), "
+                  f"graph cpu {cpu:.1f} s = {cpu / max(result.sim_time, 1e-9):.3f} cpu-s per sim s")
         if not result.delivered:
             break
         best = (factor, ratio, cpu / result.sim_time)
     if best is None:
-        print("figure6_top_speedup: none delivered (target >= 2)")
-        return 1
+        card.expect("figure6_top_speedup_sim_wall_ratio", "none delivered", False, ">= 2")
+        return card.exit_code()
     factor, ratio, per_sim = best
-    print(f"figure6_top_speedup_delivering: x{factor:g}, sim/wall ratio {ratio:.2f} (target >= 2)")
-    print(f"figure6_graph_cpu_per_sim_second_at_top: {per_sim:.3f} cpu-s (target <= 1.0, i.e. the graph "
-          f"needs at most one core per sim/wall unit)")
-    return 0
+    card.at_least("figure6_top_speedup_sim_wall_ratio", ratio, 2.0, fmt="{:.2f}", target_fmt="{:g}",
+                  detail=f"at x{factor:g}, the top speed-up that delivered")
+    card.at_most("figure6_graph_cpu_per_sim_second_at_top", per_sim, 1.0, fmt="{:.3f}", target_fmt="{:g}",
+                 detail="cpu-s: the graph needs at most one core per sim/wall unit")
+    return card.exit_code()
 
 
 if __name__ == "__main__":
