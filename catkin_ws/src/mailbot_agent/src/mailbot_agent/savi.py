@@ -45,7 +45,7 @@ class Batch:
     """What one take hands to a cycle."""
     texts: List[str]              # the messages the cycle perceives
     arrived: int                  # perception messages that arrived since the previous take
-    oldest_age: Optional[float]   # s the first of those had waited at the take (queue's clock)
+    oldest_age: float             # s the first of those had waited at the take (queue's clock)
 
 
 class PerceptionQueue:
@@ -278,8 +278,7 @@ class SaviLoop:
     def _cycle_on(self, batch: Optional[Batch]) -> CycleReport:
         if batch is None:
             return self.cycle(None)
-        age = None if batch.oldest_age is None else batch.oldest_age * 1000.0
-        return self.cycle(batch.texts, batch.arrived, age)
+        return self.cycle(batch.texts, batch.arrived, batch.oldest_age * 1000.0)
 
     def busy(self) -> bool:
         C = self.agent.C
