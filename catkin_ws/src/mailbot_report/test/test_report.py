@@ -168,7 +168,8 @@ def test_summary_key_values(full_report):
     assert kv["missing_topics"] == "none"
     assert text.splitlines()[0].startswith("perception_period_median_ms: ")
     # the paper's observations, measured
-    assert "under the median perception period (100 ms), so the reasoner kept up" in text
+    assert ("the median wait is under the median perception period (100 ms), so the reasoner kept up, "
+            "and even the p99 wait is under one period.") in text
     assert "!followPath(center) 42.9%" in text
     # Figure 8's caption, in the summary under the figure
     caption = text.split("](fig8_cycle_length.png)\n")[1].splitlines()[0]
@@ -215,6 +216,19 @@ def test_a_reasoner_whose_perceptions_wait_a_whole_period_did_not_keep_up(tmp_pa
                                                                     "oldest_age_ms": 150.0}))
     text = "\n".join(observations(log.summary()))
     assert "so perceptions queued between cycles" in text and "kept up" not in text
+
+
+def test_a_reasoner_that_kept_up_but_for_its_tail_says_both():
+    from mailbot_report.mission_log import MissionLog
+    from mailbot_report.report import observations
+    log = MissionLog()
+    for i in range(100):
+        log.add(0.1 * i, "perceptions", "line(center)")
+        age = 150.0 if i % 50 == 0 else 1.0   # 2 of 100 cycles found a message 1.5 periods old
+        log.add(0.1 * i + 0.05, "reasoningPerformance", json.dumps({"ms": 0.1, "perceptions": 1,
+                                                                    "oldest_age_ms": age}))
+    text = "\n".join(observations(log.summary()))
+    assert "so the reasoner kept up, though in 1% of the cycles a message had waited a whole period" in text
 
 
 def test_float64_cycle_lengths_and_not_delivered(tmp_path):

@@ -33,7 +33,7 @@ Definitions (what the report's numbers mean):
   the messages that arrived since the previous cycle (1 when every message gets a cycle of its own);
 - oldest perception's age: its `oldest_age_ms` field, how long the first of those messages had
   waited when the cycle took them, in ROS time (simulated time in a simulator bag, like the bag's
-  stamps), over the cycles that took at least one. Together they say whether the agent kept up: an
+  stamps, and then in steps of the simulator's /clock tick), over the cycles that took at least one. Together they say whether the agent kept up: an
   age well under the perception period means no message waited for a busy reasoner. A bag from a
   reasoner that published only the bare cycle length has neither (`None`, never a made-up value);
   `cycles_without_perception_fields` counts such cycles;

@@ -422,11 +422,15 @@ def _observe_kept_up(s: MissionSummary) -> str:
     period = s.perception_period_median_ms
     if period is None:
         return text + "."
-    if age.p99 < period:
-        return (text + f": under the median perception period ({period:.4g} ms), so the reasoner kept up "
-                "(a message seldom waited as long as the gap to the next one).")
-    return (text + f": as long as the median perception period ({period:.4g} ms) or longer, so perceptions "
-            "queued between cycles, as the paper observed.")
+    # The median says how the reasoner usually did, the p99 whether it fell behind now and then.
+    if age.p50 >= period:
+        return (text + f": the median wait is as long as the median perception period ({period:.4g} ms) or "
+                "longer, so perceptions queued between cycles, as the paper observed.")
+    text += (f": the median wait is under the median perception period ({period:.4g} ms), so the reasoner "
+             "kept up")
+    if age.p99 >= period:
+        return text + ", though in 1% of the cycles a message had waited a whole period or more."
+    return text + ", and even the p99 wait is under one period."
 
 
 def write_report(bag, out_dir=None, map_path=None, map_frame: str = "map",
