@@ -26,7 +26,7 @@ TRIGGERS = int(os.environ.get("BENCH_TRIGGERS", "1000"))
 PROGRAM = "+go(N) <- act(N).\n"
 # Half a core at 1 kHz: ~30 times the robot's perception rate (sensor node, battery, navigator at
 # 10 Hz each), so a reasoner within it leaves the rest of a 2-core Raspberry Pi-class machine to the
-# perception nodes; measured here: 18-26 % (relay 7 %) on the shared 2-core bench machine.
+# perception nodes; measured here: 18-28 % (relay 4-7 %) on the shared 2-core bench machine.
 CPU_1KHZ_TARGET = 50.0
 
 
