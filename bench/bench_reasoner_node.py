@@ -101,6 +101,21 @@ def wait_for(pred, timeout: float) -> bool:
     return pred()
 
 
+def drain(t: Target, n: int, timeout: float = 10.0) -> bool:
+    """Empty perceptions, one cycle at a time, until the reasoner answered all n triggers of a run.
+
+    With SAVI's semantics an event left behind by a cycle that took two triggers is handled only at
+    a later perception; not drained, it is answered during the next run, one trigger late, and
+    counted against that run's trigger of the same N (a 10 Hz p50 of 100 ms after a 100 Hz warm-up).
+    """
+    deadline = time.monotonic() + timeout
+    while len(t.by_n) < n and time.monotonic() < deadline:
+        cycles = t.cycles
+        t.pub.publish(t.String(""))
+        wait_for(lambda: t.cycles > cycles, 1.0)
+    return len(t.by_n) >= n
+
+
 def run_rate(targets, hz: float, n: int, settle: bool = True) -> None:
     """n triggers per target at `hz`, the targets' triggers spread evenly over each period."""
     period = 1.0 / hz
@@ -171,11 +186,14 @@ def main() -> int:
             return 1
         # warm-up (connections, imports, parser caches), not measured
         run_rate([reasoner, relay, busy], 100.0, 50)
+        drain(reasoner, 50)
+        drain(busy, 50)
         for t in (reasoner, relay):
             t.reset()
 
         run_rate([reasoner, relay], 10.0, TRIGGERS)
         report(card, "10hz", reasoner, relay)
+        drain(reasoner, TRIGGERS)
 
         for t in (relay, reasoner, busy):  # one at a time: at 1 kHz they would compete for the 2 cores
             t.reset()
