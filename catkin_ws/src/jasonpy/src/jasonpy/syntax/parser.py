@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import itertools
+import re
 from pathlib import Path
 from typing import List, Optional, Tuple
 
@@ -476,8 +477,30 @@ def parse_term(text: str, file: str = "<text>") -> Term:
     return _whole(p, p.term())
 
 
+# Perceptions are mostly `f(a,b)` of plain atoms, read every cycle: such text is built directly (the
+# full parser costs ~15 µs a literal). Words the grammar gives a meaning of their own take the full path.
+_PLAIN_NAME = r"[a-z][A-Za-z0-9_]*"
+_PLAIN_LITERAL = re.compile(rf"({_PLAIN_NAME})(?:\(({_PLAIN_NAME}(?:,{_PLAIN_NAME})*)\))?")
+_SPECIAL_NAMES = frozenset({"div", "mod", "not", "true", "false", "if", "elif", "else", "while", "for",
+                            "begin", "end", "include", "and", "or"})
+
+
+def _plain_literal(text: str) -> Optional[Struct]:
+    m = _PLAIN_LITERAL.fullmatch(text)
+    if m is None:
+        return None
+    functor, args = m.group(1), m.group(2)
+    names = args.split(",") if args else ()
+    if functor in _SPECIAL_NAMES or any(a in _SPECIAL_NAMES for a in names):
+        return None
+    return Struct(functor, tuple(Struct(a) for a in names))
+
+
 def parse_literal(text: str, file: str = "<text>") -> Struct:
     """Jason's ASSyntax.parseLiteral: one literal, nothing else."""
+    plain = _plain_literal(text)
+    if plain is not None:
+        return plain
     p = Parser(text, file)
     lit = p.literal()
     if type(lit) is not Struct:
