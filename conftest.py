@@ -7,13 +7,12 @@ teardown (also when the test fails), and ROS_HOME stays inside the repository.
 from __future__ import annotations
 
 import os
-import subprocess
+import sys
 from pathlib import Path
 from typing import Iterator
 
 import pytest
 
-import sys
 sys.path.insert(0, str(Path(__file__).resolve().parent / "test" / "support"))  # also without env.bash
 
 from mailbot_sim.processes import free_port, stop_process, terminate_as_interrupt, wait_for  # noqa: F401 (re-exported)
@@ -26,34 +25,6 @@ def pytest_configure(config) -> None:
     # `kill`, `timeout` or a closed terminal end the session as Ctrl-C does: through every fixture's
     # teardown, so that the masters and nodes it started are stopped, not orphaned.
     terminate_as_interrupt()
-
-
-def find_shared_dir() -> Path:
-    """The team's read-only reference folder (`shared/`: the paper, conformance traces, docs).
-
-    It sits beside the repository (`../shared`). A clone made elsewhere (CI clones into a new folder)
-    finds it beside the repository it was cloned from; MAILBOT_SHARED overrides both.
-    """
-    candidates = []
-    if os.environ.get("MAILBOT_SHARED"):
-        candidates.append(Path(os.environ["MAILBOT_SHARED"]))
-    candidates.append(REPO.parent / "shared")
-    origin = subprocess.run(["git", "-C", str(REPO), "remote", "get-url", "origin"],
-                            capture_output=True, text=True)
-    if origin.returncode == 0:
-        url = origin.stdout.strip().removeprefix("file://")
-        if url and Path(url).is_absolute():
-            candidates.append(Path(url).resolve().parent / "shared")
-    for c in candidates:
-        if (c / "conformance").is_dir():
-            return c
-    raise RuntimeError("cannot find the shared reference folder (with conformance/); looked in: "
-                       + ", ".join(map(str, candidates)) + "; set MAILBOT_SHARED")
-
-
-@pytest.fixture(scope="session")
-def shared_dir() -> Path:
-    return find_shared_dir()
 
 
 # Jason's own traces of the paper's program, kept beside the interpreter's tests
