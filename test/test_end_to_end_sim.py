@@ -59,8 +59,7 @@ def test_make_demo_runs_figure_6_and_its_summary_says_delivered(tmp_path):
     assert int(summary["deliveries"]) == 1 and int(summary["missions_complete"]) == 1, summary
     assert (out / "report" / "fig9_plan_usage.png").stat().st_size > 1000
     # the bag's reasoningPerformance says, for every cycle, what it took and how long that had waited
-    from mailbot_report.report import parse_key_values
-    kv = parse_key_values(summary)
+    kv = summary
     assert kv["cycles_without_perception_fields"] == "0" and int(kv["cycles"]) > 100
     assert float(kv["perception_messages_per_cycle_mean"]) >= 1.0    # a cycle waits for a new message
     assert 0.0 <= float(kv["oldest_perception_age_ms_p50"]) <= float(kv["oldest_perception_age_ms_max"])

@@ -14,6 +14,8 @@ from pathlib import Path
 
 import pytest
 
+from mailbot_testing.ros_graph import NodeLauncher, RosMaster
+
 REPO = Path(__file__).resolve().parents[1]
 
 # Three of the issue's kinds in one file: a non-finite number, a name the agent would read as a
@@ -45,7 +47,20 @@ def registered_nodes(uri: str):
     return {node for _, names in pubs + subs + services for node in names}
 
 
-def test_sim_launch_with_a_broken_map_stops_before_any_node_starts(ros_master, nodes, wait, broken_map):
+@pytest.fixture
+def fresh_master(tmp_path):
+    """A master of this test's own: the session's carries the params earlier launches set."""
+    master = RosMaster(tmp_path)
+    launcher = NodeLauncher(master, tmp_path)
+    try:
+        yield master, launcher
+    finally:
+        launcher.stop_all()
+        master.stop()
+
+
+def test_sim_launch_with_a_broken_map_stops_before_any_node_starts(fresh_master, wait, broken_map):
+    ros_master, nodes = fresh_master
     assert wait(lambda: "/rosout" in registered_nodes(ros_master.uri), timeout=30)  # the master's own, first
     before = registered_nodes(ros_master.uri)
     launch = nodes.run("roslaunch", str(REPO / "launch" / "sim.launch"), f"map:={broken_map}", name="sim_launch")
