@@ -485,15 +485,31 @@ _SPECIAL_NAMES = frozenset({"div", "mod", "not", "true", "false", "if", "elif", 
                             "begin", "end", "include", "and", "or"})
 
 
-def _plain_literal(text: str) -> Optional[Struct]:
-    m = _PLAIN_LITERAL.fullmatch(text)
+def _plain_literal(text: str, _match=_PLAIN_LITERAL.fullmatch, _special=_SPECIAL_NAMES) -> Optional[Struct]:
+    m = _match(text)
     if m is None:
         return None
-    functor, args = m.group(1), m.group(2)
-    names = args.split(",") if args else ()
-    if functor in _SPECIAL_NAMES or any(a in _SPECIAL_NAMES for a in names):
+    functor, args = m.groups()
+    if args is None:
+        return None if functor in _special else Struct(functor)
+    names = args.split(",")
+    if functor in _special or not _special.isdisjoint(names):
         return None
-    return Struct(functor, tuple(Struct(a) for a in names))
+    return Struct(functor, tuple([_atom(a) for a in names]))
+
+
+# Terms are immutable, so one atom object per name can be shared: the belief update then compares
+# a new perception's arguments with the believed ones by identity (what a warm cache gave for free).
+_ATOMS: dict = {}
+
+
+def _atom(name: str) -> Struct:
+    a = _ATOMS.get(name)
+    if a is None:
+        a = Struct(name)
+        if len(_ATOMS) < 10000:
+            _ATOMS[name] = a
+    return a
 
 
 def parse_literal(text: str, file: str = "<text>") -> Struct:
