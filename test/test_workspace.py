@@ -7,7 +7,9 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
-PACKAGES = ["mailbot_agent", "mailbot_perception", "mailbot_actions", "create_driver", "mailbot_sim"]
+PACKAGES = ["jasonpy", "mailbot_agent", "mailbot_perception", "mailbot_actions", "create_driver", "mailbot_sim",
+            "mailbot_report", "mailbot_common"]
+ROS_FREE = {"jasonpy", "mailbot_report"}   # pure Python: no rospy anywhere in their code
 
 
 @pytest.mark.parametrize("pkg", PACKAGES)
@@ -17,7 +19,7 @@ def test_package_is_format3_catkin_python_package(pkg):
     assert manifest.get("format") == "3"
     assert manifest.findtext("name") == pkg
     deps = {e.text for e in manifest if e.tag in ("depend", "exec_depend", "build_depend")}
-    assert "rospy" in deps
+    assert ("rospy" in deps) == (pkg not in ROS_FREE)
     assert "catkin_python_setup()" in (root / "CMakeLists.txt").read_text()
     assert "package_dir={\"\": \"src\"}" in (root / "setup.py").read_text()
     assert (root / "src" / pkg / "__init__.py").is_file()
@@ -61,3 +63,41 @@ def test_env_bash_gives_the_project_environment():
     assert Path(ros_home) == REPO / ".ros_home"
     assert hostname == "localhost"
     assert len(tools) == 4
+
+
+# Python modules that are catkin packages of ROS itself, by import name (the rest of an import is a
+# Python library, which package.xml names by its rosdep key where one exists).
+ROS_PACKAGES = {"rospy", "std_msgs", "geometry_msgs", "sensor_msgs", "nav_msgs", "visualization_msgs",
+                "diagnostic_msgs", "rosgraph_msgs", "tf2_ros", "cv_bridge", "rosbag", "roslaunch", "rosgraph"}
+
+
+def imported_top_levels(root: Path):
+    """Top-level names imported by the package's code (src/ and nodes/), with the first file:line."""
+    import ast
+    found = {}
+    files = [f for f in (root / "src").rglob("*.py")] + [f for f in (root / "nodes").glob("*") if f.is_file()]
+    for f in files:
+        tree = ast.parse(f.read_text(), str(f))
+        for node in ast.walk(tree):
+            names = []
+            if isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                names = [node.module]
+            for n in names:
+                found.setdefault(n.split(".")[0], f"{f.relative_to(REPO)}:{node.lineno}")
+    return found
+
+
+@pytest.mark.parametrize("pkg", PACKAGES)
+def test_package_xml_declares_every_package_its_code_imports(pkg):
+    root = REPO / "catkin_ws" / "src" / pkg
+    manifest = ET.parse(root / "package.xml").getroot()
+    declared = {e.text for e in manifest if e.tag in ("depend", "exec_depend", "build_depend")}
+    catkin_packages = set(PACKAGES) | ROS_PACKAGES
+    imported = imported_top_levels(root)
+    missing = {name: where for name, where in imported.items()
+               if name in catkin_packages and name != pkg and name not in declared}
+    assert not missing, f"{pkg}/package.xml does not declare: " + ", ".join(f"{n} ({w})" for n, w in missing.items())
+    if pkg in ROS_FREE:
+        assert not set(imported) & ROS_PACKAGES, imported

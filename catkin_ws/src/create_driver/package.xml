@@ -17,6 +17,7 @@
   <depend>diagnostic_msgs</depend>
   <exec_depend>message_runtime</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>rosgraph</exec_depend>  <!-- the virtual Create node's master lookup -->
   <exec_depend>python3-serial</exec_depend>
   <test_depend>python3-hypothesis</test_depend>
 </package>
