@@ -238,7 +238,7 @@ def test_map_markers_draws_the_map_the_robot_and_its_route(rospy_node, nodes, wa
     from std_msgs.msg import String
     from visualization_msgs.msg import Marker, MarkerArray
     ns = _ns()
-    nodes.rosrun("mailbot_perception", "map_markers", f"__ns:={ns}")
+    proc = nodes.rosrun("mailbot_perception", "map_markers", f"__ns:={ns}")
     arrays = Recorder(rospy_node, f"{ns}/map_markers", MarkerArray)
     routes = Recorder(rospy_node, f"{ns}/route", Path)
     assert wait(lambda: arrays.msgs and routes.msgs, 15), "latched map not received"
@@ -263,6 +263,22 @@ def test_map_markers_draws_the_map_the_robot_and_its_route(rospy_node, nodes, wa
     (destination,) = [m for m in last if m.ns == "destination"]
     assert (current.pose.position.x, current.pose.position.y) == (1.5, 0.0)
     assert (destination.pose.position.x, destination.pose.position.y) == (0.0, 3.0)
+    # what names no post of the map is refused, logged, and changes nothing drawn
+    published = len(arrays.msgs)
+    dest.publish(String("post9"))
+    dest.publish(String("Post1"))
+    points.publish(String("postPoint(post7,post4)"))
+    points.publish(String("postPoint(X,post4)"))
+    warnings = ["setDestination: 'post9' is not a post of map 'analogue'; not shown",
+                "setDestination: ", "postPoint: 'post7' is not a post of map 'analogue'", "postPoint: "]
+    assert wait(lambda: sum(w in proc.log_path.read_text() for w in warnings) == 4
+                and proc.log_path.read_text().count("setDestination: ") >= 2
+                and proc.log_path.read_text().count("postPoint: ") >= 2, 10), proc.log_path.read_text()
+    dest.publish(String("post2"))          # then a good one is drawn again
+    assert wait(lambda: len(arrays.msgs) > published, 5)
+    assert len(arrays.msgs) == published + 1
+    (destination,) = [m for m in arrays.msgs[-1].markers if m.ns == "destination"]
+    assert (destination.pose.position.x, destination.pose.position.y) == (0.0, 1.5)
     arrays.close()
     routes.close()
 

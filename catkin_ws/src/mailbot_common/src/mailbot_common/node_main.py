@@ -44,7 +44,11 @@ def run_node(name: str, build: Callable[[], N], spin: Optional[Callable[[N], obj
         rospy.logfatal(f"{name}: {describe(exc)}")
         raise SystemExit(1)
     try:
-        if spin is None:
+        if rospy.core.is_shutdown_requested():
+            # stopped while it was being built: a shutdown hook registered meanwhile (rospy.on_shutdown
+            # during signal_shutdown) is dropped by rospy, so a spin waiting on one would never end
+            pass
+        elif spin is None:
             # not rospy.spin(): it returns only once the shutdown hooks are done, and one that hangs
             # would keep the node up; the stop's start is enough for the main thread
             wait_for(rospy.core.is_shutdown_requested, math.inf, period=0.1)

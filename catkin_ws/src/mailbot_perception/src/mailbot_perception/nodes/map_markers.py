@@ -57,14 +57,21 @@ class MapMarkersNode:
         rospy.Subscriber("setDestination", String, self.on_destination, queue_size=10)
         self.publish()
 
-    def on_post_point(self, msg: String) -> None:
+    def _post_of(self, topic: str, text: str, parse, refused: str = "") -> Optional[str]:
+        """The post a message names, or None (logged) when it names none of this map's."""
         try:
-            current, _ = parse_post_point(msg.data)
+            name = parse(text)
         except WireError as exc:
-            rospy.logwarn(f"postPoint: {exc}")
-            return
-        if current not in self.map.posts:
-            rospy.logwarn(f"postPoint: '{current}' is not a post of map '{self.map.name}'")
+            rospy.logwarn(f"{topic}: {exc}{refused}")
+            return None
+        if name not in self.map.posts:
+            rospy.logwarn(f"{topic}: '{name}' is not a post of map '{self.map.name}'{refused}")
+            return None
+        return name
+
+    def on_post_point(self, msg: String) -> None:
+        current = self._post_of("postPoint", msg.data, lambda text: parse_post_point(text)[0])
+        if current is None:
             return
         with self.lock:
             changed, self.current = current != self.current, current
@@ -72,13 +79,8 @@ class MapMarkersNode:
             self.publish()
 
     def on_destination(self, msg: String) -> None:
-        try:
-            name = parse_destination(msg.data)
-        except WireError as exc:
-            rospy.logwarn(f"setDestination: {exc}; not shown")
-            return
-        if name not in self.map.posts:
-            rospy.logwarn(f"setDestination: '{name}' is not a post of map '{self.map.name}'; not shown")
+        name = self._post_of("setDestination", msg.data, parse_destination, "; not shown")
+        if name is None:
             return
         with self.lock:
             self.destination = name
