@@ -14,7 +14,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from mailbot_testing.ros_graph import RosMaster  # noqa: E402  (the project's one master helper)
-from mailbot_sim.processes import stop_process  # noqa: E402
+from mailbot_sim.processes import stop_process, wait_for  # noqa: E402
 from mailbot_perception.qr_camera import QrDecoder  # noqa: E402
 from mailbot_testing.qr_scene import draw_qr_frame  # noqa: E402
 
@@ -85,11 +85,9 @@ def _measure(master, raw, cam, images, camera: bool, seconds: float) -> float:
                              "_camera:=" + ("topic" if camera else "none")], env=master.env,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     try:
-        deadline = time.monotonic() + 20
-        while not (raw.get_num_connections() and (cam.get_num_connections() or not camera)):
-            if time.monotonic() > deadline:
-                raise SystemExit("bench: sensor_node did not subscribe")
-            time.sleep(0.05)
+        if not wait_for(lambda: raw.get_num_connections() and (cam.get_num_connections() or not camera), 20,
+                        period=0.05):
+            raise SystemExit("bench: sensor_node did not subscribe")
         start, c0, n = None, 0.0, 0
         t_next = time.monotonic()
         end = time.monotonic() + 2.0 + seconds  # 2 s of warm-up are not counted
@@ -105,9 +103,8 @@ def _measure(master, raw, cam, images, camera: bool, seconds: float) -> float:
         return 100.0 * (_cpu_seconds(node.pid) - c0) / (time.monotonic() - start)
     finally:
         stop_process(node, grace=10.0)
-        deadline = time.monotonic() + 10
-        while (raw.get_num_connections() or cam.get_num_connections()) and time.monotonic() < deadline:
-            time.sleep(0.05)  # the next node starts with no leftover connection
+        # the next node starts with no leftover connection
+        wait_for(lambda: not (raw.get_num_connections() or cam.get_num_connections()), 10, period=0.05)
 
 
 def main() -> int:

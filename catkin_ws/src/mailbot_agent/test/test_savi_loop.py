@@ -5,6 +5,7 @@ import time
 import pytest
 
 from jasonpy import AslSyntaxError
+from mailbot_common.polling import wait_for
 from mailbot_agent.savi import Inbox, PerceptionQueue, SaviLoop, build_agent
 
 
@@ -68,9 +69,7 @@ def test_close_wakes_a_blocked_take_at_once():
     th.start()
     # closed before the consumer blocks, take() would return at once and prove nothing: wait until
     # it waits on the condition (CPython's Condition keeps its waiters in _waiters)
-    deadline = time.monotonic() + 10
-    while not q._cond._waiters and time.monotonic() < deadline:
-        time.sleep(0.005)
+    wait_for(lambda: q._cond._waiters, 10, period=0.005)
     assert q._cond._waiters and th.is_alive() and "v" not in got
     q.close()
     th.join(10)
@@ -228,9 +227,7 @@ def test_on_cycle_sees_every_report_and_run_stops_when_closed(tmp_path):
     th.start()
     # closed once the loop has made its cycle and waits for more (not on a timer that a slow start
     # could beat, closing the queue before the first cycle)
-    deadline = time.monotonic() + 10
-    while not (reports and q._cond._waiters) and time.monotonic() < deadline:
-        time.sleep(0.005)
+    wait_for(lambda: reports and q._cond._waiters, 10, period=0.005)
     assert reports and q._cond._waiters, "the loop never blocked after its cycle"
     q.close()
     th.join(10)

@@ -98,9 +98,7 @@ def test_vanished_device_is_retried_with_growing_delays(tmp_path):
     cam = V4l2Camera(str(tmp_path / "video9"), backoff=backoff, capture_factory=capture, log=logging.getLogger("t"))
     cam.start()
     try:
-        deadline = time.monotonic() + 20
-        while len(attempts) < 5 and time.monotonic() < deadline:
-            time.sleep(0.02)
+        wait_for(lambda: len(attempts) >= 5, 20, period=0.02)
     finally:
         cam.stop()
     assert len(attempts) >= 5, attempts
