@@ -1,11 +1,11 @@
 """The parser's shortcut for plain `f(a,b)` literals builds exactly what the full grammar builds."""
 from hypothesis import given, settings, strategies as st
 
-from jasonpy.syntax.parser import Parser, _SPECIAL_NAMES, _plain_literal, parse_literal
+from jasonpy.syntax.parser import KEYWORDS, Parser, _plain_literal, parse_literal
 from jasonpy.syntax.terms import Struct
 
 # names that look plain, the grammar's own words among them, and near misses the shortcut must refuse
-NAMES = st.one_of(st.from_regex(r"[a-z][A-Za-z0-9_]{0,6}", fullmatch=True), st.sampled_from(sorted(_SPECIAL_NAMES)),
+NAMES = st.one_of(st.from_regex(r"[a-z][A-Za-z0-9_]{0,6}", fullmatch=True), st.sampled_from(sorted(KEYWORDS | {"and", "or", "include", "namespace"})),
                   st.sampled_from(["X", "_", "_a", "1", "1.5", "a b", "'a'", "\"s\"", "ñ", "-a", "~a", "a[x]"]))
 
 

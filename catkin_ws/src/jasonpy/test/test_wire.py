@@ -195,7 +195,7 @@ def test_builders_write_what_the_interpreter_reads_back():
 
 @pytest.mark.parametrize("make, what", [
     (lambda: wire.atom("Lab"), "variable"),
-    (lambda: wire.atom("post 1"), "' ' is not allowed"),
+    (lambda: wire.atom("post 1"), "a space would split it in two"),
     (lambda: wire.literal("postPoint", "post1", "Lab"), "'Lab' is not an AgentSpeak atom"),
     (lambda: wire.literal("Drive", "forward"), "'Drive' is not an AgentSpeak atom"),
     (lambda: wire.number(float("nan")), "reads back as a variable"),

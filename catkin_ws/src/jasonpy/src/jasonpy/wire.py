@@ -25,17 +25,14 @@ import re
 from typing import Iterable, Tuple, Union
 
 from .syntax.lexer import AslSyntaxError
-from .syntax.parser import Parser
+from .syntax.parser import KEYWORDS, PLAIN_NAME, Parser
 from .syntax.terms import Arith, Cons, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term, Var
 
 __all__ = ["WireError", "parse_literal", "parse_line", "parse_atom", "check_ground", "is_atom_name",
            "atom", "number", "string", "literal", "line", "atom_arg", "Struct", "Num", "Str"]
 
-# What the parser reads back as a plain atom: Jason's ATOM token without dots or quotes, minus the
-# words the grammar keeps for itself
-_ATOM_NAME = re.compile(r"[a-z][A-Za-z0-9_]*\Z")
-_KEYWORDS = frozenset({"not", "div", "mod", "if", "elif", "else", "for", "while", "true", "false",
-                       "begin", "end"})
+# What the parser reads back as a plain atom: a plain name that is not one of the grammar's words
+_ATOM_NAME = re.compile(PLAIN_NAME + r"\Z")
 _ANONYMOUS = re.compile(r"_\d+\Z")   # how the parser names each `_`
 
 Arg = Union[Term, str, int, float]
@@ -109,7 +106,7 @@ def atom_arg(lit: Struct, i: int) -> str:
 
 def is_atom_name(name: str) -> bool:
     """Whether `name` is written as a bare atom that reads back as that atom (`post4`, not `Lab`, `post 1`)."""
-    return isinstance(name, str) and bool(_ATOM_NAME.match(name)) and name not in _KEYWORDS
+    return isinstance(name, str) and bool(_ATOM_NAME.match(name)) and name not in KEYWORDS
 
 
 def atom(name: str) -> Struct:
@@ -237,10 +234,12 @@ def _why_not_atom(name) -> str:
         return f"it is a {type(name).__name__}"
     if not name:
         return "it is empty"
-    if name in _KEYWORDS:
+    if name in KEYWORDS:
         return "it is a keyword of the language"
     if name[0] in "ABCDEFGHIJKLMNOPQRSTUVWXYZ_":
-        return "an upper-case or _ start makes it a variable"
+        return "an upper-case or _ start makes it a variable to the agent"
+    if any(c.isspace() for c in name):
+        return "a space would split it in two on a perception line"
     bad = next((c for c in name if not (c.isascii() and (c.isalnum() or c == "_"))), None)
     if bad is not None:
         return f"{bad!r} is not allowed in an atom"

@@ -22,17 +22,11 @@ from .located_yaml import Located, Loc
 
 def atom_problem(name: str) -> Optional[str]:
     """Why `name` cannot stand as an atom in a perception literal, or None when it can."""
-    if wire.is_atom_name(name):
-        return None
-    if name[:1].isupper() or name[:1] == "_":
-        return f"'{name}' is not an AgentSpeak atom: the agent would read it as a variable (start it lower-case)"
-    if any(c.isspace() for c in name):
-        return f"'{name}' is not an AgentSpeak atom: the space would break the perception line"
     try:
         wire.atom(name)
     except wire.WireError as err:
-        return f"'{name}' is not an AgentSpeak atom: {err}"
-    return f"'{name}' is not an AgentSpeak atom (a lower-case letter, then letters, digits or _)"
+        return str(err)
+    return None
 
 
 def _atom(name: str) -> str:

@@ -15,6 +15,10 @@ from .terms import (Arith, Cons, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term
 _anon = itertools.count(1)
 _REL_OPS = ("==", "\\==", "=..", "=", "<=", ">=", "<", ">")
 _KEYWORDS_EXPR = {"div", "mod", "not"}
+# A name written as a bare atom (Jason's ATOM token without dots or quotes), and the words the
+# grammar keeps for itself, which do not read back as plain atoms everywhere.
+PLAIN_NAME = r"[a-z][A-Za-z0-9_]*"
+KEYWORDS = frozenset({"not", "div", "mod", "if", "elif", "else", "for", "while", "true", "false", "begin", "end"})
 # the paper (and much of the literature) typesets the connectives as words; Jason does not read them
 _TYPESET_CONNECTIVES = {"and": "&", "or": "|"}
 
@@ -478,14 +482,11 @@ def parse_term(text: str, file: str = "<text>") -> Term:
 
 
 # Perceptions are mostly `f(a,b)` of plain atoms, read every cycle: such text is built directly (the
-# full parser costs ~15 µs a literal). Words the grammar gives a meaning of their own take the full path.
-_PLAIN_NAME = r"[a-z][A-Za-z0-9_]*"
-_PLAIN_LITERAL = re.compile(rf"({_PLAIN_NAME})(?:\(({_PLAIN_NAME}(?:,{_PLAIN_NAME})*)\))?")
-_SPECIAL_NAMES = frozenset({"div", "mod", "not", "true", "false", "if", "elif", "else", "while", "for",
-                            "begin", "end", "include", "and", "or"})
+# full parser costs ~15 µs a literal). Keywords take the full path.
+_PLAIN_LITERAL = re.compile(rf"({PLAIN_NAME})(?:\(({PLAIN_NAME}(?:,{PLAIN_NAME})*)\))?")
 
 
-def _plain_literal(text: str, _match=_PLAIN_LITERAL.fullmatch, _special=_SPECIAL_NAMES) -> Optional[Struct]:
+def _plain_literal(text: str, _match=_PLAIN_LITERAL.fullmatch, _special=KEYWORDS) -> Optional[Struct]:
     m = _match(text)
     if m is None:
         return None
