@@ -13,6 +13,7 @@ import os
 import sys
 import time
 from pathlib import Path
+from typing import Optional
 
 from mailbot_perception.maps import Map, MapError, default_map_path, load_map
 from mailbot_sim.mission import MissionSpec, run, spec_missions, summary_lines
@@ -41,12 +42,8 @@ def parse_args(argv):
     return p.parse_args(argv)
 
 
-def refusal(a: argparse.Namespace, world: Map):
+def refusal(a: argparse.Namespace, world: Map, missions) -> Optional[str]:
     """Why these arguments cannot run on `world` (the valid posts listed), or None."""
-    try:
-        missions = spec_missions(a.mission or ["post1:post4"])
-    except ValueError as err:
-        return f"{err} (e.g. --mission post1:post4); valid posts: {', '.join(sorted(world.posts))}"
     if a.dock is None and world.dock is None:
         return f"map '{world.name}' has no dock: give --dock; valid posts: {', '.join(sorted(world.posts))}"
     asked = [(f"--mission {s}:{r}", p) for s, r in missions for p in (s, r)] \
@@ -64,12 +61,16 @@ def main(argv=None) -> int:
     except MapError as err:
         print(err, file=sys.stderr)   # file:line: what, one line per problem
         return 2
-    problem = refusal(a, world)
+    try:
+        missions = spec_missions(a.mission or ["post1:post4"])
+    except ValueError as err:
+        problem = f"{err} (e.g. --mission post1:post4); valid posts: {', '.join(sorted(world.posts))}"
+    else:
+        problem = refusal(a, world, missions)
     if problem:
         print(f"demo: {problem}", file=sys.stderr)
         return 2
     out = a.out or REPO / "runs" / time.strftime("%Y%m%d-%H%M%S")
-    missions = spec_missions(a.mission or ["post1:post4"])
     spec = MissionSpec(missions=missions, dock=a.dock or world.dock, map=Path(world.path),
                        start=a.start or missions[0][0], battery=a.battery, rate_factor=a.rate_factor,
                        drain_factor=a.drain_factor, charge_factor=a.charge_factor, line_flicker=a.line_flicker,

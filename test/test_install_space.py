@@ -82,7 +82,7 @@ def test_the_packages_import_from_the_install_space_only(installed):
 
 def test_data_files_are_found_in_the_installed_shares(installed):
     probe = ("from mailbot_perception.maps import default_map_path; from mailbot_sim import mission; "
-             "print(default_map_path()); print(mission.SIM_LAUNCH); print(mission.MissionSpec().asl)")
+             "print(default_map_path()); print(mission.sim_launch()); print(mission.MissionSpec().asl)")
     res = installed.run(f"python3 -c {shlex.quote(probe)}")
     assert res.returncode == 0, res.stderr
     share = installed.prefix / "share"

@@ -7,7 +7,7 @@
   <license>BSD</license>
   <buildtool_depend>catkin</buildtool_depend>
   <depend>rospy</depend>
-  <exec_depend>mailbot_common</exec_depend>  <!-- the node shell -->
+  <exec_depend>mailbot_common</exec_depend>  <!-- the node shell; the share lookup of maps, programs, launch files -->
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>sensor_msgs</depend>
@@ -20,8 +20,6 @@
   <!-- QR decoding needs an OpenCV with QUIRC: the venv's opencv-python-headless (requirements.txt);
        Debian's python3-opencv imports but cannot decode. A* is the PyPI `astar` package (no rosdep key). -->
   <exec_depend>python3-opencv</exec_depend>
-  <!-- the share lookup of default_map_path() (the maps/ folder, in the source tree or installed) -->
-  <exec_depend>python3-rospkg</exec_depend>
   <!-- the map schema is pydantic 2 from requirements.txt (PyPI): Debian 12's python3-pydantic is 1.10.
        Post names are checked with jasonpy's reader (the jasonpy exec_depend of the wire format). -->
   <!-- only on the robot, for the line sensor's gpio backend -->

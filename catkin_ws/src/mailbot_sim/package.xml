@@ -7,7 +7,7 @@
   <license>BSD</license>
   <buildtool_depend>catkin</buildtool_depend>
   <depend>rospy</depend>
-  <exec_depend>mailbot_common</exec_depend>  <!-- the node shell -->
+  <exec_depend>mailbot_common</exec_depend>  <!-- the node shell; the share lookup of maps, programs, launch files -->
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>sensor_msgs</depend>
@@ -20,8 +20,6 @@
   <exec_depend>mailbot_agent</exec_depend>
   <exec_depend>mailbot_report</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
-  <!-- the mission runner finds sim.launch and the programs in mailbot_agent's share -->
-  <exec_depend>python3-rospkg</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <!-- cv2 with QR decoding and segno come from requirements.txt (PyPI), not Debian (P10) -->
 </package>

@@ -19,11 +19,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from functools import lru_cache
 from pathlib import Path
 from typing import Dict, List, Optional, Sequence, Tuple
 
-import rospkg
+from mailbot_common.share import share_dir
 
 from . import map_schema
 from .located_yaml import Located, YamlError, load_located
@@ -31,14 +30,9 @@ from .located_yaml import Located, YamlError, load_located
 Point = Tuple[float, float]
 
 
-@lru_cache(maxsize=1)
 def maps_dir() -> Path:
     """mailbot_perception's share/maps: the repository's maps/ (linked from the source package) or the installed copy."""
-    try:
-        return Path(rospkg.RosPack().get_path("mailbot_perception")) / "maps"
-    except rospkg.ResourceNotFound:
-        raise RuntimeError("mailbot_perception is not on ROS_PACKAGE_PATH, so its maps cannot be found: "
-                           "source env.bash (source tree) or install/setup.bash (install space)") from None
+    return share_dir("mailbot_perception") / "maps"
 
 
 def default_map_path() -> Path:

@@ -20,8 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Callable, List, Optional, Sequence, Tuple
 
-import rospkg
-
+from mailbot_common.share import share_dir
 from mailbot_perception.maps import default_map_path
 from mailbot_report.mission_log import MissionLog, MissionSummary
 from mailbot_agent.progress import MILESTONE, STEP, MissionWatch, describe_message, mission_messages, shown
@@ -29,9 +28,15 @@ from mailbot_agent.progress import MILESTONE, STEP, MissionWatch, describe_messa
 from .processes import (ProcessEntry, descendants, free_port, ignore_stop_signals, master_is_up, set_handlers,
                         stop_leftovers, stop_process, terminate_as_interrupt, wait_for)
 
+
 # launch/ and asl/ are mailbot_agent's share: the repository's folders from the source tree, the copies in an install
-AGENT_SHARE = Path(rospkg.RosPack().get_path("mailbot_agent"))
-SIM_LAUNCH = AGENT_SHARE / "launch" / "sim.launch"
+def sim_launch() -> Path:
+    return share_dir("mailbot_agent") / "launch" / "sim.launch"
+
+
+def default_program() -> Path:
+    return share_dir("mailbot_agent") / "asl" / "mailbot.asl"
+
 
 # What a run records: the agent's topics (the paper's section 6.4 logs) and the sensor-level ones.
 RECORDED_TOPICS = ("/perceptions", "/actions", "/inbox", "/outbox", "/reasoningPerformance",
@@ -45,7 +50,7 @@ class MissionSpec:
     missions: Tuple[Tuple[str, str], ...] = (("post1", "post4"),)   # (sender, receiver), in order
     dock: str = "post5"
     map: Path = field(default_factory=default_map_path)
-    asl: Path = AGENT_SHARE / "asl" / "mailbot.asl"
+    asl: Path = field(default_factory=default_program)
     start: str = "post1"
     battery: float = 0.9
     rate_factor: float = 3.0
@@ -189,7 +194,7 @@ def run(spec: MissionSpec, emit: Callable[[str], None] = print, master_uri: Opti
     # or every node started on it later waits for a /clock that nobody publishes any more.
     restore_sim_time = None if own_master else _SimTimeParam(uri)
     cmd = ["roslaunch"] + (["-p", uri.rstrip("/").rsplit(":", 1)[-1]] if own_master else []) \
-        + [str(SIM_LAUNCH)] + spec.launch_args()
+        + [str(sim_launch())] + spec.launch_args()
     wall0 = time.monotonic()
     launch = recorder = bag = None
     graph: List[ProcessEntry] = []   # what roslaunch started, in case it dies before it can stop them
