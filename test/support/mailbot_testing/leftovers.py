@@ -9,7 +9,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Dict, List, Optional, Tuple
 
-from mailbot_sim.processes import process_entry
+from mailbot_sim.processes import process_table
 
 MARK = "MAILBOT_TEST_RUN"
 
@@ -30,15 +30,14 @@ def marked_processes(mark: str) -> List[Marked]:
     """The running processes (zombies are not) whose environment carries `mark`."""
     needle = f"{MARK}={mark}".encode()
     found = []
-    for d in Path("/proc").iterdir():
-        if not d.name.isdigit():
+    for entry in process_table():
+        if not entry.running:
             continue
         try:
-            environ = (d / "environ").read_bytes()
-            command = (d / "cmdline").read_bytes().replace(b"\0", b" ").decode(errors="replace").strip()
+            environ = Path(f"/proc/{entry.pid}/environ").read_bytes()
+            command = Path(f"/proc/{entry.pid}/cmdline").read_bytes().replace(b"\0", b" ")
         except OSError:   # gone meanwhile, or not ours to read
             continue
-        entry = process_entry(int(d.name))
-        if needle in environ.split(b"\0") and entry is not None and entry.running:
-            found.append(Marked(int(d.name), command))
+        if needle in environ.split(b"\0"):
+            found.append(Marked(entry.pid, command.decode(errors="replace").strip()))
     return found
