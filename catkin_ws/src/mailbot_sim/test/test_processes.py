@@ -44,7 +44,8 @@ def test_a_process_that_stops_on_sigint_gets_nothing_harder():
 
 
 def test_still_running_tells_a_new_process_on_a_reused_pid_from_the_old_one():
-    proc = start("print('up', flush=True)\ninput()")
+    # it runs until killed (not on input(): under CI stdin may be /dev/null, and it would end at once)
+    proc = start("import time\nprint('up', flush=True)\ntime.sleep(60)")
     assert proc.stdout.readline() == "up\n"
     entry = process_entry(proc.pid)
     assert still_running([entry]) == [entry]
