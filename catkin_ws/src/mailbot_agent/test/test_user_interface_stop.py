@@ -30,3 +30,15 @@ def _node_names(uri):
     import xmlrpc.client
     _, _, (pubs, subs, _) = xmlrpc.client.ServerProxy(uri).getSystemState("/t")
     return {n for _, names in pubs + subs for n in names}
+
+
+def test_an_interrupt_swallowed_on_the_way_still_ends_the_wait():
+    # rospy catches everything in places (bare excepts); the first Ctrl-C is remembered and honoured
+    from mailbot_agent.nodes import user_interface as ui
+    ui.INTERRUPTED.set()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            ui.wall_wait(lambda: False, None)
+    finally:
+        ui.INTERRUPTED.clear()
+    assert ui.wall_wait(lambda: True, None) is True

@@ -17,6 +17,8 @@ Exit status: 0 sent (without --wait) or delivered; 1 timeout; 2 bad arguments or
         ``<m2,user,achieve,BROADCAST,collectAndDeliverMail(SENDER,RECEIVER)>``.
 """
 import argparse
+import os
+import signal
 import sys
 import threading
 import time
@@ -55,10 +57,16 @@ def ask(role: str, posts: List[str], default: Optional[str]) -> str:
         print(f"'{answer}' is not a post of the map; valid posts: {', '.join(posts)}")
 
 
+INTERRUPTED = threading.Event()     # set by the first Ctrl-C, so that an interrupt rospy swallowed still counts
+STOP_GRACE_S = 3.0                  # for rospy's unregistration from the master after a Ctrl-C
+
+
 def wall_wait(predicate, timeout: Optional[float], period: float = 0.02) -> bool:
     """Wait in wall time (under /use_sim_time rospy's clock may not run); False on timeout or shutdown."""
     deadline = None if timeout is None else time.monotonic() + timeout
     while not predicate():
+        if INTERRUPTED.is_set():
+            raise KeyboardInterrupt
         if rospy.is_shutdown() or (deadline is not None and time.monotonic() >= deadline):
             return predicate()
         time.sleep(period)
@@ -102,11 +110,30 @@ class UserInterface:
 
 
 def main(argv: Optional[List[str]] = None) -> None:
+    signal.signal(signal.SIGINT, _on_sigint)
     try:
         _main(argv)
     except KeyboardInterrupt:   # Ctrl-C at a question or while waiting for the delivery
         print("\nuser_interface: interrupted", file=sys.stderr)
-        raise SystemExit(130)
+        _leave(130)
+
+
+def _on_sigint(_signum, _frame) -> None:
+    if INTERRUPTED.is_set():    # a second Ctrl-C: no more waiting for anything
+        os._exit(130)
+    INTERRUPTED.set()
+    raise KeyboardInterrupt
+
+
+def _leave(status: int) -> None:
+    """Exit within STOP_GRACE_S: rospy's shutdown, left to its atexit hook, may wait on a lock the
+    interrupted main thread held, or on a master that does not answer; nothing is left to flush after it."""
+    stopper = threading.Thread(target=rospy.signal_shutdown, args=("interrupted",), daemon=True)
+    stopper.start()
+    stopper.join(STOP_GRACE_S)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(status)
 
 
 def _main(argv: Optional[List[str]]) -> None:
