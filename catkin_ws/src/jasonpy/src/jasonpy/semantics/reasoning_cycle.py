@@ -19,6 +19,7 @@ from .circumstance import ActionExec, Circumstance, Event, IntendedMeans, Intent
 from .logic import first, solve
 from .message import Message, MessageError, parse_message
 from .plan_library import PlanLibrary
+from . import priorities
 from .unifier import Unifier, capply, deref, rename_vars, unify
 
 log = logging.getLogger("jasonpy")
@@ -70,6 +71,7 @@ class Agent:
         self.source_file = source_file
         self.bb = BeliefBase()
         self.pl = PlanLibrary()
+        self.priorities = priorities.PlanPriorities(self.pl)
         self.C = Circumstance()
         self.ias = REGISTRY
         self.cycle = 0
@@ -113,13 +115,18 @@ class Agent:
             self.C.add_event(Event(Trigger("+", "!", lit)))
 
     # -- customisation points (Jason's Agent) ---------------------------------------------------
+    # With `@label[priority(N)]` plans these select by priority (semantics/priorities.py).
     def select_event(self, events):
+        if self.priorities.active:
+            return priorities.select_event(self.priorities, events)
         return events.popleft() if events else None
 
     def select_option(self, options: List[Option]) -> Optional[Option]:
         return options[0] if options else None
 
     def select_intention(self, intentions):
+        if self.priorities.active:
+            return priorities.select_intention(self.priorities, intentions)
         return intentions.popleft() if intentions else None
 
     def select_message(self, mailbox):
@@ -259,6 +266,8 @@ class Agent:
         if not cands:
             return None, "relevant"
         lit = ev.trigger.lit
+        if self.priorities.active:
+            cands = self.priorities.ordered(cands)
         if self._custom_option:
             opts = []
             for pl in cands:

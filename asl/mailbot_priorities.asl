@@ -1,0 +1,222 @@
+// mailbot_priorities: mailbot.asl (the paper's Listings 2-6) with a priority on every plan's label,
+// so that what the agent does no longer depends on the order its plans are written in (the paper's
+// section 8.2; jasonpy/semantics/priorities.py): the applicable plan of highest priority is chosen,
+// the event whose best plan is highest is handled first, the intention whose top plan is highest runs.
+// `@label[priority(N)]` is Jason's syntax: Jason loads this file too (and ignores the priorities).
+//
+// Bands, as SAVI's later SaviAgentBrain ordered its plan categories:
+//   safety 500-599 > battery 400-499 > mission 300-399 > navigation 200-299 > movement 100-199.
+// This program has no safety plans (bumpers and cliffs stop the Create in its driver); the band is
+// kept free for them. Within a band, plans for the same trigger have distinct priorities in the
+// order mailbot.asl writes them (the default plan lowest), so shuffling the plans changes nothing:
+// test/test_priorities.py checks it on every conformance scenario.
+// The plans are mailbot.asl's, unchanged: see that file for what each does.
+
+// ---- Listing 2. Collect and deliver mail plans
+@collectAndDeliverMail_receivedMission[priority(302)]
++!collectAndDeliverMail(SENDER,RECEIVER)
+	:	(not charging)
+	<-	.broadcast(tell, collectAndDeliverMail(receivedMission,SENDER,RECEIVER));
+		+mailMission(SENDER,RECEIVER);
+		!collectMail(SENDER);
+		!deliverMail(RECEIVER);
+		-mailMission(SENDER,RECEIVER);
+		.broadcast(tell, mailUpdate(missionComplete,SENDER,RECEIVER)).
+
+@collectMail_goingToSender[priority(303)]
++!collectMail(SENDER)
+	:	not haveMail
+	<-	.broadcast(tell, collectMail(goingToSender,SENDER));
+		!goTo(SENDER,1);
+		+haveMail;
+		.broadcast(tell, mailUpdate(gotMail,SENDER)).
+
+@collectMail_alreadyHaveMail[priority(302)]
++!collectMail(SENDER)
+	:	haveMail
+	<-	.broadcast(tell, collectMail(alreadyHaveMail,SENDER)).
+
+@deliverMail_goingToReceiver[priority(303)]
++!deliverMail(RECEIVER)
+	:	haveMail
+	<-	.broadcast(tell, deliverMail(goingToReceiver,RECEIVER));
+		!goTo(RECEIVER,1);
+		-haveMail;
+		.broadcast(tell, mailUpdate(delivered,RECEIVER)).
+
+@deliverMail_noMail[priority(302)]
++!deliverMail(RECEIVER)
+	:	not haveMail
+	<-	.broadcast(tell, deliverMail(noMail,RECEIVER)).
+
+// ---- Listing 3. Battery charging plans
+@batteryLow_duringMission[priority(403)]
++battery(low)
+	:	(not charging) &
+		dockStation(DOCK) &
+		mailMission(SENDER,RECEIVER)
+	<-	+charging;
+		.broadcast(tell, batteryLow(duringMission,DOCK));
+		.drop_all_intentions;
+		!chargeBattery;
+		-charging;
+		.broadcast(tell, mailUpdate(resumingMission,SENDER,RECEIVER));
+		!collectAndDeliverMail(SENDER,RECEIVER).
+
+@batteryLow_idle[priority(402)]
++battery(low)
+	:	(not charging) &
+		dockStation(DOCK) &
+		not mailMission(SENDER,RECEIVER)
+	<-	+charging;
+		.broadcast(tell, batteryLow(idle,DOCK));
+		!chargeBattery;
+		-charging.
+
+@batteryLow_noDockKnown[priority(401)]
++battery(low)
+	:	(not charging) &
+		not dockStation(_)
+	<-	.broadcast(tell, batteryLow(noDockKnown)).
+
+@chargeBattery_goingToDock[priority(403)]
++!chargeBattery
+	:	(not battery(full)) &
+		dockStation(DOCK) &
+		(not docked)
+	<-	.broadcast(tell, chargeBattery(goingToDock,DOCK));
+		!goTo(DOCK,1);
+		station(dock);
+		+docked;
+		.broadcast(tell, mailUpdate(docked,DOCK));
+		!chargeBattery.
+
+@chargeBattery_undock[priority(402)]
++!chargeBattery
+	:	battery(full) & docked
+	<-	.broadcast(tell, chargeBattery(undock));
+		station(undock);
+		-docked;
+		.broadcast(tell, mailUpdate(undocked)).
+
+// ---- Listing 4. Navigation plans
+@goTo_setDestination[priority(208)]
++!goTo(LOCATION,_)
+	:	direction(unknown,_)
+	<-	.broadcast(tell, goTo(setDestination,LOCATION));
+		setDestination(LOCATION);
+		!goTo(LOCATION,1).
+
+@goTo_changeDestination[priority(207)]
++!goTo(LOCATION,_)
+	:	direction(OLD,_) &
+		(not (OLD = LOCATION))
+	<-	.broadcast(tell, goTo(changeDestination,LOCATION,OLD));
+		setDestination(LOCATION);
+		!goTo(LOCATION,1).
+
+@goTo_arrived[priority(206)]
++!goTo(LOCATION,_)
+	:	direction(LOCATION,arrived)
+	<-	.broadcast(tell, goTo(arrived,LOCATION));
+		drive(stop).
+
+@goTo_behind[priority(205)]
++!goTo(LOCATION,_)
+	:	direction(LOCATION,behind)
+	<-	.broadcast(tell, goTo(behind,LOCATION));
+		turn(left);
+		!followPath;
+		!goTo(LOCATION,1).
+
+@goTo_forward[priority(204)]
++!goTo(LOCATION,_)
+	:	direction(LOCATION,forward)
+	<-	.broadcast(tell, goTo(forward,LOCATION));
+		drive(forward);
+		!followPath;
+		!goTo(LOCATION,1).
+
+@goTo_turn[priority(203)]
++!goTo(LOCATION,_)
+	:	direction(LOCATION,DIRECTION) &
+		((DIRECTION = left) | (DIRECTION = right))
+	<-	.broadcast(tell, goTo(turn,LOCATION,DIRECTION));
+		turn(DIRECTION);
+		!followPath;
+		!goTo(LOCATION,1).
+
+@goTo_watchdogOverflow[priority(202)]
++!goTo(LOCATION,WATCHDOG)
+	:	(WATCHDOG > 20)
+	<-	.broadcast(tell, goTo(watchdogOverflow,LOCATION,WATCHDOG));
+		!followPath;
+		!goTo(LOCATION,1).
+
+// ---- Listing 5. Path following plans
+@followPath_atPostPoint[priority(106)]
++!followPath
+	:	postPoint(A,B)
+	<-	.broadcast(tell, followPath(atPostPoint,A,B));
+		drive(stop).
+
+@followPath_center[priority(105)]
++!followPath
+	:	line(center) &
+		(not postPoint(_,_))
+	<-	.broadcast(tell, followPath(center));
+		drive(forward);
+		!followPath.
+
+@followPath_lost[priority(104)]
++!followPath
+	:	line(lost) &
+		(not postPoint(_,_))
+	<-	.broadcast(tell, followPath(lost));
+		drive(spiral);
+		!followPath.
+
+@followPath_across[priority(103)]
++!followPath
+	:	line(across) & (not postPoint(_,_))
+	<-	.broadcast(tell, followPath(across));
+		drive(left);
+		!followPath.
+
+@followPath_correct[priority(102)]
++!followPath
+	:	line(DIRECTION) &
+		((DIRECTION = left) | (DIRECTION = right)) &
+		(not postPoint(_,_))
+	<-	.broadcast(tell, followPath(correct,DIRECTION));
+		drive(DIRECTION);
+		!followPath.
+
+// ---- Listing 6. Default plans
+@collectAndDeliverMail_default[priority(301)]
++!collectAndDeliverMail(SENDER,RECEIVER)
+	<-	.broadcast(tell, collectAndDeliverMail(default,SENDER,RECEIVER));
+		!collectAndDeliverMail(SENDER,RECEIVER).
+
+@goTo_default[priority(201)]
++!goTo(LOCATION,WATCHDOG)
+	<-	.broadcast(tell, goTo(default,LOCATION,WATCHDOG));
+		!goTo(LOCATION, (WATCHDOG + 1)).
+
+@followPath_default[priority(101)]
++!followPath
+	<-	.broadcast(tell, followPath(default));
+		!followPath.
+
+@chargeBattery_default[priority(401)]
++!chargeBattery
+	<-	.broadcast(tell, chargeBattery(default));
+		!chargeBattery.
+
+@collectMail_default[priority(301)]
++!collectMail(SENDER)
+	<-	.broadcast(tell, collectMail(default,SENDER)).
+
+@deliverMail_default[priority(301)]
++!deliverMail(RECEIVER)
+	<-	.broadcast(tell, deliverMail(default,RECEIVER)).
