@@ -67,7 +67,7 @@
 +battery(low)
 	:	(not charging) &
 		dockStation(DOCK) &
-		not mailMission(SENDER,RECEIVER)
+		not mailMission(SENDER,RECEIVER)   // lint: ignore singleton (named as in Listing 3: no mission at all)
 	<-	+charging;
 		.broadcast(tell, batteryLow(idle,DOCK));
 		!chargeBattery;

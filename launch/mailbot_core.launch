@@ -13,7 +13,11 @@
   <!-- Checked while roslaunch reads this file, so a missing or broken map or program stops the
        launch with file:line: reason before any node starts (the same pattern as xacro). -->
   <param name="mailbot/map_summary" command="rosrun mailbot_perception check_map '$(arg map)'"/>
-  <param name="mailbot/asl_summary" command="rosrun jasonpy check_asl '$(arg asl)'"/>
+  <!-- lint: the program read against what the robot offers it (the translator's actions, the perception
+       nodes' percepts, the user interface's messages); an error stops the launch, warnings are printed -->
+  <param name="mailbot/asl_summary" command="rosrun jasonpy check_asl --lint '$(arg asl)'
+      --manifest '$(find mailbot_actions)/actions.yaml' --manifest '$(find mailbot_perception)/percepts.yaml'
+      --manifest '$(find mailbot_agent)/messages.yaml'"/>
 
   <node pkg="mailbot_perception" type="battery_translator" name="battery_translator" respawn="true"/>
   <node pkg="mailbot_perception" type="navigator" name="navigator" respawn="true">

@@ -11,3 +11,5 @@ foreach(folder launch asl)
   get_filename_component(real ${folder} REALPATH)   # the folder itself, not the link
   install(DIRECTORY ${real}/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/${folder})
 endforeach()
+# what check_asl --lint reads agent programs against (the launch files run it)
+install(FILES messages.yaml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -9,3 +9,5 @@ catkin_install_python(PROGRAMS nodes/battery_translator nodes/sensor_node nodes/
 # in the source tree too; this package's loader defines and checks the format, so it owns the maps.
 get_filename_component(maps_dir maps REALPATH)   # the folder itself, not the link
 install(DIRECTORY ${maps_dir}/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/maps)
+# what check_asl --lint reads agent programs against (the launch files run it)
+install(FILES percepts.yaml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

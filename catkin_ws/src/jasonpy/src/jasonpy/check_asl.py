@@ -5,6 +5,11 @@ with `file:line:column: message` before any node starts; on success it prints a 
 stdout (the parameter's value) and, on stderr, a warning with file:line:column for every internal
 action that jasonpy does not have (the program loads, but a plan step running it fails and a context
 using it never holds).
+
+With `--lint` it also reads the program against what its world offers (`--manifest FILE`, any number:
+the actions the body accepts, the percepts and messages it is sent; jasonpy.manifest) and reports
+each finding as `file:line:col: kind: message` (jasonpy.lint lists the kinds); it exits 1 when one
+of them is an error.
 """
 from __future__ import annotations
 
@@ -83,6 +88,11 @@ def _included_file(toks: List[Token], k: int) -> Optional[str]:
 def main(argv: Optional[List[str]] = None) -> int:
     ap = argparse.ArgumentParser(prog="check_asl", description=__doc__.split("\n")[0])
     ap.add_argument("program")
+    ap.add_argument("--lint", action="store_true",
+                    help="also check goals, actions, percepts, beliefs, failure plans, unreachable plans "
+                         "and singleton variables (exit 1 on an error)")
+    ap.add_argument("--manifest", action="append", default=[], metavar="FILE",
+                    help="with --lint: a YAML manifest of actions, percepts and messages (repeatable)")
     a = ap.parse_args(argv)
     try:
         agent = Agent.from_file(a.program, arch=AgentArchitecture())
@@ -94,8 +104,32 @@ def main(argv: Optional[List[str]] = None) -> int:
         return 1
     for w in unknown_internal_actions(Path(a.program)):
         print(w, file=sys.stderr)
+    errors = _lint(a.program, a.manifest) if a.lint else 0
+    if errors:
+        return 1
     print(f"{a.program}: {len(list(agent.pl))} plans")
     return 0
+
+
+def _lint(program: str, manifests: List[str]) -> int:
+    """Print the lint findings on stderr; the number of errors among them (-1: a bad manifest)."""
+    from . import lint, manifest
+    try:
+        m = manifest.load(manifests)
+    except manifest.ManifestError as err:
+        print(f"manifest error: {err}", file=sys.stderr)
+        return -1
+    missing = [s for s in ("actions", "percepts") if not m.has(s)]
+    if missing:
+        print(f"{program}: lint: no {' or '.join(missing)} in the manifests: "
+              f"{'actions' if 'actions' in missing else ''}"
+              f"{' and ' if len(missing) == 2 else ''}"
+              f"{'percepts and never-added beliefs' if 'percepts' in missing else ''} not checked",
+              file=sys.stderr)
+    findings = lint.lint(program, m)
+    for f in findings:
+        print(f, file=sys.stderr)
+    return sum(f.is_error for f in findings)
 
 
 if __name__ == "__main__":

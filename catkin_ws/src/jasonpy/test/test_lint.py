@@ -1,0 +1,66 @@
+"""jasonpy.lint without manifests (no PyYAML needed): goals, failure plans, unreachable plans, singletons,
+suppression comments, and what check_asl --lint says it could not check."""
+from jasonpy.check_asl import main as check_asl
+from jasonpy.lint import lint
+
+
+def _lint(tmp_path, text):
+    path = tmp_path / "prog.asl"
+    path.write_text(text)
+    return path, [(f.line, f.column, f.kind) for f in lint(path)]
+
+
+def test_a_clean_program_has_no_finding(tmp_path):
+    _, found = _lint(tmp_path, "!g(1).\n+!g(N) : N > 0 <- act(N).\n+!g(_) <- true.\n")
+    assert found == []
+
+
+def test_initial_goal_subgoal_and_test_goal_with_no_plan(tmp_path):
+    _, found = _lint(tmp_path, "!start.\n+!g <- !h(1); ?b(X); act(X).\n")
+    assert found == [(1, 2, "no-plan"), (2, 9, "no-plan")]   # ?b: no manifest, a percept may answer it
+
+
+def test_a_relevant_plan_must_unify_not_only_share_the_functor(tmp_path):
+    _, found = _lint(tmp_path, "!g(a).\n+!g(b) <- act.\n")
+    assert (1, 2, "no-plan") in found
+
+
+def test_goal_that_can_fail_is_covered_by_a_failure_plan_up_its_stack(tmp_path):
+    text = "!top.\n+!top <- !sub.\n+!sub : ready <- act.\n"
+    _, found = _lint(tmp_path, text)
+    assert found == [(3, 3, "no-failure-plan")]     # top always has a plan; sub may have none
+    _, found = _lint(tmp_path, text + "-!top <- recover.\n")
+    assert found == []
+
+
+def test_a_new_intention_does_not_inherit_its_posters_failure_plan(tmp_path):
+    _, found = _lint(tmp_path, "!top.\n+!top <- !!sub.\n-!top <- recover.\n+!sub : ready <- act.\n")
+    assert found == [(4, 3, "no-failure-plan")]
+
+
+def test_unreachable_plan_behind_a_more_general_contextless_one(tmp_path):
+    _, found = _lint(tmp_path, "+!g(X) <- act(X).\n+!g(a) : ok <- act(a).\n+!h(a) <- act.\n+!h(X) <- act(X).\n")
+    assert found == [(2, 3, "unreachable-plan")]
+
+
+def test_singletons_and_their_suppression(tmp_path):
+    text = "+!g(X, _Y) : b(Z) & c(_) <- act(X).\n"
+    _, found = _lint(tmp_path, text + "+!g(_, _).\n")
+    assert found == [(1, 16, "singleton")]
+    _, found = _lint(tmp_path, "// lint: ignore singleton (Z documents the belief)\n" + text + "+!g(_, _).\n")
+    assert found == []
+    _, found = _lint(tmp_path, text.rstrip("\n") + "  // lint: ignore no-failure-plan, singleton\n")
+    assert found == []
+    _, found = _lint(tmp_path, text.rstrip("\n") + "  // lint: ignore no-failure-plan\n")
+    assert found == [(1, 16, "singleton")]
+
+
+def test_check_asl_lint_without_manifests_says_what_it_did_not_check(tmp_path, capsys):
+    path = tmp_path / "prog.asl"
+    path.write_text("+!g <- !nowhere.\n")
+    assert check_asl(["--lint", str(path)]) == 1
+    out, err = capsys.readouterr()
+    assert out == ""
+    assert "lint: no actions or percepts in the manifests" in err
+    assert f"{path}:1:9: no-plan: goal !nowhere has no relevant plan (no +!nowhere/0)" in err
+    assert check_asl([str(path)]) == 0       # without --lint: the program loads, that is all
