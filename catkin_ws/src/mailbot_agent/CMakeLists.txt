@@ -13,3 +13,4 @@ foreach(folder launch asl)
 endforeach()
 # what check_asl --lint reads agent programs against (the launch files run it)
 install(FILES messages.yaml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+catkin_install_python(PROGRAMS nodes/mind DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})   # the mind inspector

@@ -15,11 +15,16 @@
         previous one (the paper's semantics); "latched": it perceives the newest message of every
         publisher younger than ~latch_max_age (see mailbot_agent.savi.LatchedPerceptions).
     ~latch_max_age (float, 0.25): s, in ROS time (simulated under /use_sim_time).
+    ~mind_rate (float, 2.0): Hz, wall time: how often at most the agent's mind is published on
+        ~mind, after a cycle; 0: only when asked on ~mind_request.
+    ~mind_keyframe (int, 20): every how many ~mind messages the whole mind is sent (diffs between).
 :Subscribes:
     perceptions (std_msgs/String): ground literals separated by whitespace (jasonpy.wire; a message
         that is not is refused whole, with a warning); every message that arrived since the
         previous cycle is that cycle's percepts (SAVI's semantics). The loop waits while none has.
     inbox (std_msgs/String): Jason messages ``<mid,sender,ilf,receiver,content>``.
+    ~mind_request (std_msgs/String): any text: the whole mind is published on ~mind at once (also
+        while no cycle runs), with that text as its ``request``.
 :Publishes:
     actions (std_msgs/String): each action when the agent executes it (reported successful at once).
     outbox (std_msgs/String): ``.send``/``.broadcast`` messages, e.g. ``<mid1,0,tell,BROADCAST,...>``.
@@ -32,6 +37,8 @@
         fields carry the bare length (``0.084``), which is also JSON.
     ~cycles (std_msgs/String): with ~publish_cycles, one JSON object per cycle
         (cycle, messages, arrived, oldest_age_ms, percepts, mail, actions, sent, ms).
+    ~mind (std_msgs/String): the agent's mind (JSON: beliefs, events, intentions, pending actions,
+        mailbox, last selections), keyframes and diffs (mailbot_agent.mind; ``rosrun mailbot_agent mind``).
 """
 import gc
 import json
@@ -42,6 +49,7 @@ from std_msgs.msg import String
 
 from jasonpy import AslSyntaxError
 from mailbot_common.node_main import run_node
+from mailbot_agent.nodes.mind_topic import MindTopic
 from mailbot_agent.savi import (CycleReport, LatchedPerceptions, PerceptionQueue, SaviLoop, build_agent,
                                 performance_message, rounded_ms)
 
@@ -88,6 +96,8 @@ class Reasoner:
             self.queue = LatchedPerceptions(float(rospy.get_param("~latch_max_age", 0.25)), rospy.get_time)
         else:
             raise ValueError(f"~perception_mode must be 'savi' or 'latched', not '{mode}'")
+        self.mind = MindTopic(agent, float(rospy.get_param("~mind_rate", 2.0)),
+                              rospy.get_param("~mind_keyframe", 20))
         self.loop = SaviLoop(agent, self.queue, on_cycle=self._on_cycle, cycle_while_busy=cycle_while_busy)
         rospy.on_shutdown(self.queue.close)
         # queue_size=None: rospy keeps every message of a burst; the perception queue batches them.
@@ -106,6 +116,7 @@ class Reasoner:
             rospy.logdebug(f"not published ({exc}): {text}")
 
     def _on_cycle(self, r: CycleReport) -> None:
+        self.mind.after_cycle()
         self._publish(self.pub_perf, performance_message(r))
         if self.pub_cycles is not None:
             self._publish(self.pub_cycles, json.dumps({"cycle": r.cycle, "messages": r.messages,
