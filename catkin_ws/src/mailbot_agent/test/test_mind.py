@@ -39,9 +39,8 @@ def _run(rate=2.0, keyframe_every=20, period=0.125, name="a_full_mission"):
         clock.t += period
         agent.reasoning_cycle()
         minds[agent.cycle] = shadow.snapshot()
-        cap = pub.after_cycle()
-        if cap is not None:
-            messages.append(pub.encode(cap))
+        if pub.after_cycle():
+            messages.append(pub.encode(pub.capture_now()))
     return pub, messages, minds
 
 

@@ -16,12 +16,14 @@ here the same content is plain data, so a ROS topic, a bag, a terminal or a web 
 
 An intention's state: `running` (in the queue), `atomic`, `waiting_event` (its subgoal or belief
 update is a queued event), `waiting_action` (an action's feedback), `suspended` (.wait, .suspend,
-an ask). A diff holds the cycle, the sections that changed whole, and the beliefs added or changed
-(`put`) and removed (`del`, by literal): a mind changes little from one cycle to the next.
+an ask). A diff holds the cycle, the small sections that changed (whole), the beliefs added or changed
+(`put`) and removed (`del`, by literal), and the intentions' order with, for each one that changed,
+the top of its stack above the `keep` entries that did not: a mind changes little from one cycle
+to the next, and an intention at its top.
 """
 from __future__ import annotations
 
-from typing import Any, Dict, NamedTuple, Optional, Tuple
+from typing import Any, Dict, List, NamedTuple, Optional, Tuple
 
 from .semantics.circumstance import Intention
 from .semantics.unifier import capply
@@ -29,7 +31,7 @@ from .syntax.plans import IF, FOR, WHILE, _PREFIX
 from .syntax.terms import Struct
 
 Mind = Dict[str, Any]
-SECTIONS = ("agent", "events", "intentions", "actions", "mailbox", "selected")
+SECTIONS = ("agent", "events", "actions", "mailbox", "selected")      # sent whole when changed
 _CACHE_MAX = 20000
 
 
@@ -209,7 +211,26 @@ def diff(old: Mind, new: Mind) -> Dict[str, Any]:
     gone = [k for k in before if k not in after]
     if put or gone:
         d["beliefs"] = {"put": put, "del": gone}
+    if old["intentions"] != new["intentions"]:
+        d["intentions"] = _intentions_diff(old["intentions"], new["intentions"])
     return d
+
+
+def _intentions_diff(old: List[dict], new: List[dict]) -> Dict[str, Any]:
+    """The intentions' order, and for each that changed its state and the top of its stack: an
+    intention runs at its top, so the bottom of its stack (`keep` entries) is most often as it was."""
+    by_id = {i["id"]: i for i in old}
+    changed = []
+    for i in new:
+        o = by_id.get(i["id"])
+        if o == i:
+            continue
+        old_stack, stack = o["stack"] if o is not None else [], i["stack"]
+        keep = 0
+        while keep < min(len(old_stack), len(stack)) and old_stack[-1 - keep] == stack[-1 - keep]:
+            keep += 1
+        changed.append({"id": i["id"], "state": i["state"], "keep": keep, "top": stack[:len(stack) - keep]})
+    return {"order": [i["id"] for i in new], "changed": changed}
 
 
 def apply(base: Mind, d: Dict[str, Any]) -> Mind:
@@ -225,6 +246,14 @@ def apply(base: Mind, d: Dict[str, Any]) -> Mind:
         for x in b.get("put", ()):
             beliefs[x["literal"]] = x
         out["beliefs"] = sorted(beliefs.values(), key=lambda x: x["literal"])
+    i = d.get("intentions")
+    if i:
+        by_id = {x["id"]: x for x in base["intentions"]}
+        for c in i["changed"]:
+            old_stack = by_id[c["id"]]["stack"] if c["id"] in by_id else []
+            kept = old_stack[len(old_stack) - c["keep"]:] if c["keep"] else []
+            by_id[c["id"]] = {"id": c["id"], "state": c["state"], "stack": list(c["top"]) + kept}
+        out["intentions"] = [by_id[k] for k in i["order"]]
     return out
 
 

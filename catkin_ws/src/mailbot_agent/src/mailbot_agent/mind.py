@@ -12,9 +12,10 @@ A keyframe comes every `keyframe_every` messages and answers every request (with
 text as `request`), so a reader that joins late, or a bag cut anywhere, is whole again within
 `keyframe_every` messages. `MindTrack` is that reader: messages in, the current mind out.
 
-The capture (`MindPublisher.after_cycle`, on the reasoning thread) only takes references; the
-rendering, the diff and the JSON (`encode`) are for another thread, so the mind costs the cycles
-a few microseconds at the default rate (bench/bench_mind.py measures it).
+On the reasoning thread the mind costs a lock around each cycle and, after it, one comparison
+(`after_cycle`: is a message due?); the capture between two cycles (references to the agent's
+terms), the rendering, the diff and the JSON (`capture_now`, `encode`) are for another thread
+(bench/bench_mind.py measures both sides).
 """
 from __future__ import annotations
 
@@ -44,7 +45,7 @@ class MindPublisher:
         self.period = 1.0 / rate_hz if rate_hz > 0 else math.inf
         self.keyframe_every = keyframe_every
         self.clock = clock
-        self._due = -math.inf
+        self._due = -math.inf if self.period != math.inf else math.inf
         self._seq = 0
         self._last: Optional[Mind] = None
         self._since_keyframe = 0
@@ -60,16 +61,15 @@ class MindPublisher:
 
         agent.reasoning_cycle = guarded_cycle
 
-    def after_cycle(self) -> Optional[Capture]:
-        """On the reasoning thread, after a cycle: a capture when one is due, else None."""
-        if self.period == math.inf:
-            return None
+    def after_cycle(self) -> bool:
+        """On the reasoning thread, after a cycle: whether a message is due (then `capture_now`,
+        from the publisher's thread: the reasoning thread only pays for this test and the lock)."""
         now = self.clock()
-        if now < self._due:
-            return None
+        if now < self._due:          # the common case, kept to one comparison (inf: never due)
+            return False
         # due again one period on; after a pause (no cycles) the next one is a full period away
         self._due = now + self.period if now - self._due >= self.period else self._due + self.period
-        return self.reader.capture()
+        return True
 
     def capture_now(self) -> Capture:
         """From any thread: the mind between two cycles (waits for a running cycle to end)."""

@@ -1,7 +1,8 @@
 """The reasoner node's ~mind and ~mind_request (mailbot_agent.mind has the logic; reasoner.py documents them).
 
-Captures are taken on the reasoning thread and queued; a thread of this module's own encodes and
-publishes them, so rendering, diffing and JSON never lengthen a cycle.
+The reasoning thread only says when a message is due; a thread of this module's own captures the
+mind between two cycles, encodes and publishes it (and answers requests), so capturing, rendering,
+diffing and JSON never lengthen a cycle.
 """
 import queue
 import threading
@@ -25,26 +26,25 @@ class MindTopic:
         self._thread.start()
 
     def after_cycle(self) -> None:
-        capture = self.core.after_cycle()
-        if capture is not None:
+        if self.core.after_cycle():
             try:
-                self._queue.put_nowait((capture, None))
+                self._queue.put_nowait(None)
             except queue.Full:   # the publisher lags behind: this one is skipped, the next diff covers it
-                rospy.logdebug("mind: capture skipped (publisher busy)")
+                rospy.logdebug("mind: message skipped (publisher busy)")
 
     def _on_request(self, msg: String) -> None:
         try:
-            self._queue.put((self.core.capture_now(), msg.data or "request"), timeout=1.0)
+            self._queue.put(msg.data or "request", timeout=1.0)
         except queue.Full:
             rospy.logwarn("mind: request dropped (publisher busy)")
 
     def _publish_loop(self) -> None:
         while not rospy.is_shutdown():
             try:
-                capture, request = self._queue.get(timeout=0.5)
+                request = self._queue.get(timeout=0.5)
             except queue.Empty:
                 continue
-            text = self.core.encode(capture, request=request)
+            text = self.core.encode(self.core.capture_now(), request=request)
             try:
                 self.pub.publish(String(text))
             except rospy.ROSException:   # shutting down
