@@ -39,7 +39,7 @@ def default_program() -> Path:
 
 
 # What a run records: the agent's topics (the paper's section 6.4 logs) and the sensor-level ones.
-RECORDED_TOPICS = ("/perceptions", "/actions", "/inbox", "/outbox", "/reasoningPerformance",
+RECORDED_TOPICS = ("/perceptions", "/actions", "/inbox", "/outbox", "/reasoningPerformance", "/reasoner/mind",
                    "/battery/charge_ratio", "/line_sensor/raw", "/camera/image_raw", "/postPoint",
                    "/setDestination", "/cmd_vel", "/odom", "/tf", "/tf_static", "/clock")
 
