@@ -16,8 +16,8 @@
   <!-- lint: the program read against what the robot offers it (the translator's actions, the perception
        nodes' percepts, the user interface's messages); an error stops the launch, warnings are printed -->
   <param name="mailbot/asl_summary" command="rosrun jasonpy check_asl --lint '$(arg asl)'
-      --manifest '$(find mailbot_actions)/actions.yaml' --manifest '$(find mailbot_perception)/percepts.yaml'
-      --manifest '$(find mailbot_agent)/messages.yaml'"/>
+      --manifest '$(find mailbot_actions)/actions.manifest' --manifest '$(find mailbot_perception)/percepts.manifest'
+      --manifest '$(find mailbot_agent)/messages.manifest'"/>
 
   <node pkg="mailbot_perception" type="battery_translator" name="battery_translator" respawn="true"/>
   <node pkg="mailbot_perception" type="navigator" name="navigator" respawn="true">

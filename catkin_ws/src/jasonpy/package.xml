@@ -7,8 +7,6 @@
   <maintainer email="team@mailbot.invalid">mailbot team</maintainer>
   <license>BSD</license>
   <buildtool_depend>catkin</buildtool_depend>
-  <!-- the lint of check_asl reads the robot's YAML manifests; the interpreter itself needs nothing -->
-  <exec_depend>python3-yaml</exec_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>
 </package>

@@ -12,5 +12,5 @@ foreach(folder launch asl)
   install(DIRECTORY ${real}/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/${folder})
 endforeach()
 # what check_asl --lint reads agent programs against (the launch files run it)
-install(FILES messages.yaml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES messages.manifest DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 catkin_install_python(PROGRAMS nodes/mind DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})   # the mind inspector

@@ -10,4 +10,4 @@ catkin_install_python(PROGRAMS nodes/battery_translator nodes/sensor_node nodes/
 get_filename_component(maps_dir maps REALPATH)   # the folder itself, not the link
 install(DIRECTORY ${maps_dir}/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/maps)
 # what check_asl --lint reads agent programs against (the launch files run it)
-install(FILES percepts.yaml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES percepts.manifest DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -1,4 +1,4 @@
-"""jasonpy.lint without manifests (no PyYAML needed): goals, failure plans, unreachable plans, singletons,
+"""jasonpy.lint, without manifests and with one: goals, failure plans, unreachable plans, singletons,
 suppression comments, and what check_asl --lint says it could not check."""
 from jasonpy.check_asl import main as check_asl
 from jasonpy.lint import lint
@@ -64,3 +64,25 @@ def test_check_asl_lint_without_manifests_says_what_it_did_not_check(tmp_path, c
     assert "lint: no actions or percepts in the manifests" in err
     assert f"{path}:1:9: no-plan: goal !nowhere has no relevant plan (no +!nowhere/0)" in err
     assert check_asl([str(path)]) == 0       # without --lint: the program loads, that is all
+
+
+def test_actions_percepts_and_beliefs_against_a_manifest(tmp_path, capsys):
+    manifest = tmp_path / "robot.manifest"
+    manifest.write_text("// a body and its sensors\naction(move([ahead, back]))[by(base)].\n"
+                        "percept(light([on, off]))[by(eye)].\n")
+    path = tmp_path / "prog.asl"
+    text = "!g.\n+!g : light(of) & seen <- move(sideways); jump.\n+!g <- true.\n"
+    path.write_text(text)
+    assert check_asl(["--lint", str(path), "--manifest", str(manifest)]) == 1
+    err = capsys.readouterr().err.splitlines()
+
+    def at(snippet):
+        line2 = text.split("\n")[1]
+        return f"{path}:2:{line2.index(snippet) + 1}"
+    assert err == [
+        f"{at('of)')}: unknown-percept: light(of): no node perceives it: argument 1 of light/1 is one of on, off (eye)",
+        f"{at('seen')}: never-added: belief seen/0 is read but never added: not by this program, not a percept, "
+        f"not a message",
+        f"{at('sideways')}: unknown-action: move(sideways): the body does not accept it: argument 1 of move/1 is "
+        f"one of ahead, back (base)",
+        f"{at('jump')}: unknown-action: action jump is not in the action manifest (accepted: move/1)"]

@@ -1,4 +1,4 @@
-"""actions.yaml (what `check_asl --lint` reads programs against) says exactly what the translator accepts."""
+"""actions.manifest (what `check_asl --lint` reads programs against) says exactly what the translator accepts."""
 from pathlib import Path
 from itertools import product
 
@@ -6,7 +6,7 @@ from jasonpy import manifest
 
 from mailbot_actions.translation import Translator
 
-MANIFEST = Path(__file__).resolve().parents[1] / "actions.yaml"
+MANIFEST = Path(__file__).resolve().parents[1] / "actions.manifest"
 
 
 def _refused(action: str) -> bool:

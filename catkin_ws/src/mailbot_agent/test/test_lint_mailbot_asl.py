@@ -11,8 +11,8 @@ from jasonpy.lint import lint
 
 REPO = Path(__file__).resolve().parents[4]
 SRC = REPO / "catkin_ws" / "src"
-MANIFESTS = [SRC / "mailbot_actions" / "actions.yaml", SRC / "mailbot_perception" / "percepts.yaml",
-             SRC / "mailbot_agent" / "messages.yaml"]
+MANIFESTS = [SRC / "mailbot_actions" / "actions.manifest", SRC / "mailbot_perception" / "percepts.manifest",
+             SRC / "mailbot_agent" / "messages.manifest"]
 MAILBOT = REPO / "asl" / "mailbot.asl"
 PROGRAMS = sorted((REPO / "asl").glob("*.asl"))
 
@@ -56,8 +56,8 @@ def test_goal_with_no_relevant_plan(tmp_path):
 
 
 def test_achieve_message_of_the_manifest_with_no_relevant_plan(tmp_path):
-    extra = tmp_path / "messages.yaml"
-    extra.write_text("achieve:\n  deliverParcel/1: {args: [atom], by: web_page}\n")
+    extra = tmp_path / "web.manifest"
+    extra.write_text("// the web page's messages\nachieve(deliverParcel(atom))[by(web_page)].\n")
     (f,) = _only(_lint(MAILBOT, MANIFESTS + [extra]), "no-plan")
     assert (f.file, f.line) == (str(extra), 2)
     assert "deliverParcel/1 (sent by web_page)" in f.message
@@ -152,10 +152,19 @@ def test_check_asl_lint_command_exits_1_on_errors_and_0_on_warnings(tmp_path):
     assert res.stderr.count(": singleton: ") == 2 and res.stdout.endswith("plans\n")
 
 
-def test_a_malformed_manifest_is_refused_with_file_and_line(tmp_path):
-    bad = tmp_path / "actions.yaml"
-    bad.write_text("actions:\n  drive/1: [[forward]]\n  turn: [[left]]\n")
+@pytest.mark.parametrize("text,where,what", [
+    ("action(drive([forward])).\naction(turn(left, [right])).\n", "2:1",
+     "turn: argument 1 is a list of values or one of atom, number, any, not 'left'"),
+    ("action(drive([forward]))\n", "2:1", "expected '.'"),
+    ("actions(drive([forward])).\n", "1:1", "an entry is action(...), percept(...), achieve(...) or tell(...)"),
+    ("action(drive([forward])).\naction(drive([stop])).\n", "2:1", "drive/1 is given twice in 'actions'"),
+    ("percept(line([Center]))[by(sensor_node)].\n", "1:1", "line: argument 1: 'Center' is neither an atom nor a number"),
+    ("tell(dock(atom))[from(ui)].\n", "1:1", "unknown annotation 'from(ui)' (only by(WHO))"),
+])
+def test_a_malformed_manifest_is_refused_with_file_line_col(tmp_path, text, where, what):
+    bad = tmp_path / "bad.manifest"
+    bad.write_text(text)
     res = subprocess.run([sys.executable, "-m", "jasonpy.check_asl", "--lint", str(MAILBOT), "--manifest", str(bad)],
                          capture_output=True, text=True, timeout=60)
-    assert res.returncode == 1
-    assert f"manifest error: {bad}:3: 'turn' is not name/arity (e.g. drive/1)" in res.stderr
+    assert res.returncode == 1 and res.stdout == ""
+    assert f"manifest error: {bad}:{where}: " in res.stderr and what in res.stderr, res.stderr

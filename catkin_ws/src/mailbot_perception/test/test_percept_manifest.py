@@ -1,4 +1,4 @@
-"""percepts.yaml (what `check_asl --lint` reads programs against) lists what the perception cores produce."""
+"""percepts.manifest (what `check_asl --lint` reads programs against) lists what the perception cores produce."""
 from pathlib import Path
 
 from jasonpy import manifest, wire
@@ -8,7 +8,7 @@ from mailbot_perception.line_sensor import LINE_STATES, interpret
 from mailbot_perception.navigation import DIRECTIONS, NO_DESTINATION
 from mailbot_perception.post_tracker import UNKNOWN
 
-MANIFEST = Path(__file__).resolve().parents[1] / "percepts.yaml"
+MANIFEST = Path(__file__).resolve().parents[1] / "percepts.manifest"
 
 
 def _values(name: str, arity: int, index: int):

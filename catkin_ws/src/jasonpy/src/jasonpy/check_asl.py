@@ -92,7 +92,7 @@ def main(argv: Optional[List[str]] = None) -> int:
                     help="also check goals, actions, percepts, beliefs, failure plans, unreachable plans "
                          "and singleton variables (exit 1 on an error)")
     ap.add_argument("--manifest", action="append", default=[], metavar="FILE",
-                    help="with --lint: a YAML manifest of actions, percepts and messages (repeatable)")
+                    help="with --lint: a manifest of actions, percepts and messages (jasonpy.manifest; repeatable)")
     a = ap.parse_args(argv)
     try:
         agent = Agent.from_file(a.program, arch=AgentArchitecture())

@@ -276,8 +276,8 @@ class Linter:
         known = self.manifest.names("actions")
         for p in self.plans:
             for s in steps(p.body):
-                if s.kind != ACTION or type(s.term) is not Struct:
-                    continue
+                if s.kind != ACTION or type(s.term) is not Struct or (s.term.functor == "true" and not s.term.args):
+                    continue      # `<- true` is Jason's empty body
                 lit = s.term
                 line, col = self.at(p, lit.functor, s.line)
                 entry = self.manifest.get("actions", lit.functor, len(lit.args))

@@ -1,23 +1,21 @@
 """What an agent's world offers it: the actions its body accepts, the percepts and messages it sends.
 
 `check_asl --lint` reads a program against these (`jasonpy.lint`). Each part of a robot describes
-its own side in a YAML file kept beside its code (mailbot: the action translator's `actions.yaml`,
-the perception nodes' `percepts.yaml`, the user interface's `messages.yaml`); any number of files
-merge into one `Manifest`. The format, every section optional:
+its own side in a manifest kept beside its code (mailbot: the action translator's
+`actions.manifest`, the perception nodes' `percepts.manifest`, the user interface's
+`messages.manifest`); any number of files merge into one `Manifest`. A manifest is written in
+AgentSpeak itself, one fact per entry, read by this package's parser (so it needs nothing else):
 
-    actions:                      # what the body executes: name/arity -> one spec per argument
-      drive/1: [[forward, left, right, stop, spiral]]
-      setDestination/1: [atom]
-    percepts:                     # what the perception nodes publish (by: who, for the messages)
-      line/1: {args: [[center, left, right, across, lost]], by: sensor_node}
-    achieve:                      # messages other agents send: goals they post ...
-      collectAndDeliverMail/2: [atom, atom]
-    tell:                         # ... and beliefs they add
-      dockStation/1: [atom]
+    // what the action translator accepts
+    action(drive([forward, left, right, stop, spiral]))[by(action_translator)].
+    action(setDestination(atom))[by(action_translator)].
+    percept(line([center, left, right, across, lost]))[by(sensor_node)].
+    achieve(collectAndDeliverMail(atom, atom))[by(user_interface)].     // goals others post
+    tell(dockStation(atom))[by(user_interface)].                         // beliefs others add
 
-An argument spec is a list of the atoms (or numbers) it may be, or one of `atom`, `number`, `any`.
-A malformed file is refused with `file:line: what` (ManifestError). Reading YAML needs PyYAML
-(`pip install jasonpy[lint]`); the interpreter itself needs nothing.
+Each argument of the entry's literal says what that argument may be: a list of the atoms (or
+numbers) it takes, or one of `atom`, `number`, `any`. `by(WHO)` (optional) names who offers it.
+A malformed file is refused with `file:line:col: what` (ManifestError).
 """
 from __future__ import annotations
 
@@ -25,14 +23,18 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Dict, Iterable, List, Optional, Tuple, Union
 
-SECTIONS = ("actions", "percepts", "achieve", "tell")
+from .syntax.lexer import AslSyntaxError
+from .syntax.parser import Parser
+from .syntax.terms import Num, Struct, Term, list_items
+
+SECTIONS = {"action": "actions", "percept": "percepts", "achieve": "achieve", "tell": "tell"}
 KINDS = ("atom", "number", "any")
 
 ArgSpec = Union[str, Tuple[str, ...]]     # a kind, or the values it may take (as Jason prints them)
 
 
 class ManifestError(Exception):
-    """A manifest that cannot be read, as `file:line: what`."""
+    """A manifest that cannot be read, as `file:line:col: what`."""
 
 
 @dataclass(frozen=True)
@@ -64,14 +66,11 @@ class Entry:
 @dataclass
 class Manifest:
     sections: Dict[str, Dict[Tuple[str, int], Entry]] = field(
-        default_factory=lambda: {s: {} for s in SECTIONS})
-    files: List[str] = field(default_factory=list)
+        default_factory=lambda: {s: {} for s in SECTIONS.values()})
+    declared: Dict[str, List[str]] = field(default_factory=dict)    # file -> the sections it has
 
     def has(self, section: str) -> bool:
-        return any(section in self._declared.get(f, ()) for f in self.files)
-
-    def __post_init__(self) -> None:
-        self._declared: Dict[str, Tuple[str, ...]] = {}
+        return any(section in s for s in self.declared.values())
 
     def get(self, section: str, name: str, arity: int) -> Optional[Entry]:
         return self.sections[section].get((name, arity))
@@ -86,45 +85,55 @@ class Manifest:
         return out
 
     def add_file(self, path: Path) -> None:
-        root = _compose(path)
-        declared = []
-        if root is not None:
-            if not _is_mapping(root):
-                raise _err(path, root, "a manifest is a mapping of sections (" + ", ".join(SECTIONS) + ")")
-            for key, value in root.value:
-                section = key.value
-                if section not in SECTIONS:
-                    raise _err(path, key, f"unknown section '{section}' (sections: {', '.join(SECTIONS)})")
-                declared.append(section)
-                self._add_section(path, section, value)
-        self.files.append(str(path))
-        self._declared[str(path)] = tuple(declared)
+        try:
+            text = path.read_text()
+        except OSError as exc:
+            raise ManifestError(f"{path}: cannot read manifest: {exc.strerror or exc}")
+        declared = self.declared.setdefault(str(path), [])
+        p = Parser(text, str(path))
+        try:
+            while p.peek().kind != "eof":
+                first = p.peek()
+                fact = p.literal()
+                p.expect(".")
+                section, entry = self._entry(path, p, first, fact)
+                if (entry.name, len(entry.args)) in self.sections[section]:
+                    raise p.err(first, f"{entry.indicator} is given twice in '{section}'")
+                self.sections[section][(entry.name, len(entry.args))] = entry
+                if section not in declared:
+                    declared.append(section)
+        except AslSyntaxError as err:
+            raise ManifestError(str(err)) from None
 
-    def _add_section(self, path: Path, section: str, node) -> None:
-        if _is_null(node):
-            return
-        if not _is_mapping(node):
-            raise _err(path, node, f"'{section}' maps name/arity to its arguments")
-        for key, value in node.value:
-            name, arity = _indicator(path, key)
-            by = str(path)
-            args_node = value
-            if _is_mapping(value):
-                fields = {k.value: v for k, v in value.value}
-                unknown = sorted(set(fields) - {"args", "by"})
-                if unknown:
-                    raise _err(path, value, f"{key.value}: unknown key '{unknown[0]}' (keys: args, by)")
-                if "args" not in fields:
-                    raise _err(path, value, f"{key.value}: 'args' is missing")
-                args_node = fields["args"]
-                if "by" in fields:
-                    by = str(fields["by"].value)
-            args = _args(path, key.value, args_node)
-            if len(args) != arity:
-                raise _err(path, args_node, f"{key.value} has {len(args)} argument specs, not {arity}")
-            if (name, arity) in self.sections[section]:
-                raise _err(path, key, f"{key.value} is given twice in '{section}'")
-            self.sections[section][(name, arity)] = Entry(name, args, by, str(path), key.start_mark.line + 1)
+    def _entry(self, path: Path, p: Parser, first, fact: Term) -> Tuple[str, Entry]:
+        if type(fact) is not Struct or fact.functor not in SECTIONS or len(fact.args) != 1 \
+                or type(fact.args[0]) is not Struct:
+            raise p.err(first, "an entry is action(...), percept(...), achieve(...) or tell(...) of one literal")
+        lit = fact.args[0]
+        by = str(path)
+        for a in fact.annots:
+            if type(a) is Struct and a.functor == "by" and len(a.args) == 1:
+                by = str(a.args[0])
+            else:
+                raise p.err(first, f"unknown annotation '{a}' (only by(WHO))")
+        args = tuple(_spec(p, first, lit, k, a) for k, a in enumerate(lit.args))
+        return SECTIONS[fact.functor], Entry(lit.functor, args, by, str(path), p.line_of(first))
+
+
+def _spec(p: Parser, first, lit: Struct, k: int, arg: Term) -> ArgSpec:
+    if type(arg) is Struct and not arg.args and arg.functor in KINDS:
+        return arg.functor
+    items = list_items(arg)
+    if items:
+        values = []
+        for v in items:
+            if type(v) is Num or (type(v) is Struct and not v.args and not v.annots):
+                values.append(str(v))
+            else:
+                raise p.err(first, f"{lit.functor}: argument {k + 1}: '{v}' is neither an atom nor a number")
+        return tuple(values)
+    raise p.err(first, f"{lit.functor}: argument {k + 1} is a list of values or one of {', '.join(KINDS)}, "
+                       f"not '{arg}'")
 
 
 def load(paths: Iterable[Union[str, Path]]) -> Manifest:
@@ -132,72 +141,6 @@ def load(paths: Iterable[Union[str, Path]]) -> Manifest:
     for p in paths:
         m.add_file(Path(p))
     return m
-
-
-# -- YAML with positions ------------------------------------------------------------------------
-
-def _compose(path: Path):
-    try:
-        import yaml
-    except ImportError:  # pragma: no cover - the interpreter runs without it
-        raise ManifestError(f"{path}: reading a manifest needs PyYAML (pip install jasonpy[lint])")
-    try:
-        text = path.read_text()
-    except OSError as exc:
-        raise ManifestError(f"{path}: cannot read manifest: {exc.strerror or exc}")
-    try:
-        return yaml.compose(text, Loader=yaml.SafeLoader)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        line = mark.line + 1 if mark is not None else 1
-        raise ManifestError(f"{path}:{line}: not YAML: {getattr(exc, 'problem', exc)}")
-
-
-def _err(path: Path, node, what: str) -> ManifestError:
-    return ManifestError(f"{path}:{node.start_mark.line + 1}: {what}")
-
-
-def _is_mapping(node) -> bool:
-    return node.tag == "tag:yaml.org,2002:map"
-
-
-def _is_null(node) -> bool:
-    return node.tag == "tag:yaml.org,2002:null"
-
-
-def _indicator(path: Path, key) -> Tuple[str, int]:
-    text = str(key.value)
-    name, slash, arity = text.rpartition("/")
-    if not slash or not arity.isdigit() or not _is_atom(name):
-        raise _err(path, key, f"'{text}' is not name/arity (e.g. drive/1)")
-    return name, int(arity)
-
-
-def _args(path: Path, what: str, node) -> Tuple[ArgSpec, ...]:
-    if node.tag != "tag:yaml.org,2002:seq":
-        raise _err(path, node, f"{what}: the arguments are a list (one spec per argument)")
-    out: List[ArgSpec] = []
-    for arg in node.value:
-        if arg.tag == "tag:yaml.org,2002:seq":
-            values = tuple(_value(path, v) for v in arg.value)
-            if not values:
-                raise _err(path, arg, f"{what}: an argument's list of values is empty")
-            out.append(values)
-        elif arg.tag == "tag:yaml.org,2002:str" and arg.value in KINDS:
-            out.append(arg.value)
-        else:
-            raise _err(path, arg, f"{what}: an argument is a list of values or one of {', '.join(KINDS)}, "
-                                  f"not '{arg.value}'")
-    return tuple(out)
-
-
-def _value(path: Path, node) -> str:
-    if node.tag not in ("tag:yaml.org,2002:str", "tag:yaml.org,2002:int", "tag:yaml.org,2002:float"):
-        raise _err(path, node, "a value is an atom or a number")
-    text = str(node.value)
-    if not (_is_atom(text) or _is_number(text)):
-        raise _err(path, node, f"'{text}' is neither an atom nor a number")
-    return text
 
 
 def _is_atom(text: str) -> bool:
