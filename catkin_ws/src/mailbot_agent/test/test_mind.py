@@ -57,7 +57,8 @@ def test_rate_zero_publishes_nothing_but_requests_are_answered():
     assert answer["keyframe"] and answer["request"] == "tag1" and answer["mind"]["cycle"] == answer["cycle"]
 
 
-@pytest.mark.parametrize("rate,keyframe", [("fast", 20), (float("nan"), 20), (-1.0, 20), (2.0, 0), (2.0, 1.5)])
+@pytest.mark.parametrize("rate,keyframe", [("fast", 20), (float("nan"), 20), (-1.0, 20), (True, 20), (2.0, 0),
+                                           (2.0, 1.5), (2.0, "20")])
 def test_bad_parameters_are_refused(rate, keyframe):
     agent, _ = _mission()
     with pytest.raises(ValueError, match="~mind_"):

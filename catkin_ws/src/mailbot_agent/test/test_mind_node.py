@@ -154,6 +154,16 @@ def test_a_bag_of_diffs_rebuilds_the_mind_of_any_cycle(nodes, wait, feeder, tmp_
     assert sum(len(t) for t in feeder.minds) < 0.7 * sum(len(json.dumps(live[c])) for c in live)
 
 
+@pytest.mark.parametrize("param,value", [("mind_rate", "fast"), ("mind_keyframe", "0")])
+def test_a_bad_mind_parameter_stops_the_reasoner_with_one_line(nodes, param, value):
+    # a namespace of its own: a private param stays on the session's master for later reasoners
+    proc = nodes.rosrun("mailbot_agent", "reasoner", f"__ns:=/mind_bad_{param}", asl=str(CONF / "listings.asl"),
+                        **{param: value})
+    assert proc.wait(timeout=60) == 1
+    log = proc.log_path.read_text()
+    assert f"~{param} must be" in log and "Traceback" not in log
+
+
 def test_the_bag_tool_refuses_what_it_cannot_use(tmp_path, feeder):
     res = _mind_tool(feeder.ns, "--bag", str(tmp_path / "none.bag"))
     assert res.returncode == 2 and "cannot read bag" in res.stderr

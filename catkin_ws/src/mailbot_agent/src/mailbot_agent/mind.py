@@ -37,9 +37,10 @@ class MindPublisher:
 
     def __init__(self, agent, rate_hz: float = DEFAULT_RATE_HZ, keyframe_every: int = DEFAULT_KEYFRAME_EVERY,
                  clock: Callable[[], float] = time.monotonic) -> None:
-        if not (isinstance(rate_hz, (int, float)) and math.isfinite(rate_hz) and rate_hz >= 0):
+        if isinstance(rate_hz, bool) or not (isinstance(rate_hz, (int, float)) and math.isfinite(rate_hz)
+                                             and rate_hz >= 0):
             raise ValueError(f"~mind_rate must be a number of Hz >= 0 (0: only on request), not {rate_hz!r}")
-        if not (isinstance(keyframe_every, int) and keyframe_every >= 1):
+        if isinstance(keyframe_every, bool) or not (isinstance(keyframe_every, int) and keyframe_every >= 1):
             raise ValueError(f"~mind_keyframe must be a whole number >= 1, not {keyframe_every!r}")
         self.reader = MindReader(agent)
         self.period = 1.0 / rate_hz if rate_hz > 0 else math.inf

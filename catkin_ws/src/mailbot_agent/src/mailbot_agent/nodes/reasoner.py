@@ -96,8 +96,7 @@ class Reasoner:
             self.queue = LatchedPerceptions(float(rospy.get_param("~latch_max_age", 0.25)), rospy.get_time)
         else:
             raise ValueError(f"~perception_mode must be 'savi' or 'latched', not '{mode}'")
-        self.mind = MindTopic(agent, float(rospy.get_param("~mind_rate", 2.0)),
-                              rospy.get_param("~mind_keyframe", 20))
+        self.mind = MindTopic(agent, rospy.get_param("~mind_rate", 2.0), rospy.get_param("~mind_keyframe", 20))
         self.loop = SaviLoop(agent, self.queue, on_cycle=self._on_cycle, cycle_while_busy=cycle_while_busy)
         rospy.on_shutdown(self.queue.close)
         # queue_size=None: rospy keeps every message of a burst; the perception queue batches them.
