@@ -36,7 +36,7 @@ from .syntax.lexer import Token, line_col, tokenize
 from .syntax.parser import parse_program
 from .syntax.plans import (ACHIEVE, ACHIEVE_NF, ACTION, ADD_BEL, ADD_BEL_BEGIN, ADD_BEL_END, ADD_BEL_NF,
                            CONSTRAINT, DEL_ADD_BEL, FOR, IF, TEST, WHILE, BodyStep, Plan, Program, Rule)
-from .syntax.terms import Cons, Num, OpNode, Log, Rel, Struct, Term, Var
+from .syntax.terms import Cons, Num, OpNode, Log, Struct, Term, Var
 
 ERRORS = ("no-plan", "unknown-action", "unknown-percept", "never-added")
 WARNINGS = ("no-failure-plan", "unreachable-plan", "singleton")
