@@ -6,6 +6,7 @@ import signal
 import subprocess
 import threading
 import warnings
+import xmlrpc.client
 from pathlib import Path
 
 import pytest
@@ -134,6 +135,10 @@ def test_a_bag_of_diffs_rebuilds_the_mind_of_any_cycle(nodes, wait, feeder, tmp_
     import rosgraph
     master = rosgraph.Master("/pytest")
     assert wait(lambda: any(t == topic and len(s) >= 2 for t, s in master.getSystemState()[1]), 30)
+    # registered is not connected: wait until the reasoner itself has the recorder's connection up
+    reasoner = xmlrpc.client.ServerProxy(master.lookupNode(f"{feeder.ns}/reasoner"))
+    assert wait(lambda: sum(1 for c in reasoner.getBusInfo("/pytest")[2]
+                            if c[2] == "o" and c[4] == topic and c[5]) >= 2, 30)
     feeder.feed(wait, 1, 40)
     assert wait(lambda: len(feeder.minds) >= 40, 15), (len(feeder.minds), [json.loads(t)["cycle"] for t in feeder.minds])
     nodes.stop(record)
