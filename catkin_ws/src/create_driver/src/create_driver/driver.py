@@ -1,5 +1,10 @@
 """The Create 2 driver's logic without ROS: connect, stream, decode, drive, dock/undock, recover.
 
+Below whatever commands it: forward motion stops while a cliff, wheel drop, bump or light bump is
+seen (`safety`), impossible battery readings are dropped (`battery_sanity`), and a silent stream is
+recovered step by step: stream re-requested, then the OI re-initialised (BRC pulsed if wired), then
+the port reopened.
+
 `CreateDriver` takes a function that opens a serial-like object (pyserial's `Serial` or anything
 with read/write/in_waiting/close) so that the ROS node, the tests and the benchmark run the same
 code. One thread calls `poll()` in a loop; any thread may call `set_velocity`/`dock`/`undock`.
@@ -9,16 +14,23 @@ from __future__ import annotations
 import math
 import threading
 import time
-from dataclasses import dataclass, field
-from typing import Callable, List, Optional, Protocol, Sequence, Tuple
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Callable, List, Optional, Protocol, Tuple
 
 from create_driver import oi
+from create_driver.battery_sanity import BatterySanity
+from create_driver.brc import BrcLine
 from create_driver.odometry import AXLE_LENGTH_M, EncoderOdometry, OdometryEstimate, twist_to_wheel_speeds
 from create_driver.oi import ChargingState, OIMode
+from create_driver.safety import SafetyStop, hazards_of
 from mailbot_common.backoff import Backoff
 
-# What the node publishes needs these; the stream of them is 46 bytes, 3 ms at 115200 baud.
-DEFAULT_STREAM_IDS: Tuple[int, ...] = (7, 9, 10, 11, 12, 17, 21, 22, 23, 24, 25, 26, 34, 35, 43, 44, 45, 58)
+# What the node publishes needs these; the stream of them is 64 bytes, 6 ms at 115200 baud.
+DEFAULT_STREAM_IDS: Tuple[int, ...] = (7, 9, 10, 11, 12, 17, 21, 22, 23, 24, 25, 26, 34, 35, 43, 44, 45,
+                                       46, 47, 48, 49, 50, 51, 58)
+# The steps tried in turn while no frame comes, one per stream_timeout; a frame resets the ladder.
+RECOVERY_STEPS = ("re-request stream", "re-initialise OI", "reopen port")
 
 
 class SerialLike(Protocol):
@@ -54,6 +66,10 @@ class SensorState:
     right_counts: int
     light_bumper: int       # bits, see oi.LIGHT_BUMPER_BITS
     stasis: int
+    bumps_wheeldrops: int = 0                              # packet 7 as read
+    light_signals: Tuple[int, ...] = (0, 0, 0, 0, 0, 0)    # packets 46-51, left to right
+    charge_mah: int = 0                                    # packets 25, 26 as read
+    capacity_mah: int = 0
 
     @property
     def charge_ratio(self) -> float:
@@ -83,7 +99,13 @@ class SensorState:
             home_base=bool(sources & oi.SOURCE_HOME_BASE),
             internal_charger=bool(sources & oi.SOURCE_INTERNAL_CHARGER),
             left_counts=v.get(43, 0), right_counts=v.get(44, 0),
-            light_bumper=v.get(45, 0), stasis=v.get(58, 0))
+            light_bumper=v.get(45, 0), stasis=v.get(58, 0), bumps_wheeldrops=bumps,
+            light_signals=tuple(v.get(pid, 0) for pid in range(46, 52)),
+            charge_mah=v.get(25, 0), capacity_mah=v.get(26, 0))
+
+    @property
+    def lifted(self) -> bool:
+        return self.wheeldrop_left or self.wheeldrop_right
 
 
 @dataclass(frozen=True)
@@ -99,6 +121,9 @@ class DriverConfig:
     undock_turn_speed: float = 1.0       # rad/s
     undock_timeout: float = 10.0
     axle_m: float = AXLE_LENGTH_M
+    light_bumper_stop_mask: int = 0x3F   # which light bumper bits (oi.LIGHT_BUMPER_BITS) stop forward motion
+    brc_gpio: str = ""                   # sysfs value file of the GPIO wired to BRC; "" = not wired
+    brc_keepalive: float = 60.0          # s between keep-awake pulses
 
 
 @dataclass(frozen=True)
@@ -110,17 +135,34 @@ class DriverStatus:
     malformed_frames: int
     dropped_bytes: int
     stream_rerequests: int
+    oi_reinits: int
+    port_reopens: int
     connects: int
     disconnects: int
     last_error: str
     seconds_since_frame: Optional[float]
     undocking: bool
+    undocks_completed: int
+    undocks_timed_out: int
+    hazards: str                      # the active ones, "none" if none
+    safety_counters: Tuple[Tuple[str, int], ...]
+    battery_dropped: int
+    battery_last_reason: str
+    brc_pulses: int
+
+
+@dataclass(frozen=True)
+class DriverEvent:
+    """Something the node reports beyond the sensor stream: `undocked` (done) or `undock_failed`."""
+    kind: str
+    text: str
 
 
 @dataclass(frozen=True)
 class Update:
-    state: SensorState
+    state: SensorState          # charge/capacity: the last believable reading, see battery_valid
     odom: OdometryEstimate
+    battery_valid: bool = True  # False until a believable battery reading has been seen
 
 
 @dataclass
@@ -158,6 +200,18 @@ class CreateDriver:
         self._undock: Optional[_Undock] = None
         self.latest: Optional[Update] = None
         self.stream_rerequests = 0
+        self.oi_reinits = 0
+        self.port_reopens = 0
+        self._ladder = 0                 # index into RECOVERY_STEPS of the next step to try
+        self.safety = SafetyStop()
+        self.battery = BatterySanity()
+        self._battery_was_ok = True
+        self.brc: Optional[BrcLine] = BrcLine(Path(config.brc_gpio), keepalive_s=config.brc_keepalive,
+                                              log=log) if config.brc_gpio else None
+        self._wheels = (0.0, 0.0)        # (left, right) mm/s last asked for, before the safety gate
+        self._events: List[DriverEvent] = []
+        self.undocks_completed = 0
+        self.undocks_timed_out = 0
         self.connects = 0
         self.disconnects = 0
         self.last_error = ""
@@ -183,12 +237,33 @@ class CreateDriver:
         self.decoder.reset()
         self.odometry.reset(keep_pose=True)   # the robot's counters may have restarted meanwhile
         self._log(f"connected (attempt {self.connects})")
-        self._request_stream(now)
+        self._ladder = 0
+        self._init_oi(now)
 
-    def _request_stream(self, now: float) -> None:
+    def _init_oi(self, now: float) -> None:
+        """Start (Passive), the mode wanted, the stream: what a fresh or re-initialised OI needs."""
         mode_cmd = oi.full() if self._desired_mode == OIMode.FULL else b""
         self._send(oi.start() + mode_cmd + oi.stream(self.config.stream_ids))
         self._last_request = now
+
+    def _recover(self, now: float, silent_s: float) -> None:
+        """One step of the ladder; the next one comes if another stream_timeout passes silent."""
+        step = RECOVERY_STEPS[self._ladder]
+        self._log(f"no stream frame for {silent_s:.1f} s; recovery step {self._ladder + 1}: {step}")
+        self._ladder = min(self._ladder + 1, len(RECOVERY_STEPS) - 1)
+        if step == "re-request stream":
+            self.stream_rerequests += 1
+            self._send(oi.stream(self.config.stream_ids))
+            self._last_request = now
+        elif step == "re-initialise OI":
+            self.oi_reinits += 1
+            if self.brc is not None:
+                self.brc.pulse(now)      # a sleeping robot only hears BRC
+            self._init_oi(now)
+        else:
+            self.port_reopens += 1
+            self._fail("the OI does not answer; reopening the port", now)
+            self._next_attempt = now     # at once: the port is there, only the link is stuck
 
     def _fail(self, error: str, now: float, was_connected: bool = True) -> None:
         if error != self.last_error or was_connected:
@@ -222,14 +297,56 @@ class CreateDriver:
     # ------------------------------------------------------------ commands
 
     def set_velocity(self, linear_m_s: float, angular_rad_s: float) -> None:
-        """cmd_vel: Drive Direct now; the wheels stop if no new one comes within the latch time."""
+        """cmd_vel: Drive Direct now; the wheels stop if no new one comes within the latch time.
+
+        While a hazard is active the forward part is taken out first (see `safety`)."""
         with self._state_lock:
             if self._undock is not None:
                 return                   # the undock maneuver owns the wheels until it ends
             left, right = twist_to_wheel_speeds(linear_m_s, angular_rad_s, self.config.axle_m)
             self._last_cmd = self._clock()
+            self._wheels = (left, right)
+            left, right = self.safety.gate(left, right)
             self._moving = left != 0.0 or right != 0.0
         self._send(oi.drive_direct(right, left))
+
+    def _on_hazards(self, state: SensorState) -> None:
+        """A frame's hazards: log what began or cleared, and stop forward motion at once if one began."""
+        hazards = hazards_of(state.bumps_wheeldrops, state.cliffs, state.light_bumper,
+                             self.config.light_bumper_stop_mask)
+        change = self.safety.observe(hazards)
+        if not change:
+            return
+        if change.began:
+            self._log(f"safety stop: {', '.join(sorted(change.began))}; forward motion stopped "
+                      f"(active: {self.safety.describe()})")
+            left, right = self._wheels
+            if self._moving and (left + right) > 0.0 and self._undock is None:
+                left, right = self.safety.gate(left, right)
+                self._moving = left != 0.0 or right != 0.0
+                self._send(oi.drive_direct(right, left))
+        if change.cleared:
+            self._log(f"cleared: {', '.join(sorted(change.cleared))} (active: {self.safety.describe()})")
+
+    def _check_battery(self, state: SensorState) -> Tuple[SensorState, bool]:
+        """The state with the last believable charge and capacity in it, and whether there is one."""
+        ok = self.battery.accept(state.charge_mah, state.capacity_mah, state.stamp)
+        if not ok and self._battery_was_ok:
+            self._log(f"battery reading dropped: {self.battery.last_reason} "
+                      f"({self.battery.dropped} dropped so far)")
+        self._battery_was_ok = ok
+        good = self.battery.good
+        if good is None:
+            return state, False
+        if not ok:
+            state = replace(state, charge=good.charge_mah / 1000.0, capacity=good.capacity_mah / 1000.0,
+                            charge_mah=good.charge_mah, capacity_mah=good.capacity_mah)
+        return state, True
+
+    def pop_events(self) -> List[DriverEvent]:
+        with self._state_lock:
+            events, self._events = self._events, []
+            return events
 
     def dock(self) -> None:
         """Seek Dock: the robot drives itself onto the dock and charges there (Passive mode)."""
@@ -257,6 +374,8 @@ class CreateDriver:
             u.start_x, u.start_y, u.start_theta, u.origin_set = pose.x, pose.y, pose.theta, True
         if now - u.started > self.config.undock_timeout:
             self._log("undock timed out; stopping")
+            self.undocks_timed_out += 1
+            self._events.append(DriverEvent("undock_failed", f"timed out in phase {u.phase}"))
             self._finish_undock()
             return
         if u.phase == "back":
@@ -268,6 +387,9 @@ class CreateDriver:
         elif u.phase == "turn":
             turned = abs(math.atan2(math.sin(pose.theta - u.start_theta), math.cos(pose.theta - u.start_theta)))
             if turned >= self.config.undock_turn_rad:
+                self.undocks_completed += 1
+                self._log(f"undocked: backed off {self.config.undock_backoff_m:.2f} m, turned {turned:.2f} rad")
+                self._events.append(DriverEvent("undocked", f"turned {turned:.2f} rad"))
                 self._finish_undock()
 
     def _finish_undock(self) -> None:
@@ -281,6 +403,8 @@ class CreateDriver:
         if self._closed:
             return []
         now = self._clock()
+        if self.brc is not None:
+            self.brc.tick(now)
         if self._write_error is not None and self._port is not None:
             with self._state_lock:
                 self._fail(self._write_error, now)
@@ -308,10 +432,13 @@ class CreateDriver:
                 # frames that arrived together were sent 15 ms apart
                 stamp = now - (len(frames) - 1 - i) * oi.STREAM_PERIOD_S
                 state = SensorState.from_frame(frame, stamp)
+                self._on_hazards(state)
+                state, battery_valid = self._check_battery(state)
                 odom = self.odometry.update(state.left_counts, state.right_counts, stamp)
-                updates.append(Update(state, odom))
+                updates.append(Update(state, odom, battery_valid))
             if frames:
                 self._last_frame = now
+                self._ladder = 0
                 self.latest = updates[-1]
             self._timers(now)
         return updates
@@ -326,9 +453,7 @@ class CreateDriver:
             self._send(oi.drive_direct(0, 0))
         last_heard = max(self._last_frame or 0.0, self._last_request)
         if now - last_heard > self.config.stream_timeout:
-            self.stream_rerequests += 1
-            self._log(f"no stream frame for {now - last_heard:.1f} s; re-requesting the stream")
-            self._request_stream(now)
+            self._recover(now, now - max(self._last_frame or self._last_request, 0.0))
 
     def status(self) -> DriverStatus:
         with self._state_lock:
@@ -337,16 +462,23 @@ class CreateDriver:
                 connected=self._port is not None, frames_received=s.frames,
                 frames_dropped=s.frames_dropped, checksum_errors=s.checksum_errors,
                 malformed_frames=s.malformed_frames, dropped_bytes=s.dropped_bytes,
-                stream_rerequests=self.stream_rerequests, connects=self.connects,
+                stream_rerequests=self.stream_rerequests, oi_reinits=self.oi_reinits,
+                port_reopens=self.port_reopens, connects=self.connects,
                 disconnects=self.disconnects, last_error=self.last_error,
                 seconds_since_frame=None if self._last_frame is None else self._clock() - self._last_frame,
-                undocking=self._undock is not None)
+                undocking=self._undock is not None, undocks_completed=self.undocks_completed,
+                undocks_timed_out=self.undocks_timed_out, hazards=self.safety.describe(),
+                safety_counters=tuple(self.safety.counters()), battery_dropped=self.battery.dropped,
+                battery_last_reason=self.battery.last_reason,
+                brc_pulses=0 if self.brc is None else self.brc.pulses)
 
     def close(self, stop_robot: bool = True) -> None:
         """Stop the wheels, leave the OI in Passive mode, close the port."""
         if stop_robot and self._port is not None:
             self._send(oi.drive_direct(0, 0) + oi.start())
         self._closed = True
+        if self.brc is not None:
+            self.brc.release()
         with self._state_lock:
             port, self._port = self._port, None
         if port is not None:

@@ -45,6 +45,7 @@ class Opcode(enum.IntEnum):
     STREAM = 148
     QUERY_LIST = 149
     PAUSE_RESUME_STREAM = 150
+    DIGIT_LEDS_ASCII = 164
     STOP = 173
 
 
@@ -266,6 +267,25 @@ def leds(led_bits: int, power_color: int, power_intensity: int) -> bytes:
     return bytes([Opcode.LEDS, led_bits, power_color, power_intensity])
 
 
+# Bits of LEDs (139)'s first data byte, and the power LED's colour byte (0 green .. 255 red).
+LED_DEBRIS = 0x01
+LED_SPOT = 0x02
+LED_DOCK = 0x04
+LED_CHECK_ROBOT = 0x08
+POWER_GREEN = 0
+POWER_RED = 255
+
+
+def digit_leds_ascii(text: str) -> bytes:
+    """Digit LEDs ASCII (164): four characters, 32..126, padded with spaces."""
+    chars = (text + "    ")[:4]
+    codes = [ord(c) for c in chars]
+    for c in codes:
+        if not 32 <= c <= 126:
+            raise OIError(f"character {c} outside the display's 32..126")
+    return bytes([Opcode.DIGIT_LEDS_ASCII, *codes])
+
+
 def song(number: int, notes: Sequence[Tuple[int, int]]) -> bytes:
     """Song (140): song 0-4, up to 16 (MIDI note 31-127 or rest, duration in 1/64 s) pairs."""
     if not 0 <= number <= 4:
@@ -292,7 +312,8 @@ COMMAND_DATA_BYTES: Dict[int, Optional[int]] = {
     Opcode.POWER: 0, Opcode.SPOT: 0, Opcode.CLEAN: 0, Opcode.MAX: 0, Opcode.DRIVE: 4,
     Opcode.MOTORS: 1, Opcode.LEDS: 3, Opcode.SONG: None, Opcode.PLAY: 1, Opcode.SENSORS: 1,
     Opcode.SEEK_DOCK: 0, Opcode.PWM_MOTORS: 3, Opcode.DRIVE_DIRECT: 4, Opcode.DRIVE_PWM: 4,
-    Opcode.STREAM: None, Opcode.QUERY_LIST: None, Opcode.PAUSE_RESUME_STREAM: 1, Opcode.STOP: 0,
+    Opcode.STREAM: None, Opcode.QUERY_LIST: None, Opcode.PAUSE_RESUME_STREAM: 1,
+    Opcode.DIGIT_LEDS_ASCII: 4, Opcode.STOP: 0,
 }
 
 

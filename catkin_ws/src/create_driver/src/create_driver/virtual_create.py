@@ -81,9 +81,16 @@ class VirtualCreate:
         self._seek_elapsed: Optional[float] = None
         self.bump_left = False
         self.bump_right = False
-        self.wheeldrop = False
+        self.wheeldrop = False             # both wheels down: the robot lifted
+        self.cliffs = [False, False, False, False]   # left, front left, front right, right
         self.ir_omni = 0
         self.light_bumper = 0
+        self.light_signals = [0, 0, 0, 0, 0, 0]
+        self.battery_override: Optional[Tuple[int, int]] = None   # (charge, capacity) mAh as sent
+        self.asleep = False                # OI off until a BRC pulse (brc_path) or wake()
+        self.brc_path: Optional[str] = None
+        self._oi_hung = False              # stream stopped, stream requests ignored until Start
+        self._wedged: List[int] = []       # fds of a wedged link, kept open; what arrives is dropped
         self._stream_ids: Tuple[int, ...] = ()
         self._stream_paused = False
         self._rx = bytearray()
@@ -116,13 +123,14 @@ class VirtualCreate:
         self._master, self._slave = master, slave
 
     def _close_link(self) -> None:
-        for fd in (self._master, self._slave):
+        for fd in (self._master, self._slave, *self._wedged):
             if fd is not None:
                 try:
                     os.close(fd)
                 except OSError:
                     pass
         self._master = self._slave = None
+        self._wedged = []
         if os.path.lexists(self.port):
             os.unlink(self.port)
 
@@ -202,6 +210,17 @@ class VirtualCreate:
         with self._lock:
             self.bump_left, self.bump_right = left, right
 
+    def set_cliff(self, left: bool = False, front_left: bool = False, front_right: bool = False,
+                  right: bool = False) -> None:
+        with self._lock:
+            self.cliffs = [left, front_left, front_right, right]
+
+    def set_lifted(self, lifted: bool) -> None:
+        """Both wheel drops (the robot picked up) and, as on the real robot, all four cliffs."""
+        with self._lock:
+            self.wheeldrop = lifted
+            self.cliffs = [lifted] * 4
+
     @property
     def charging_state(self) -> ChargingState:
         with self._lock:
@@ -239,6 +258,35 @@ class VirtualCreate:
         with self._lock:
             self._stream_ids = ()
 
+    def hang_oi(self) -> None:
+        """The OI stops streaming and ignores stream requests until it is started again (Start, 128).
+
+        What Create 2 users see after long charging: a fresh Stream request alone does not help."""
+        with self._lock:
+            self._oi_hung = True
+            self._stream_ids = ()
+
+    def sleep(self) -> None:
+        """The robot falls asleep: silent and deaf until BRC is pulsed low (or wake())."""
+        with self._lock:
+            self.asleep = True
+            self.mode = OIMode.OFF
+            self._stream_ids = ()
+            self._stop_wheels()
+
+    def wake(self) -> None:
+        with self._lock:
+            self.asleep = False
+
+    def wedge_link(self) -> None:
+        """The serial adapter wedges: the open line stays open but dead; reopening the port helps."""
+        with self._lock:
+            if self._master is not None:
+                self._wedged += [self._master, self._slave]
+                self._master = self._slave = None
+            self._rx.clear()
+            self._open_link()
+
     def pull_link(self) -> None:
         """The USB cable is pulled: the pty goes away and `port` vanishes."""
         with self._lock:
@@ -254,8 +302,8 @@ class VirtualCreate:
     # ------------------------------------------------------------ physics
 
     def _actual_mm_s(self) -> Tuple[int, int]:
-        if self.mode in (OIMode.SAFE, OIMode.FULL) and not (self.wheeldrop and self.mode == OIMode.SAFE):
-            return self._requested
+        if self.mode in (OIMode.SAFE, OIMode.FULL) and not self.wheeldrop:
+            return self._requested          # lifted, the wheels spin but move nothing
         return (0, 0)
 
     def _charging_state(self) -> ChargingState:
@@ -301,6 +349,9 @@ class VirtualCreate:
                     self._dock_pose = None
             if self._docked and self.mode == OIMode.SAFE:
                 self.set_docked(True)
+            if self.mode == OIMode.SAFE and (self.wheeldrop or any(self.cliffs)):
+                self.mode = OIMode.PASSIVE      # Safe mode's own stop; Full mode has none
+                self._stop_wheels()
 
     # ------------------------------------------------------------ sensor values
 
@@ -311,6 +362,8 @@ class VirtualCreate:
             values = {pid: 0 for pid in oi.PACKETS}
             values[7] = ((oi.BUMP_LEFT if self.bump_left else 0) | (oi.BUMP_RIGHT if self.bump_right else 0)
                          | ((oi.WHEELDROP_LEFT | oi.WHEELDROP_RIGHT) if self.wheeldrop else 0))
+            for pid, cliff in zip((9, 10, 11, 12), self.cliffs):
+                values[pid] = int(cliff)
             values[17] = self.ir_omni or (DOCK_IR_CHAR if self._docked or self.seeking_dock else 0)
             values[19] = _clip16(round(self._distance_mm))
             values[20] = _clip16(round(self._angle_deg))
@@ -328,6 +381,10 @@ class VirtualCreate:
             values[41], values[42] = self._requested[1], self._requested[0]
             values[43], values[44] = self.encoder_counts
             values[45] = self.light_bumper & 0x3F
+            for pid, signal in zip(range(46, 52), self.light_signals):
+                values[pid] = max(0, min(4095, int(signal)))
+            if self.battery_override is not None:
+                values[25], values[26] = self.battery_override
             return values
 
     # ------------------------------------------------------------ the serial side
@@ -336,12 +393,28 @@ class VirtualCreate:
         """Read and act on pending commands; send a stream frame if one is due. Never blocks."""
         now = time.monotonic() if now is None else now
         with self._lock:
+            self._check_brc()
             self._read_commands()
             if now >= self._next_frame:
                 self._next_frame = max(self._next_frame + oi.STREAM_PERIOD_S, now)
                 self._send_frame()
 
+    def _check_brc(self) -> None:
+        if not self.asleep or self.brc_path is None:
+            return
+        try:
+            low = Path(self.brc_path).read_text().strip() == "0"
+        except OSError:
+            return
+        if low:
+            self.asleep = False
+
     def _read_commands(self) -> None:
+        for fd in self._wedged[::2]:           # a wedged line swallows what the driver writes
+            try:
+                os.read(fd, 4096)
+            except OSError:
+                pass
         if self._master is None:
             return
         while True:
@@ -375,10 +448,13 @@ class VirtualCreate:
             self._execute(cmd)
 
     def _execute(self, cmd: bytes) -> None:
+        if self.asleep:
+            return                             # asleep, the OI hears nothing
         self.commands.append(ReceivedCommand(time.monotonic(), cmd))
         op = cmd[0]
         if op == Opcode.START:
             self.mode = OIMode.PASSIVE
+            self._oi_hung = False
             self._stop_wheels()
         elif op in (Opcode.STOP, Opcode.RESET):
             self.mode = OIMode.OFF
@@ -411,7 +487,7 @@ class VirtualCreate:
                     self._seek_elapsed = 0.0
         elif op == Opcode.STREAM:
             ids = tuple(cmd[2:])
-            if self._valid_ids(ids):
+            if self._valid_ids(ids) and not self._oi_hung:
                 self.stream_requests += 1
                 self._stream_ids = ids
                 self._stream_paused = False
