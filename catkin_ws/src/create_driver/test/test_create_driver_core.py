@@ -176,6 +176,8 @@ def test_dock_then_undock_maneuver(robot, run):
     r.driver.undock()
     assert robot.wait_until(lambda v: not v.docked, timeout=10.0)
     assert wait(lambda: not r.driver.status().undocking, timeout=15.0)
+    # the stop is written as the maneuver ends; the robot reads it a moment later
+    assert robot.wait_until(lambda v: v.commands[-1].data == oi.drive_direct(0, 0), timeout=10.0)
     cmds = [c.data for c in robot.commands[mark:]]
     assert cmds[0] == oi.full() and cmds[1] == oi.drive_direct(-200, -200)
     wheel = 1.0 * 0.235 / 2 * 1000
@@ -184,3 +186,142 @@ def test_dock_then_undock_maneuver(robot, run):
     pose = r.updates[-1].odom.pose
     # the turn ends at the first frame past 1 rad; the robot turns on (1 rad/s) until the stop lands
     assert pose.x < -0.09 and 1.0 <= pose.theta < 1.6
+
+
+# ---------------------------------------------------------------- safety stop, battery, recovery, BRC
+
+def counter(driver, name):
+    return dict(driver.status().safety_counters)[name]
+
+
+@pytest.mark.parametrize("hazard, trigger, clear", [
+    ("cliff_front_left", lambda v: v.set_cliff(front_left=True), lambda v: v.set_cliff()),
+    ("wheeldrop_left", lambda v: setattr(v, "wheeldrop", True), lambda v: setattr(v, "wheeldrop", False)),
+    ("bump_right", lambda v: v.set_bump(right=True), lambda v: v.set_bump()),
+    ("light_center_right", lambda v: setattr(v, "light_bumper", 0b001000), lambda v: setattr(v, "light_bumper", 0)),
+])
+def test_hazard_stops_forward_motion_at_once_but_lets_it_reverse_and_turn(robot, run, hazard, trigger, clear):
+    clock = Clock()                                       # the latch never runs out on its own
+    logged = []
+    r = run(clock=clock)
+    r.driver._log = logged.append
+    assert wait(lambda: r.updates)
+    r.driver.set_velocity(0.2, 0.0)
+    assert robot.wait_until(lambda v: v.requested_wheel_speeds == (200, 200))
+    trigger(robot)
+    # no new cmd_vel: the driver stops the wheels by itself, on the frame that shows the hazard
+    assert robot.wait_until(lambda v: v.requested_wheel_speeds == (0, 0))
+    assert r.driver.sent[-1] == oi.drive_direct(0, 0)
+    assert any(hazard in m and "safety stop" in m for m in logged), logged
+    r.driver.set_velocity(0.3, 0.0)                       # whatever cmd_vel says
+    r.polled()
+    assert robot.requested_wheel_speeds == (0, 0)
+    r.driver.set_velocity(-0.1, 0.0)
+    assert robot.wait_until(lambda v: v.requested_wheel_speeds == (-100, -100))
+    r.driver.set_velocity(0.0, 1.0)
+    assert robot.wait_until(lambda v: v.requested_wheel_speeds == (-118, 118))
+    clear(robot)
+    assert wait(lambda: r.driver.status().hazards == "none")
+    assert any("cleared: " + hazard in m for m in logged), logged
+    r.driver.set_velocity(0.2, 0.0)
+    assert robot.wait_until(lambda v: v.requested_wheel_speeds == (200, 200))
+    assert counter(r.driver, hazard + " events") == 1
+    # the 0.2 m/s one stopped at the onset and the 0.3 m/s one; reversing and turning were not blocked
+    assert counter(r.driver, "forward commands blocked") == 2
+
+
+def test_lifted_robot_reports_both_wheel_drops_and_all_cliffs(robot, run):
+    r = run()
+    assert wait(lambda: r.updates)
+    robot.set_lifted(True)
+    assert wait(lambda: r.updates[-1].state.lifted and all(r.updates[-1].state.cliffs))
+    assert set(r.driver.status().hazards.split(", ")) == {
+        "wheeldrop_left", "wheeldrop_right", "cliff_left", "cliff_front_left", "cliff_front_right", "cliff_right"}
+    robot.set_lifted(False)
+    assert wait(lambda: not r.updates[-1].state.lifted and r.driver.status().hazards == "none")
+
+
+def test_impossible_battery_readings_are_dropped_and_the_last_good_one_published(robot, run):
+    r = run()
+    assert wait(lambda: len(r.updates) > 3)
+    good = r.updates[-1].state.charge_mah
+    robot.battery_override = (3000, 2696)                 # above capacity
+    assert wait(lambda: r.driver.status().battery_dropped > 10)
+    robot.battery_override = (50, 2696)                   # a one-frame jump no charger makes
+    assert wait(lambda: "jump" in r.driver.status().battery_last_reason)
+    robot.battery_override = None
+    n = len(r.updates)
+    assert wait(lambda: len(r.updates) > n + 5)
+    assert all(u.battery_valid and abs(u.state.charge_mah - good) <= 2 for u in r.updates)
+    assert all(u.state.capacity_mah == 2696 for u in r.updates)
+
+
+def test_hung_oi_is_recovered_by_reinitialising_it(robot, run):
+    logged = []
+    r = run(stream_timeout=0.3)
+    r.driver._log = logged.append
+    assert wait(lambda: len(r.updates) > 3)
+    robot.hang_oi()                                       # a Stream request alone is ignored now
+    n = len(robot.commands_with(oi.Opcode.START))
+    assert robot.wait_until(lambda v: len(v.commands_with(oi.Opcode.START)) > n)
+    count = len(r.updates)
+    assert wait(lambda: len(r.updates) > count + 5)
+    s = r.driver.status()
+    assert s.stream_rerequests >= 1 and s.oi_reinits == 1 and s.port_reopens == 0 and r.opens == 1
+    steps = [m for m in logged if "recovery step" in m]
+    assert "step 1: re-request stream" in steps[0] and "step 2: re-initialise OI" in steps[1]
+
+
+def test_wedged_link_is_recovered_by_reopening_the_port(robot, run):
+    logged = []
+    r = run(stream_timeout=0.3)
+    r.driver._log = logged.append
+    assert wait(lambda: len(r.updates) > 3)
+    robot.wedge_link()                                    # open but dead; a new line behind the path
+    assert wait(lambda: r.opens == 2)
+    count = len(r.updates)
+    assert wait(lambda: len(r.updates) > count + 5)
+    s = r.driver.status()
+    assert (s.stream_rerequests, s.oi_reinits, s.port_reopens) == (1, 1, 1), s
+    assert [m.split(": ", 1)[1] for m in logged if "recovery step" in m] == [
+        "re-request stream", "re-initialise OI", "reopen port"]
+
+
+def test_sleeping_robot_is_woken_through_the_brc_gpio(robot, run, tmp_path):
+    value = tmp_path / "value"
+    value.write_text("1\n")
+    robot.brc_path = str(value)
+    r = run(stream_timeout=0.3, brc_gpio=str(value))
+    assert wait(lambda: len(r.updates) > 3)
+    pulses = r.driver.status().brc_pulses                 # the first keep-awake pulse at start-up
+    assert pulses == 1
+    assert wait(lambda: value.read_text() == "1\n", 5.0)
+    robot.sleep()
+    assert robot.wait_until(lambda v: not v.asleep)       # only BRC wakes it: the driver pulsed it
+    count = len(r.updates)
+    assert wait(lambda: len(r.updates) > count + 5)
+    s = r.driver.status()
+    assert s.brc_pulses == pulses + 1 and s.oi_reinits == 1 and s.port_reopens == 0
+    assert r.updates[-1].state.mode == OIMode.FULL
+
+
+def test_undock_reports_done(robot, run):
+    r = run(undock_backoff_m=0.05, undock_speed=0.2, undock_turn_rad=0.5, undock_turn_speed=1.0)
+    assert wait(lambda: r.updates)
+    r.driver.dock()
+    assert robot.wait_until(lambda v: v.docked, timeout=10.0)
+    assert r.driver.pop_events() == []
+    r.driver.undock()
+    assert wait(lambda: r.driver.status().undocks_completed == 1, timeout=15.0)
+    events = r.driver.pop_events()
+    assert [e.kind for e in events] == ["undocked"]
+    assert r.driver.pop_events() == []
+
+
+def test_undock_that_cannot_finish_reports_failure(robot, run):
+    r = run(undock_backoff_m=5.0, undock_speed=0.2, undock_timeout=0.5)
+    assert wait(lambda: r.updates)
+    r.driver.undock()
+    assert wait(lambda: r.driver.status().undocks_timed_out == 1)
+    assert [e.kind for e in r.driver.pop_events()] == ["undock_failed"]
+    assert robot.wait_until(lambda v: v.requested_wheel_speeds == (0, 0))
