@@ -216,3 +216,110 @@ def test_virtual_create_entry_publishes_its_port_and_takes_fault_commands(nodes,
         assert wait(lambda: "charge=0.250" in proc.log_path.read_text(), 10.0)
     finally:
         port.close()
+
+
+def diag_status(msg, name):
+    return next(s for s in msg.status if s.name == name)
+
+
+def test_cliff_stops_cmd_vel_and_shows_in_topics_and_diagnostics(driver, robot, wait, rospy_node):
+    from std_msgs.msg import Empty
+
+    from create_driver.msg import Cliff
+    cliff = Topic(rospy_node, driver.ns + "/cliff", Cliff)
+    wheeldrop = Topic(rospy_node, driver.ns + "/wheeldrop", Empty)
+    assert wait(lambda: cliff.last is not None and not cliff.last.is_cliff_front_right, 10.0)
+    robot.set_cliff(front_right=True)
+    assert wait(lambda: cliff.last.is_cliff_front_right and not cliff.last.is_cliff_left, 10.0)
+    mark = len(robot.commands)
+    twist = driver.Twist()
+    twist.linear.x = 0.2
+    for _ in range(5):
+        driver.cmd_vel.publish(twist)
+        rospy_node.sleep(0.05)
+    assert robot.wait_until(lambda r: len(r.commands_with(Opcode.DRIVE_DIRECT, mark)) >= 3, 10.0)
+    assert all(c.data == oi.drive_direct(0, 0) for c in robot.commands_with(Opcode.DRIVE_DIRECT, mark))
+    safety = lambda: diag_status(driver.diag.last, "create_driver: safety stop")  # noqa: E731
+    values = lambda: {kv.key: kv.value for kv in safety().values}  # noqa: E731
+    # every cmd_vel that reached the robot was one blocked (the subscriber may coalesce some)
+    assert wait(lambda: safety().level == 1 and "cliff_front_right" in safety().message
+                and int(values()["forward commands blocked"])
+                == len(robot.commands_with(Opcode.DRIVE_DIRECT, mark)), 10.0)
+    assert values()["cliff_front_right events"] == "1"
+    values = values()
+    assert values["cliff_left events"] == "0" and wheeldrop.count() == 0
+    robot.set_lifted(True)
+    assert wait(lambda: wheeldrop.count() > 0 and all((cliff.last.is_cliff_left, cliff.last.is_cliff_right)), 10.0)
+    robot.set_lifted(False)
+    assert wait(lambda: safety().level == 0 and safety().message == "clear", 10.0)
+    driver.cmd_vel.publish(twist)
+    assert robot.wait_until(lambda r: r.requested_wheel_speeds == (200, 200), 10.0)
+
+
+def test_leds_ascii_and_songs_reach_the_robot_as_oi_bytes(driver, robot, wait, rospy_node):
+    from std_msgs.msg import Bool, UInt8MultiArray
+
+    from create_driver.msg import DefineSong, PlaySong
+    ns = driver.ns
+    pubs = {name: rospy_node.Publisher(f"{ns}/{name}", t, queue_size=5) for name, t in (
+        ("power_led", UInt8MultiArray), ("dock_led", Bool), ("set_ascii", UInt8MultiArray),
+        ("define_song", DefineSong), ("play_song", PlaySong))}
+    assert wait(lambda: all(p.get_num_connections() > 0 for p in pubs.values()), 10.0)
+    pubs["power_led"].publish(UInt8MultiArray(data=[255, 128]))
+    assert robot.wait_until(lambda r: r.commands_with(Opcode.LEDS), 10.0)
+    pubs["dock_led"].publish(Bool(True))
+    assert robot.wait_until(lambda r: len(r.commands_with(Opcode.LEDS)) == 2, 10.0)
+    assert [c.data for c in robot.commands_with(Opcode.LEDS)] == [bytes([139, 0, 255, 128]), bytes([139, 4, 255, 128])]
+    pubs["set_ascii"].publish(UInt8MultiArray(data=list(b"MAIL")))
+    assert robot.wait_until(lambda r: r.commands_with(Opcode.DIGIT_LEDS_ASCII), 10.0)
+    assert robot.commands_with(Opcode.DIGIT_LEDS_ASCII)[0].data == bytes([164]) + b"MAIL"
+    pubs["define_song"].publish(DefineSong(song=1, length=2, notes=[72, 76], durations=[0.25, 0.5]))
+    pubs["play_song"].publish(PlaySong(song=1))
+    assert robot.wait_until(lambda r: r.commands_with(Opcode.PLAY), 10.0)
+    assert robot.commands_with(Opcode.SONG)[0].data == bytes([140, 1, 2, 72, 16, 76, 32])
+    assert robot.commands_with(Opcode.PLAY)[0].data == bytes([141, 1])
+
+
+def test_bad_led_and_song_requests_are_refused_with_a_reason_and_the_node_goes_on(driver, robot, wait, rospy_node):
+    from std_msgs.msg import UInt8MultiArray
+
+    from create_driver.msg import DefineSong
+    power = rospy_node.Publisher(driver.ns + "/power_led", UInt8MultiArray, queue_size=5)
+    song = rospy_node.Publisher(driver.ns + "/define_song", DefineSong, queue_size=5)
+    ascii_ = rospy_node.Publisher(driver.ns + "/set_ascii", UInt8MultiArray, queue_size=5)
+    assert wait(lambda: power.get_num_connections() and song.get_num_connections()
+                and ascii_.get_num_connections(), 10.0)
+    power.publish(UInt8MultiArray(data=[]))
+    song.publish(DefineSong(song=9, length=1, notes=[60], durations=[0.5]))
+    song.publish(DefineSong(song=0, length=3, notes=[60], durations=[0.5]))
+    ascii_.publish(UInt8MultiArray(data=[7]))
+    log = driver.proc.log_path
+    assert wait(lambda: all(s in log.read_text() for s in (
+        "power_led takes [colour] or [colour, intensity], not []", "define_song 9 refused: song number 9",
+        "define_song 0 refused: length 3 but 1 notes", "set_ascii [7] refused: character 7")), 10.0), \
+        log.read_text()[-2000:]
+    assert not robot.commands_with(Opcode.LEDS) and not robot.commands_with(Opcode.SONG)
+    assert driver.proc.poll() is None
+    twist = driver.Twist()
+    twist.linear.x = 0.1
+    driver.cmd_vel.publish(twist)
+    assert robot.wait_until(lambda r: r.requested_wheel_speeds == (100, 100), 10.0)
+
+
+def test_undock_result_says_done_and_battery_drops_are_in_diagnostics(driver, robot, wait, rospy_node):
+    from std_msgs.msg import String
+    result = Topic(rospy_node, driver.ns + "/undock_result", String)
+    driver.dock.publish(driver.Empty())
+    assert robot.wait_until(lambda r: r.docked, 10.0)
+    driver.undock.publish(driver.Empty())
+    assert wait(lambda: result.last is not None and result.last.data == "done", 15.0)
+    assert wait(lambda: diag_values(driver.diag.last)["undocks completed"] == "1", 10.0)
+
+    ratio = driver.ratio.last.data
+    robot.battery_override = (5000, 2696)
+    battery = lambda: diag_status(driver.diag.last, "create_driver: battery readings")  # noqa: E731
+    assert wait(lambda: int({kv.key: kv.value for kv in battery().values}["readings dropped"]) > 5, 10.0)
+    n = driver.ratio.count()
+    assert wait(lambda: driver.ratio.count() > n + 5, 10.0)
+    assert all(abs(m.data - ratio) < 0.01 for m in driver.ratio.msgs[n:])
+    assert "above capacity" in {kv.key: kv.value for kv in battery().values}["last dropped"]

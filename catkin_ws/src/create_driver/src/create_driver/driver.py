@@ -16,7 +16,7 @@ import threading
 import time
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Callable, List, Optional, Protocol, Tuple
+from typing import Callable, List, Optional, Protocol, Sequence, Tuple
 
 from create_driver import oi
 from create_driver.battery_sanity import BatterySanity
@@ -166,6 +166,34 @@ class Update:
 
 
 @dataclass
+class Leds:
+    """What LEDs (139) sets: the four indicator LEDs and the power LED's colour and intensity."""
+    debris: bool = False
+    spot: bool = False
+    dock: bool = False
+    check: bool = False
+    power_color: int = oi.POWER_GREEN
+    power_intensity: int = 0
+
+    def command(self) -> bytes:
+        bits = ((oi.LED_DEBRIS if self.debris else 0) | (oi.LED_SPOT if self.spot else 0)
+                | (oi.LED_DOCK if self.dock else 0) | (oi.LED_CHECK_ROBOT if self.check else 0))
+        return oi.leds(bits, self.power_color, self.power_intensity)
+
+
+def song_notes(notes: Sequence[int], durations_s: Sequence[float]) -> List[Tuple[int, int]]:
+    """ca_msgs/DefineSong's notes and durations (s) as Song (140)'s (note, 1/64 s) pairs; OIError if bad."""
+    if len(notes) != len(durations_s):
+        raise oi.OIError(f"{len(notes)} notes but {len(durations_s)} durations")
+    pairs = []
+    for note, duration in zip(notes, durations_s):
+        if not (math.isfinite(duration) and 0.0 <= duration <= 255 / 64):
+            raise oi.OIError(f"note duration {duration} s outside 0..{255 / 64:.3f}")
+        pairs.append((int(note) if 31 <= note <= 127 else 0, int(round(duration * 64))))
+    return pairs
+
+
+@dataclass
 class _Undock:
     phase: str                       # "back" or "turn"
     started: float
@@ -210,6 +238,7 @@ class CreateDriver:
                                               log=log) if config.brc_gpio else None
         self._wheels = (0.0, 0.0)        # (left, right) mm/s last asked for, before the safety gate
         self._events: List[DriverEvent] = []
+        self.leds = Leds()
         self.undocks_completed = 0
         self.undocks_timed_out = 0
         self.connects = 0
@@ -342,6 +371,23 @@ class CreateDriver:
             state = replace(state, charge=good.charge_mah / 1000.0, capacity=good.capacity_mah / 1000.0,
                             charge_mah=good.charge_mah, capacity_mah=good.capacity_mah)
         return state, True
+
+    def set_leds(self, **changes: object) -> None:
+        """Change some of the LEDs (Leds' field names) and send the whole LEDs command."""
+        with self._state_lock:
+            self.leds = replace(self.leds, **changes)
+            command = self.leds.command()
+        self._send(command)
+
+    def set_ascii(self, text: str) -> None:
+        """The four-digit display; OIError for a character it cannot show."""
+        self._send(oi.digit_leds_ascii(text))
+
+    def define_song(self, number: int, notes: Sequence[int], durations_s: Sequence[float]) -> None:
+        self._send(oi.song(number, song_notes(notes, durations_s)))
+
+    def play_song(self, number: int) -> None:
+        self._send(oi.play(number))
 
     def pop_events(self) -> List[DriverEvent]:
         with self._state_lock:
