@@ -9,6 +9,17 @@
 // Added beyond the listings: a battery(low) plan for when no dock is known, which reports it
 // instead of doing nothing (Listing 3 alone silently ignores the event).
 // Written `&` where the paper typesets "and" (Jason has no "and").
+// Added for people, carts and stairs (the Safety plans at the end, and the first two plans of
+// Listing 5): the driver itself stops forward motion on a bump, cliff or wheel drop; these plans
+// decide what comes next. blockedAfter(N): seconds an obstacle may stand on the tape before the
+// robot reports mailUpdate(blocked, Destination) (it keeps waiting after that).
+
+blockedAfter(10).
+
+// Where the robot is heading, for reports made between post points (direction/2 is perceived on them only).
+destination(DOCK) :- charging & dockStation(DOCK).
+destination(RECEIVER) :- (not charging) & mailMission(_,RECEIVER) & haveMail.
+destination(SENDER) :- (not charging) & mailMission(SENDER,_) & (not haveMail).
 
 // ---- Listing 2. Collect and deliver mail plans
 +!collectAndDeliverMail(SENDER,RECEIVER)
@@ -135,6 +146,21 @@
 		!goTo(LOCATION,1).
 
 // ---- Listing 5. Path following plans
+// (the first two are the Safety additions: nothing is followed while lifted or blocked)
++!followPath
+	:	liftedUp
+	<-	.broadcast(tell, followPath(lifted));
+		drive(stop);
+		.wait(500);
+		!followPath.
+
++!followPath
+	:	obstacle(front)
+	<-	.broadcast(tell, followPath(blocked));
+		drive(stop);
+		!waitForWay(0);
+		!followPath.
+
 +!followPath
 	:	postPoint(A,B)
 	<-	.broadcast(tell, followPath(atPostPoint,A,B));
@@ -167,6 +193,59 @@
 	<-	.broadcast(tell, followPath(correct,DIRECTION));
 		drive(DIRECTION);
 		!followPath.
+
+// ---- Safety. An obstacle ahead: stop, wait, look again each second; report once at blockedAfter.
++!waitForWay(T)
+	:	obstacle(front) &
+		blockedAfter(N) &
+		(T == N) &
+		destination(POST)
+	<-	.broadcast(tell, mailUpdate(blocked,POST));
+		.wait(1000);
+		!waitForWay(T + 1).
+
++!waitForWay(T)
+	:	obstacle(front) &
+		blockedAfter(N) &
+		(T == N)
+	<-	.broadcast(tell, mailUpdate(blocked,unknown));
+		.wait(1000);
+		!waitForWay(T + 1).
+
++!waitForWay(T)
+	:	obstacle(front)
+	<-	.broadcast(tell, waitForWay(waiting,T));
+		drive(stop);
+		.wait(1000);
+		!waitForWay(T + 1).
+
++!waitForWay(T)
+	<-	.broadcast(tell, waitForWay(clear,T)).
+
+// A cliff: the mission stops, the robot backs off the edge and says where the edge was seen.
++cliff(SIDE)
+	:	(not cliffStop) &
+		(not liftedUp)
+	<-	+cliffStop;
+		.broadcast(tell, cliffAhead(backingOff,SIDE));
+		.drop_all_intentions;
+		drive(backward);
+		.wait(1000);
+		drive(stop);
+		.broadcast(tell, mailUpdate(cliff,SIDE));
+		-cliffStop.
+
+// Lifted: everything stops (Listing 5's first plan) until the robot is set down again.
++lifted
+	:	not liftedUp
+	<-	+liftedUp;
+		.broadcast(tell, mailUpdate(lifted));
+		drive(stop).
+
+-lifted
+	:	liftedUp
+	<-	-liftedUp;
+		.broadcast(tell, mailUpdate(setDown)).
 
 // ---- Listing 6. Default plans
 +!collectAndDeliverMail(SENDER,RECEIVER)

@@ -12,5 +12,6 @@
   <depend>geometry_msgs</depend>
   <!-- the wire format: actions and perceptions read with the agent's parser (jasonpy.wire) -->
   <exec_depend>jasonpy</exec_depend>
+  <exec_depend>create_driver</exec_depend>  <!-- DefineSong, PlaySong: the signals node -->
   <test_depend>python3-pytest</test_depend>
 </package>

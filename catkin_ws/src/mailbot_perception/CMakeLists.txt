@@ -3,7 +3,7 @@ project(mailbot_perception)
 find_package(catkin REQUIRED COMPONENTS rospy std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs)
 catkin_python_setup()
 catkin_package(CATKIN_DEPENDS rospy std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs)
-catkin_install_python(PROGRAMS nodes/battery_translator nodes/sensor_node nodes/navigator nodes/map_markers nodes/check_map
+catkin_install_python(PROGRAMS nodes/battery_translator nodes/hazard_translator nodes/sensor_node nodes/navigator nodes/map_markers nodes/check_map
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # maps/ is the repository's root folder, linked from here so that $(find mailbot_perception)/maps finds it
 # in the source tree too; this package's loader defines and checks the format, so it owns the maps.

@@ -9,6 +9,7 @@
   <depend>rospy</depend>
   <exec_depend>mailbot_common</exec_depend>  <!-- the node shell; the share lookup of maps, programs, launch files -->
   <depend>std_msgs</depend>
+  <exec_depend>create_driver</exec_depend>  <!-- Bumper, Cliff: the hazard translator -->
   <depend>geometry_msgs</depend>
   <depend>sensor_msgs</depend>
   <depend>nav_msgs</depend>

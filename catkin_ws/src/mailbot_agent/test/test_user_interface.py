@@ -33,6 +33,12 @@ STAMPED = re.compile(r"^\[\d\d:\d\d:\d\d\.\d{3}\] (.*)$")
     ("mailUpdate(undocked)", MILESTONE, "undocked: battery charged"),
     ("followPath(center)", DETAIL, "following the line"),
     ("goTo(default,post4,3)", DETAIL, "waiting for directions to post4 (try 3)"),
+    ("mailUpdate(blocked,post4)", MILESTONE, "blocked on the way to post4: waiting for the way to clear"),
+    ("mailUpdate(cliff,front)", MILESTONE, "stopped at a cliff edge (front sensor): mission abandoned, "
+                                           "the robot needs a person"),
+    ("mailUpdate(lifted)", MILESTONE, "lifted: everything stopped until set down"),
+    ("mailUpdate(setDown)", MILESTONE, "set down: going on"),
+    ("waitForWay(waiting,3)", DETAIL, "waiting for the way to clear (3 s)"),
 ])
 def test_describe_known_contents(content, level, text):
     p = describe(parse_term(content))

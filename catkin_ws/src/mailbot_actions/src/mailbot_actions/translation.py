@@ -210,10 +210,12 @@ class Translator:
             velocity = Velocity(s.spiral_linear, side * self.spiral_rate(now - self.search_started))
         else:
             velocity = {"forward": Velocity(s.forward, 0.0),
+                        # backing away from a cliff or an obstacle: slowly, there are no sensors behind
+                        "backward": Velocity(-s.correct_linear, 0.0),
                         "left": Velocity(s.correct_linear, s.correct_angular),
                         "right": Velocity(s.correct_linear, -s.correct_angular)}.get(how)
             if velocity is None:
-                raise WireError(f"{lit}: drive direction must be forward, left, right, stop or spiral")
+                raise WireError(f"{lit}: drive direction must be forward, backward, left, right, stop or spiral")
             self.search_started = None
         self._drive, self._drive_until = velocity, now + s.drive_time
         return [velocity]

@@ -53,6 +53,16 @@ _TEMPLATES = {
     ("followPath", "across"): (DETAIL, "line across the sensor: correcting left"),
     ("followPath", "correct"): (DETAIL, "correcting {0}"),
     ("followPath", "default"): (DETAIL, "waiting for the line sensor"),
+    ("followPath", "lifted"): (DETAIL, "lifted: stopped until set down"),
+    ("followPath", "blocked"): (STEP, "obstacle ahead: stopped"),
+    ("waitForWay", "waiting"): (DETAIL, "waiting for the way to clear ({0} s)"),
+    ("waitForWay", "clear"): (STEP, "the way is clear after {0} s: going on"),
+    ("mailUpdate", "blocked"): (MILESTONE, "blocked on the way to {0}: waiting for the way to clear"),
+    ("cliffAhead", "backingOff"): (STEP, "cliff under the {0} sensor: backing off"),
+    ("mailUpdate", "cliff"): (MILESTONE, "stopped at a cliff edge ({0} sensor): mission abandoned, "
+                                         "the robot needs a person"),
+    ("mailUpdate", "lifted"): (MILESTONE, "lifted: everything stopped until set down"),
+    ("mailUpdate", "setDown"): (MILESTONE, "set down: going on"),
 }
 
 
