@@ -23,6 +23,9 @@
     <param name="map" value="$(arg map)"/>
   </node>
   <node pkg="mailbot_actions" type="action_translator" name="action_translator" respawn="true"/>
+  <!-- The Create's bumpers, cliffs and wheel drops as percepts; the LEDs and songs for people. -->
+  <node pkg="mailbot_perception" type="hazard_translator" name="hazard_translator" respawn="true"/>
+  <node pkg="mailbot_actions" type="signals" name="signals" respawn="true"/>
   <!-- Not respawned: a restarted agent would have lost its beliefs and its mission. -->
   <node pkg="mailbot_agent" type="reasoner" name="reasoner" required="true" output="screen">
     <param name="asl" value="$(arg asl)"/>

@@ -7,7 +7,10 @@ these by itself (create_driver.safety); the agent hears of them to decide what t
 
 Wheel drops come as create_autonomy's `wheeldrop` topic: an Empty message with every sensor update
 while a wheel is down, nothing when none is. So "lifted" is counted in cliff updates: it holds
-while a wheeldrop message came since the cliff update before the last. No rospy.
+while a wheeldrop message came since the cliff update before the last. A cliff is reported once two
+updates in a row show it: lifting the robot uncovers the cliff sensors in the same instant as the
+wheels drop, and the news of the wheels may come a message later; a real edge stays under the
+sensor (the driver has stopped forward motion) until the agent backs off. No rospy.
 """
 from __future__ import annotations
 
@@ -51,6 +54,7 @@ class HazardPercepts:
     """Keeps the latest bumper and wheel drop news; each cliff update gives one perception line."""
     contacts: Contacts = Contacts()
     _updates_since_wheeldrop: int = 2
+    _previous_cliffs: Tuple[str, ...] = ()
 
     def on_bumper(self, contacts: Contacts) -> None:
         self.contacts = contacts
@@ -66,9 +70,11 @@ class HazardPercepts:
         """The perception line for this update ("" when all is clear)."""
         lifted = self.lifted
         self._updates_since_wheeldrop = min(self._updates_since_wheeldrop + 1, 2)
+        sides, previous = cliff_sides(cliffs), self._previous_cliffs
+        self._previous_cliffs = sides
         literals = [wire.literal("obstacle", side) for side in obstacle_sides(self.contacts)]
         if lifted:
             literals.append(wire.literal("lifted"))
         else:
-            literals += [wire.literal("cliff", side) for side in cliff_sides(cliffs)]
+            literals += [wire.literal("cliff", side) for side in sides if side in previous]
         return wire.line(literals)

@@ -210,10 +210,9 @@ class CreateDriverNode:
             setattr(bumper, "is_light_" + name, bool(s.light_bumper & (1 << bit)))
             setattr(bumper, "light_signal_" + name, s.light_signals[bit])
         self.pub_bumper.publish(bumper)
-        cliff = Cliff(*([bumper.header] + list(s.cliffs)))
-        self.pub_cliff.publish(cliff)
-        if s.lifted:
+        if s.lifted:   # before the cliffs: a lifted robot's cliffs are the lift's, not an edge's
             self.pub_wheeldrop.publish(Empty())
+        self.pub_cliff.publish(Cliff(*([bumper.header] + list(s.cliffs))))
         mode = Mode(mode=int(s.mode))
         mode.header.stamp = now
         self.pub_mode.publish(mode)
