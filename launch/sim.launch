@@ -12,6 +12,7 @@
   <arg name="line_flicker" default="0.0" doc="probability a line diode reads wrong, per sample"/>
   <arg name="qr_miss" default="0.0" doc="probability a frame with a code in view is unreadable"/>
   <arg name="seed" default="0"/>
+  <arg name="hazards" default="[]" doc="obstacles, cliff edges, lifts (YAML list, see mailbot_sim.hazards)"/>
   <arg name="floor_texture" default="true" doc="false: a plain floor, frames compress well (golden bags)"/>
   <arg name="publish_cycles" default="false" doc="the reasoner publishes each cycle's percepts on reasoner/cycles"/>
   <arg name="rviz" default="false"/>
@@ -42,6 +43,7 @@
     <param name="floor_texture" value="$(arg floor_texture)"/>
     <param name="link_dir" value="$(arg link_dir)"/>
     <param name="tf_via_odom" value="true"/>
+    <rosparam param="hazards" subst_value="true">$(arg hazards)</rosparam>
   </node>
   <node pkg="create_driver" type="create_driver" name="create_driver" respawn="true">
     <!-- The sim's stable pty link; the driver retries until it exists. -->

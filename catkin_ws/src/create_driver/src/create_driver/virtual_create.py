@@ -91,6 +91,9 @@ class VirtualCreate:
         self.brc_path: Optional[str] = None
         self._oi_hung = False              # stream stopped, stream requests ignored until Start
         self._wedged: List[int] = []       # fds of a wedged link, kept open; what arrives is dropped
+        self.cliff_frames = 0              # stream frames in a row that reported a cliff
+        # forward wheel commands executed after two such frames went out: the driver had heard
+        self.forward_commands_over_cliff = 0
         self._stream_ids: Tuple[int, ...] = ()
         self._stream_paused = False
         self._rx = bytearray()
@@ -214,6 +217,16 @@ class VirtualCreate:
                   right: bool = False) -> None:
         with self._lock:
             self.cliffs = [left, front_left, front_right, right]
+
+    def set_hazard_sensors(self, bump_left: bool, bump_right: bool, light_bits: int,
+                           light_signals: Sequence[int], cliffs: Sequence[bool], lifted: bool) -> None:
+        """Everything a simulator's world puts under and before the robot, at once."""
+        with self._lock:
+            self.bump_left, self.bump_right = bump_left, bump_right
+            self.light_bumper = light_bits
+            self.light_signals = list(light_signals)
+            self.cliffs = list(cliffs)
+            self.wheeldrop = lifted
 
     def set_lifted(self, lifted: bool) -> None:
         """Both wheel drops (the robot picked up) and, as on the real robot, all four cliffs."""
@@ -471,6 +484,8 @@ class VirtualCreate:
             if self.mode in (OIMode.SAFE, OIMode.FULL):
                 right = int.from_bytes(cmd[1:3], "big", signed=True)
                 left = int.from_bytes(cmd[3:5], "big", signed=True)
+                if left + right > 0 and self.cliff_frames >= 2 and any(self.cliffs):
+                    self.forward_commands_over_cliff += 1
                 self._requested = (_clip500(left), _clip500(right))
                 self._requested_drive = (0, 0)
         elif op == Opcode.DRIVE:
@@ -517,6 +532,7 @@ class VirtualCreate:
         if not self._stream_ids or self._stream_paused or self.mode == OIMode.OFF:
             return
         frame = bytearray(oi.encode_stream_frame(self._stream_ids, self.sensor_values()))
+        self.cliff_frames = self.cliff_frames + 1 if any(self.cliffs) else 0
         # distance and angle are "since last read": a frame that carried them read them
         if 19 in self._stream_ids or 2 in self._stream_ids:
             self._distance_mm = 0.0

@@ -59,6 +59,7 @@ class MissionSpec:
     line_flicker: float = 0.0
     qr_miss: float = 0.0
     seed: int = 0
+    hazards: str = "[]"             # YAML list of obstacles, cliff edges, lifts (mailbot_sim.hazards)
     sim_timeout: float = 600.0      # simulated seconds for the whole run
     wall_timeout: float = 400.0     # wall seconds, whatever the sim does
     gap_s: float = 2.0              # simulated seconds between one mission's end and the next request
@@ -70,7 +71,8 @@ class MissionSpec:
         args = {"map": self.map, "asl": self.asl, "start": self.start, "battery": self.battery,
                 "rate_factor": self.rate_factor, "drain_factor": self.drain_factor,
                 "charge_factor": self.charge_factor, "line_flicker": self.line_flicker,
-                "qr_miss": self.qr_miss, "seed": self.seed, "rviz": str(self.rviz).lower()}
+                "qr_miss": self.qr_miss, "seed": self.seed, "hazards": self.hazards,
+                "rviz": str(self.rviz).lower()}
         return [f"{k}:={v}" for k, v in args.items()]
 
 

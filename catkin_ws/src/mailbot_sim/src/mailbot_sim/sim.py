@@ -11,6 +11,7 @@ import numpy as np
 from mailbot_perception.maps import Map, Post
 
 from .camera import CameraModel, CameraRenderer
+from .hazards import Hazards, Sensed
 from .kinematics import AXLE_M, Pose, integrate
 from .world import LineSensorGeometry, Reading, World
 
@@ -26,6 +27,9 @@ class RobotBase(Protocol):
     def docked(self) -> bool: ...
     def set_docked(self, docked: bool) -> None: ...
     def step(self, dt: float) -> None: ...                   # encoders and battery over dt sim seconds
+    def set_hazard_sensors(self, bump_left: bool, bump_right: bool, light_bits: int,
+                           light_signals: Tuple[int, ...], cliffs: Tuple[bool, bool, bool, bool],
+                           lifted: bool) -> None: ...
 
 
 @dataclass(frozen=True)
@@ -59,8 +63,10 @@ class Simulation:
     """World + robot pose + hardware; deterministic given the seed and the commands the robot receives."""
 
     def __init__(self, world_map: Map, robot: RobotBase, start: Pose,
-                 config: SimConfig = SimConfig()) -> None:
+                 config: SimConfig = SimConfig(), hazards: Optional[Hazards] = None) -> None:
         self.config = config
+        self.hazards = hazards or Hazards()
+        self.sensed = Sensed()
         self.world = World(world_map, config.line, config.dock_radius)
         self.robot = robot
         self.pose = start
@@ -96,13 +102,24 @@ class Simulation:
         return out
 
     def _physics(self, h: float) -> bool:
+        if self.hazards:
+            self._sense_hazards()
         left, right = self.robot.wheel_speeds
         self.robot.step(h)
         if left or right:
             before = self.pose
-            self.pose = integrate(self.pose, left, right, h, self.config.axle)
-            self.distance += math.hypot(self.pose.x - before.x, self.pose.y - before.y)
+            pose = integrate(self.pose, left, right, h, self.config.axle)
+            if not self.hazards.blocks(pose, self.time):   # the robot cannot drive through a person
+                self.pose = pose
+                self.distance += math.hypot(self.pose.x - before.x, self.pose.y - before.y)
         return self._docking(h)
+
+    def _sense_hazards(self) -> None:
+        sensed = self.hazards.sense(self.pose, self.time)
+        if sensed != self.sensed:
+            self.sensed = sensed
+            self.robot.set_hazard_sensors(sensed.bump_left, sensed.bump_right, sensed.light_bits,
+                                          sensed.light_signals, sensed.cliffs, sensed.lifted)
 
     def _docking(self, h: float) -> bool:
         """Seek Dock near the dock post docks after dock_time; driving off the spot undocks."""

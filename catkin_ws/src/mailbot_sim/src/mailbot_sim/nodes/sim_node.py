@@ -23,6 +23,8 @@ Every other node runs with `/use_sim_time` true.
     ~capacity_mah (float, 2696.0): battery capacity.
     ~dock_radius (float, 0.3), ~dock_time (float, 1.0): Seek Dock docks within this distance of the
         map's dock post after this many sim seconds.
+    ~hazards (list or YAML text, []): obstacles on the tape, cliff edges, lifts (mailbot_sim.hazards);
+        a bad entry stops the node with `~hazards[i] (kind): why`.
     ~dev_param (str, "create_driver/dev"): parameter the pty's path is written to.
     ~link_dir (str, a new temp dir): directory of the pty's stable link `create2`.
     ~frame_id (str, "map"), ~base_frame (str, "base_footprint"), ~camera_frame (str, "camera").
@@ -39,9 +41,13 @@ Every other node runs with `/use_sim_time` true.
     line_sensor/raw (std_msgs/UInt8MultiArray): [left, centre, right], 0 = tape under the diode.
     camera/image_raw (sensor_msgs/Image): mono8 320x240, the QR code of a post in view drawn.
     tf map -> base_footprint (or map -> odom with ~tf_via_odom): the true pose.
+    sim/hazards (std_msgs/String, latched): JSON each time what the robot's hazard sensors see
+        changes: t, bump, light, cliffs, lifted, and forward_commands_over_cliff (Drive Direct
+        commands with a forward part that reached the wheels while the robot had reported a cliff).
 """
 from __future__ import annotations
 
+import json
 import math
 import os
 import time
@@ -52,13 +58,15 @@ from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Image
-from std_msgs.msg import UInt8MultiArray
+import yaml
+from std_msgs.msg import String, UInt8MultiArray
 
 from create_driver.odometry import Pose2D
 from create_driver.virtual_create import BatteryModel, VirtualCreate
 from mailbot_common.node_main import run_node, until_stopped
 from mailbot_perception.maps import MapError, default_map_path, load_map
 
+from mailbot_sim.hazards import parse_hazards
 from mailbot_sim.kinematics import OdomAlignment, Pose
 from mailbot_sim.sim import SimConfig, Simulation, next_tick
 from mailbot_sim.world import World
@@ -101,7 +109,12 @@ class SimNode:
                                    pose=Pose2D(start.x, start.y, start.yaw),
                                    link_dir=link_dir,
                                    seed=self.config.seed)
-        self.sim = Simulation(self.map, self.robot, start, self.config)
+        hazards = rospy.get_param("~hazards", [])
+        if isinstance(hazards, str):
+            hazards = yaml.safe_load(hazards)
+        self.sim = Simulation(self.map, self.robot, start, self.config, parse_hazards(hazards, self.map))
+        self.hazard_pub = rospy.Publisher("sim/hazards", String, queue_size=20, latch=True)
+        self._hazard_report = ""
         self.frame_id = rospy.get_param("~frame_id", "map")
         self.base_frame = rospy.get_param("~base_frame", "base_footprint")
         self.tf_period = 1.0 / float(rospy.get_param("~tf_hz", 20.0))
@@ -173,6 +186,8 @@ class SimNode:
             self.image.header.stamp = stamp
             self.image.data = out.frame.tobytes()
             self.image_pub.publish(self.image)
+        if self.sim.hazards:
+            self._report_hazards()
         if out.docked_changed:
             rospy.loginfo(f"mailbot_sim: {'docked' if self.robot.docked else 'undocked'} at "
                           f"t={self.sim.time:.1f} s, charge {self.robot.charge_ratio:.3f}")
@@ -181,6 +196,16 @@ class SimNode:
             # period (x10: 20 ms) stretched the 50 ms tf period to 60 ms
             self._next_tf = next_tick(self._next_tf, self.tf_period, self.sim.time)
             self.publish_tf(stamp)
+
+    def _report_hazards(self) -> None:
+        s = self.sim.sensed
+        state = {"bump": [s.bump_left, s.bump_right], "light": s.light_bits, "cliffs": list(s.cliffs),
+                 "lifted": s.lifted, "forward_commands_over_cliff": self.robot.forward_commands_over_cliff}
+        report = json.dumps(state)
+        if report != self._hazard_report:
+            self._hazard_report = report
+            self.hazard_pub.publish(String(json.dumps(dict(state, t=round(self.sim.time, 3)))))
+            rospy.loginfo(f"mailbot_sim: t={self.sim.time:.2f} s hazards {report}")
 
     def _on_odom(self, msg: Odometry) -> None:
         p, q = msg.pose.pose.position, msg.pose.pose.orientation
