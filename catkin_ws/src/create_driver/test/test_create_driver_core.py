@@ -211,7 +211,9 @@ def test_hazard_stops_forward_motion_at_once_but_lets_it_reverse_and_turn(robot,
     trigger(robot)
     # no new cmd_vel: the driver stops the wheels by itself, on the frame that shows the hazard
     assert robot.wait_until(lambda v: v.requested_wheel_speeds == (0, 0))
-    assert r.driver.sent[-1] == oi.drive_direct(0, 0)
+    assert oi.drive_direct(0, 0) in r.driver.sent[-2:]
+    # the "check robot" light is on while it stops, after the stop on the line
+    assert r.driver.sent[-1] == oi.leds(oi.LED_CHECK_ROBOT, 0, 0)
     assert any(hazard in m and "safety stop" in m for m in logged), logged
     r.driver.set_velocity(0.3, 0.0)                       # whatever cmd_vel says
     r.polled()
@@ -223,6 +225,7 @@ def test_hazard_stops_forward_motion_at_once_but_lets_it_reverse_and_turn(robot,
     clear(robot)
     assert wait(lambda: r.driver.status().hazards == "none")
     assert any("cleared: " + hazard in m for m in logged), logged
+    assert robot.wait_until(lambda v: v.commands_with(oi.Opcode.LEDS)[-1].data == oi.leds(0, 0, 0))
     r.driver.set_velocity(0.2, 0.0)
     assert robot.wait_until(lambda v: v.requested_wheel_speeds == (200, 200))
     assert counter(r.driver, hazard + " events") == 1

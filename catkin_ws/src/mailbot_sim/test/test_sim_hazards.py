@@ -111,15 +111,18 @@ def test_forward_commands_reaching_the_wheels_over_a_cliff_are_counted():
         sim = Simulation(MAP, vc, Pose(1.5, 1.2, DOWN), hazards=hazards)
         vc.execute(oi.start())
         vc.execute(oi.full())
-        vc.execute(oi.stream([7, 9, 10, 11, 12]))
         vc.execute(oi.drive_direct(200, 200))
         for _ in range(200):
             sim.step(0.01)
-            vc.service(now=sim.time)                  # frames out on the sim's clock
-        assert vc.cliff_frames >= 2 and any(vc.cliffs)
-        assert vc.forward_commands_over_cliff == 0    # the one command came before
+        assert any(vc.cliffs)
+        vc.execute(oi.drive_direct(100, 100))         # no driver has shown its safety stop yet
+        assert vc.forward_commands_over_cliff == 0
+        vc.execute(oi.leds(oi.LED_CHECK_ROBOT, 0, 255))   # the driver's safety stop light
         vc.execute(oi.drive_direct(100, 100))
         vc.execute(oi.drive_direct(-100, -100))       # backing off is not forward
+        assert vc.forward_commands_over_cliff == 1
+        vc.execute(oi.leds(0, 0, 255))
+        vc.execute(oi.drive_direct(100, 100))
         assert vc.forward_commands_over_cliff == 1
     finally:
         vc.close()

@@ -337,7 +337,9 @@ class CreateDriver:
             self._wheels = (left, right)
             left, right = self.safety.gate(left, right)
             self._moving = left != 0.0 or right != 0.0
-        self._send(oi.drive_direct(right, left))
+            # sent under the state lock: a command gated before a hazard was known cannot overtake
+            # the stop that the poll thread sends when it learns of it
+            self._send(oi.drive_direct(right, left))
 
     def _on_hazards(self, state: SensorState) -> None:
         """A frame's hazards: log what began or cleared, and stop forward motion at once if one began."""
@@ -354,8 +356,16 @@ class CreateDriver:
                 left, right = self.safety.gate(left, right)
                 self._moving = left != 0.0 or right != 0.0
                 self._send(oi.drive_direct(right, left))
+            if len(change.began) == len(self.safety.active):   # the first hazard of a stop
+                # the "check robot" light tells people why it stopped; after the stop on the line,
+                # it also marks from where on every command was gated
+                self.leds = replace(self.leds, check=True)
+                self._send(self.leds.command())
         if change.cleared:
             self._log(f"cleared: {', '.join(sorted(change.cleared))} (active: {self.safety.describe()})")
+            if not self.safety.active:
+                self.leds = replace(self.leds, check=False)
+                self._send(self.leds.command())
 
     def _check_battery(self, state: SensorState) -> Tuple[SensorState, bool]:
         """The state with the last believable charge and capacity in it, and whether there is one."""

@@ -91,9 +91,10 @@ class VirtualCreate:
         self.brc_path: Optional[str] = None
         self._oi_hung = False              # stream stopped, stream requests ignored until Start
         self._wedged: List[int] = []       # fds of a wedged link, kept open; what arrives is dropped
-        self.cliff_frames = 0              # stream frames in a row that reported a cliff
-        # forward wheel commands executed after two such frames went out: the driver had heard
+        # Forward wheel commands executed while a cliff is seen and the driver shows its safety stop
+        # (the "check robot" LED on): commands come in the order sent, so those are leaks.
         self.forward_commands_over_cliff = 0
+        self._driver_stopping = False
         self._stream_ids: Tuple[int, ...] = ()
         self._stream_paused = False
         self._rx = bytearray()
@@ -484,7 +485,7 @@ class VirtualCreate:
             if self.mode in (OIMode.SAFE, OIMode.FULL):
                 right = int.from_bytes(cmd[1:3], "big", signed=True)
                 left = int.from_bytes(cmd[3:5], "big", signed=True)
-                if left + right > 0 and self.cliff_frames >= 2 and any(self.cliffs):
+                if left + right > 0 and self._driver_stopping and any(self.cliffs):
                     self.forward_commands_over_cliff += 1
                 self._requested = (_clip500(left), _clip500(right))
                 self._requested_drive = (0, 0)
@@ -494,6 +495,8 @@ class VirtualCreate:
                 radius = int.from_bytes(cmd[3:5], "big", signed=True)
                 self._requested = _drive_to_wheels(velocity, radius)
                 self._requested_drive = (velocity, radius)
+        elif op == Opcode.LEDS:
+            self._driver_stopping = bool(cmd[1] & oi.LED_CHECK_ROBOT)
         elif op == Opcode.SEEK_DOCK:
             if self.mode != OIMode.OFF:
                 self.mode = OIMode.PASSIVE
@@ -532,7 +535,7 @@ class VirtualCreate:
         if not self._stream_ids or self._stream_paused or self.mode == OIMode.OFF:
             return
         frame = bytearray(oi.encode_stream_frame(self._stream_ids, self.sensor_values()))
-        self.cliff_frames = self.cliff_frames + 1 if any(self.cliffs) else 0
+
         # distance and angle are "since last read": a frame that carried them read them
         if 19 in self._stream_ids or 2 in self._stream_ids:
             self._distance_mm = 0.0
