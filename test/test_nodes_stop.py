@@ -20,6 +20,8 @@ NODES = [  # (package, node, params); mailbot_sim below, with subscribers
     ("mailbot_perception", "map_markers", {"map": REPO / "maps" / "analogue.yaml"}),
     ("mailbot_perception", "sensor_node", {"map": REPO / "maps" / "analogue.yaml"}),
     ("mailbot_actions", "action_translator", {}),
+    ("mailbot_perception", "hazard_translator", {}),
+    ("mailbot_actions", "signals", {}),
     ("mailbot_agent", "reasoner", {"asl": REPO / "asl" / "mailbot.asl"}),
     ("create_driver", "create_driver", {"dev": "/nonexistent/create2"}),   # retrying a port that is not there
 ]
