@@ -211,9 +211,8 @@ def test_hazard_stops_forward_motion_at_once_but_lets_it_reverse_and_turn(robot,
     trigger(robot)
     # no new cmd_vel: the driver stops the wheels by itself, on the frame that shows the hazard
     assert robot.wait_until(lambda v: v.requested_wheel_speeds == (0, 0))
-    assert oi.drive_direct(0, 0) in r.driver.sent[-2:]
     # the "check robot" light is on while it stops, after the stop on the line
-    assert r.driver.sent[-1] == oi.leds(oi.LED_CHECK_ROBOT, 0, 0)
+    assert wait(lambda: r.driver.sent[-2:] == [oi.drive_direct(0, 0), oi.leds(oi.LED_CHECK_ROBOT, 0, 0)])
     assert any(hazard in m and "safety stop" in m for m in logged), logged
     r.driver.set_velocity(0.3, 0.0)                       # whatever cmd_vel says
     r.polled()

@@ -77,7 +77,9 @@ def driver(robot, nodes, rospy_node, wait):
     d.dock = rospy.Publisher(ns + "/dock", Empty, queue_size=1)
     d.undock = rospy.Publisher(ns + "/undock", Empty, queue_size=1)
     d.Twist, d.Empty = Twist, Empty
-    assert wait(lambda: d.odom.count() > 3 and d.diag.count() > 0, 20.0), \
+    # every topic a test reads `.last` of has had a message (subscribers connect one by one)
+    assert wait(lambda: d.odom.count() > 3 and d.diag.count() > 0 and d.mode.count() > 0
+                and d.charging.count() > 0 and d.ratio.count() > 0, 20.0), \
         f"driver never published; log: {proc.log_path.read_text()[-2000:]}"
     assert wait(lambda: all(p.get_num_connections() > 0 for p in (d.cmd_vel, d.dock, d.undock)), 10.0)
     return d
@@ -323,3 +325,15 @@ def test_undock_result_says_done_and_battery_drops_are_in_diagnostics(driver, ro
     assert wait(lambda: driver.ratio.count() > n + 5, 10.0)
     assert all(abs(m.data - ratio) < 0.01 for m in driver.ratio.msgs[n:])
     assert "above capacity" in {kv.key: kv.value for kv in battery().values}["last dropped"]
+
+
+def test_hung_oi_is_reinitialised_and_counted_in_diagnostics(driver, robot, wait):
+    count_ok = lambda: int(diag_values(driver.diag.last)["frames received"])  # noqa: E731
+    assert diag_values(driver.diag.last)["OI re-inits"] == "0"
+    robot.hang_oi()
+    assert wait(lambda: diag_values(driver.diag.last)["OI re-inits"] == "1", 10.0), diag_values(driver.diag.last)
+    n = count_ok()
+    assert wait(lambda: count_ok() > n + 20, 10.0)
+    values = diag_values(driver.diag.last)
+    assert int(values["stream re-requests"]) >= 1 and values["port reopens"] == "0" and values["connects"] == "1"
+    assert driver.mode.last.mode == OIMode.FULL
