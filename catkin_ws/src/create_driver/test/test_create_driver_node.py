@@ -337,3 +337,15 @@ def test_hung_oi_is_reinitialised_and_counted_in_diagnostics(driver, robot, wait
     values = diag_values(driver.diag.last)
     assert int(values["stream re-requests"]) >= 1 and values["port reopens"] == "0" and values["connects"] == "1"
     assert driver.mode.last.mode == OIMode.FULL
+
+
+@pytest.mark.parametrize("param, value, message", [
+    ("light_bumper_stop_mask", 99, "~light_bumper_stop_mask must be an integer 0..63"),
+    ("brc_gpio", "/nonexistent/gpio23/value", "~brc_gpio: /nonexistent/gpio23/value is not a file; export the pin first"),
+])
+def test_a_bad_safety_parameter_is_one_fatal_line(nodes, wait, robot, param, value, message):
+    proc = nodes.rosrun("create_driver", "create_driver", f"__ns:=/cdbad{next(_ns)}", dev=robot.port,
+                        **{param: value})
+    assert proc.wait(timeout=60) == 1
+    log = proc.log_path.read_text()
+    assert message in log and "Traceback" not in log, log[-2000:]

@@ -98,3 +98,19 @@ def test_battery_sanity_refuses_out_of_range_capacity(bad):
     b = BatterySanity()
     assert not b.accept(100, bad, 0.0)
     assert b.good is None
+
+
+def test_a_flickering_light_bumper_is_counted_every_time_but_logged_at_most_ten_times_a_second():
+    from create_driver import oi
+    from create_driver.driver import CreateDriver, SensorState
+
+    t = [0.0]
+    logged = []
+    d = CreateDriver(lambda: None, clock=lambda: t[0], log=logged.append)
+    frames = [oi.StreamFrame({45: 0b000100 if i % 2 == 0 else 0, 26: 2696, 25: 1000}) for i in range(40)]
+    for frame in frames:                 # 40 changes within the same second
+        d._on_hazards(SensorState.from_frame(frame, t[0]))
+    assert d.safety.onsets["light_center_left"] == 20 and len(logged) == 10
+    t[0] = 1.5
+    d._on_hazards(SensorState.from_frame(frames[0], t[0]))
+    assert len(logged) == 11 and "(30 changes not logged before this)" in logged[-1]

@@ -239,6 +239,9 @@ class CreateDriver:
         self._wheels = (0.0, 0.0)        # (left, right) mm/s last asked for, before the safety gate
         self._events: List[DriverEvent] = []
         self.leds = Leds()
+        self._hazard_window = -math.inf   # start of the second whose hazard log lines are counted
+        self._hazard_lines = 0
+        self._hazard_log_skipped = 0
         self.undocks_completed = 0
         self.undocks_timed_out = 0
         self.connects = 0
@@ -349,8 +352,8 @@ class CreateDriver:
         if not change:
             return
         if change.began:
-            self._log(f"safety stop: {', '.join(sorted(change.began))}; forward motion stopped "
-                      f"(active: {self.safety.describe()})")
+            self._log_hazard(f"safety stop: {', '.join(sorted(change.began))}; forward motion stopped "
+                             f"(active: {self.safety.describe()})")
             left, right = self._wheels
             if self._moving and (left + right) > 0.0 and self._undock is None:
                 left, right = self.safety.gate(left, right)
@@ -362,10 +365,25 @@ class CreateDriver:
                 self.leds = replace(self.leds, check=True)
                 self._send(self.leds.command())
         if change.cleared:
-            self._log(f"cleared: {', '.join(sorted(change.cleared))} (active: {self.safety.describe()})")
+            self._log_hazard(f"cleared: {', '.join(sorted(change.cleared))} (active: {self.safety.describe()})")
             if not self.safety.active:
                 self.leds = replace(self.leds, check=False)
                 self._send(self.leds.command())
+
+    def _log_hazard(self, text: str) -> None:
+        """A light bumper at its threshold can flicker at the stream's 66 Hz: at most 10 lines a second
+        (every event is still counted)."""
+        now = self._clock()
+        if now - self._hazard_window >= 1.0:
+            self._hazard_window, self._hazard_lines = now, 0
+        if self._hazard_lines >= 10:
+            self._hazard_log_skipped += 1
+            return
+        if self._hazard_log_skipped:
+            text += f" ({self._hazard_log_skipped} changes not logged before this)"
+        self._hazard_lines += 1
+        self._hazard_log_skipped = 0
+        self._log(text)
 
     def _check_battery(self, state: SensorState) -> Tuple[SensorState, bool]:
         """The state with the last believable charge and capacity in it, and whether there is one."""

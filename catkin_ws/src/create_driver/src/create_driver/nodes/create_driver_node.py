@@ -39,6 +39,7 @@ the first one they are silent, after an impossible one the last good value is pu
 from __future__ import annotations
 
 import math
+import os
 import threading
 import time
 
@@ -75,6 +76,14 @@ class CreateDriverNode:
         self.loop_hz = float(rospy.get_param("~loop_hz", 10.0))
         self.publish_tf = bool(rospy.get_param("~publish_tf", True))
         self.diagnostics_period = 1.0 / float(rospy.get_param("~diagnostics_hz", 1.0))
+        mask = rospy.get_param("~light_bumper_stop_mask", 0x3F)
+        if isinstance(mask, bool) or not isinstance(mask, int) or not 0 <= mask <= 0x3F:
+            raise ValueError(f"~light_bumper_stop_mask must be an integer 0..63 (bits 1 left .. 32 right), "
+                             f"not {mask!r}")
+        brc_gpio = str(rospy.get_param("~brc_gpio", ""))
+        if brc_gpio and not os.path.isfile(brc_gpio):
+            raise ValueError(f"~brc_gpio: {brc_gpio} is not a file; export the pin first "
+                             f"(echo N > /sys/class/gpio/export; echo out > /sys/class/gpio/gpioN/direction)")
         config = DriverConfig(
             latch_cmd_duration=float(rospy.get_param("~latch_cmd_duration", 0.2)),
             stream_timeout=float(rospy.get_param("~stream_timeout", 1.0)),
@@ -83,8 +92,8 @@ class CreateDriverNode:
             undock_speed=float(rospy.get_param("~undock_speed", 0.1)),
             undock_turn_rad=float(rospy.get_param("~undock_turn", math.pi / 2)),
             undock_turn_speed=float(rospy.get_param("~undock_turn_speed", 1.0)),
-            light_bumper_stop_mask=int(rospy.get_param("~light_bumper_stop_mask", 0x3F)),
-            brc_gpio=str(rospy.get_param("~brc_gpio", "")),
+            light_bumper_stop_mask=mask,
+            brc_gpio=brc_gpio,
             brc_keepalive=float(rospy.get_param("~brc_keepalive", 60.0)))
         # under a simulator's /clock the latch and stream timeouts are in simulated seconds, like the robot
         clock = rospy.get_time if rospy.get_param("/use_sim_time", False) else time.monotonic
