@@ -327,3 +327,16 @@ def test_undock_that_cannot_finish_reports_failure(robot, run):
     assert wait(lambda: r.driver.status().undocks_timed_out == 1)
     assert [e.kind for e in r.driver.pop_events()] == ["undock_failed"]
     assert robot.wait_until(lambda v: v.requested_wheel_speeds == (0, 0))
+
+
+def test_leds_set_while_docked_are_sent_again_once_in_full_mode(robot, run):
+    r = run(undock_backoff_m=0.05, undock_speed=0.2, undock_turn_rad=0.3)
+    assert wait(lambda: r.updates)
+    r.driver.dock()
+    assert robot.wait_until(lambda v: v.docked and v.mode == OIMode.PASSIVE)
+    r.driver.set_leds(power_color=200, power_intensity=255)   # Passive: the real Create ignores it
+    assert robot.wait_until(lambda v: v.commands_with(oi.Opcode.LEDS))
+    mark = len(robot.commands)
+    r.driver.undock()
+    assert robot.wait_until(lambda v: [c.data for c in v.commands[mark:mark + 3]] == [
+        oi.full(), oi.drive_direct(-200, -200), oi.leds(0, 200, 255)])

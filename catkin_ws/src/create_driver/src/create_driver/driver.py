@@ -275,8 +275,15 @@ class CreateDriver:
     def _init_oi(self, now: float) -> None:
         """Start (Passive), the mode wanted, the stream: what a fresh or re-initialised OI needs."""
         mode_cmd = oi.full() if self._desired_mode == OIMode.FULL else b""
-        self._send(oi.start() + mode_cmd + oi.stream(self.config.stream_ids))
+        self._send(oi.start() + mode_cmd + oi.stream(self.config.stream_ids) + self._leds_again())
         self._last_request = now
+
+    def _leds_again(self) -> bytes:
+        """The LEDs as last set, for an OI back in Full mode: in Passive (docked, or after Start) the
+        Create ignores LEDs (139), so a colour set meanwhile was lost."""
+        if self._desired_mode != OIMode.FULL or self.leds == Leds():
+            return b""
+        return self.leds.command()
 
     def _recover(self, now: float, silent_s: float) -> None:
         """One step of the ladder; the next one comes if another stream_timeout passes silent."""
@@ -437,7 +444,7 @@ class CreateDriver:
             self._moving = False
             self._undock = _Undock("back", self._clock())
         speed = self.config.undock_speed * 1000.0
-        self._send(oi.full() + oi.drive_direct(-speed, -speed))
+        self._send(oi.full() + oi.drive_direct(-speed, -speed) + self._leds_again())
 
     def _advance_undock(self, now: float) -> None:
         u = self._undock
