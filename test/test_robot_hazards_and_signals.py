@@ -77,10 +77,19 @@ def test_power_led_follows_the_battery_and_songs_play_at_collect_and_deliver(cha
     outbox = rospy_node.Publisher(ns + "/outbox", String, queue_size=10)
     assert wait(lambda: outbox.get_num_connections() > 0, 10.0)
     outbox.publish(String("<mid1,0,tell,BROADCAST,goTo(arrived,post1)>"))
-    outbox.publish(String("<mid2,0,tell,BROADCAST,mailUpdate(gotMail,post1)>"))
-    assert robot.wait_until(lambda r: r.commands_with(Opcode.PLAY), 20.0)
+    # until the driver's subscriptions to define_song/play_song are connected, a song may be lost:
+    # the collect cue is repeated until one plays
+    assert wait(lambda: outbox.publish(String("<mid2,0,tell,BROADCAST,mailUpdate(gotMail,post1)>"))
+                or robot.wait_until(lambda r: r.commands_with(Opcode.PLAY), 0.5), 20.0)
+    collect = len(robot.commands_with(Opcode.PLAY))
     outbox.publish(String("<mid3,0,tell,BROADCAST,mailUpdate(delivered,post4)>"))
-    assert robot.wait_until(lambda r: len(r.commands_with(Opcode.PLAY)) == 2, 20.0)
-    assert [c.data for c in robot.commands_with(Opcode.PLAY)] == [bytes([141, 0]), bytes([141, 1])]
+    assert robot.wait_until(lambda r: r.commands_with(Opcode.PLAY)[-1].data == bytes([141, 1]), 20.0)
+    plays = [c.data for c in robot.commands_with(Opcode.PLAY)]
+    assert plays[:collect] == [bytes([141, 0])] * collect and plays[collect:] == [bytes([141, 1])]
     songs = robot.commands_with(Opcode.SONG)
-    assert [c.data[1] for c in songs] == [0, 1] and songs[0].data[3] == 72   # defined before each play
+    # each song is defined before it is played (collect's starts on C5 = 72)
+    first_play = {p[1]: next(c.stamp for c in robot.commands_with(Opcode.PLAY) if c.data == p) for p in plays}
+    for number, t in first_play.items():
+        defined = [c for c in songs if c.data[1] == number]
+        assert defined and defined[0].stamp <= t
+    assert next(c for c in songs if c.data[1] == 0).data[3] == 72

@@ -3,7 +3,7 @@
 :Subscribes:
     battery/charge_ratio (std_msgs/Float32), outbox (std_msgs/String: the agent's broadcasts)
 :Publishes:
-    power_led (std_msgs/UInt8MultiArray [colour, intensity]), define_song (create_driver/DefineSong),
+    power_led (std_msgs/UInt8MultiArray [colour, intensity], latched), define_song (create_driver/DefineSong),
     play_song (create_driver/PlaySong): create_driver's inputs
 """
 import rospy
@@ -17,7 +17,8 @@ from mailbot_common.node_main import run_node
 class Signals:
     def __init__(self) -> None:
         self.led = PowerLed()
-        self.pub_led = rospy.Publisher("power_led", UInt8MultiArray, queue_size=5)
+        # latched: sent once per colour change, so a driver that connects (or respawns) later gets it too
+        self.pub_led = rospy.Publisher("power_led", UInt8MultiArray, queue_size=5, latch=True)
         self.pub_define = rospy.Publisher("define_song", DefineSong, queue_size=5)
         self.pub_play = rospy.Publisher("play_song", PlaySong, queue_size=5)
         rospy.Subscriber("battery/charge_ratio", Float32, self.on_ratio, queue_size=5)
