@@ -37,7 +37,10 @@ class Signals:
         # defined each time: an OI re-initialised since would have forgotten it
         self.pub_define.publish(DefineSong(song=song.number, length=len(song.notes), notes=list(song.notes),
                                            durations=list(song.durations)))
-        self.pub_play.publish(PlaySong(song=song.number))
+        # play a moment later: define_song and play_song are two connections, and a play that
+        # overtook its definition would play the song slot's old tune
+        rospy.Timer(rospy.Duration(0.2), lambda _: self.pub_play.publish(PlaySong(song=song.number)),
+                    oneshot=True)
 
 
 def main() -> None:
