@@ -22,7 +22,8 @@
     as create_autonomy: power_led (std_msgs/UInt8MultiArray: [colour 0 green..255 red] or
     [colour, intensity]), debris_led, spot_led, dock_led, check_led (std_msgs/Bool),
     set_ascii (std_msgs/UInt8MultiArray: up to 4 character codes 32..126),
-    define_song (create_driver/DefineSong), play_song (create_driver/PlaySong)
+    define_song (create_driver/DefineSong), play_song (create_driver/PlaySong). The driver itself
+    lights the check LED while its safety stop holds (and puts it out when all has cleared).
 
 :Publishes:
     odom (nav_msgs/Odometry), tf odom -> base_footprint,
