@@ -160,7 +160,8 @@ def test_battery_topics_follow_the_virtual_battery(driver, robot, wait):
     robot.set_charge_ratio(0.31)
     assert wait(lambda: abs(driver.ratio.last.data - 0.31) < 0.002, 10.0)
     assert driver.capacity.last.data == pytest.approx(2.696, abs=1e-4)
-    assert driver.charge.last.data == pytest.approx(0.31 * 2.696, abs=0.002)
+    # the charge comes on a topic of its own, a moment after the ratio of the same reading
+    assert wait(lambda: abs(driver.charge.last.data - 0.31 * 2.696) < 0.002, 10.0)
     assert driver.current.last.data < 0          # draining, not docked
 
 
