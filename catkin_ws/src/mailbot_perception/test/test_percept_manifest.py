@@ -38,3 +38,23 @@ def test_directions_are_those_of_the_manifest():
 def test_the_manifest_names_postpoint_with_two_post_arguments():
     entry = manifest.load([MANIFEST]).get("percepts", "postPoint", 2)
     assert entry is not None and entry.args == ("atom", "atom") and entry.by == "sensor_node"
+
+
+def test_hazard_percepts_are_those_of_the_manifest():
+    from itertools import product
+
+    from mailbot_perception.hazards import CLIFF_SIDES, LIGHT_SIDES, Contacts, HazardPercepts
+    obstacles, cliffs = set(), set()
+    for left, right, light in product((False, True), (False, True), product((False, True), repeat=6)):
+        hp = HazardPercepts()
+        hp.on_bumper(Contacts(left, right, light))
+        for text in (hp.on_cliff((True,) * 4), hp.on_cliff((True,) * 4)):
+            for lit in wire.parse_line(text) if text else ():
+                {"obstacle": obstacles, "cliff": cliffs}[lit.functor].add(wire.atom_arg(lit, 0))
+    hp = HazardPercepts()
+    hp.on_wheeldrop()
+    text = hp.on_cliff((True,) * 4)
+    lifted = {lit.functor for lit in wire.parse_line(text)} & {"lifted"}
+    assert obstacles == _values("obstacle", 1, 0) == set(LIGHT_SIDES) | {"front"}
+    assert cliffs == _values("cliff", 1, 0) == set(CLIFF_SIDES)
+    assert lifted and manifest.load([MANIFEST]).get("percepts", "lifted", 0) is not None
