@@ -6,11 +6,19 @@
 //
 // Bands, as SAVI's later SaviAgentBrain ordered its plan categories:
 //   safety 500-599 > battery 400-499 > mission 300-399 > navigation 200-299 > movement 100-199.
-// This program has no safety plans (bumpers and cliffs stop the Create in its driver); the band is
-// kept free for them. Within a band, plans for the same trigger have distinct priorities in the
+// The safety plans (obstacle, cliff, lifted; mailbot.asl's Safety section) are in the top band; the two
+// followPath plans that hold the robot while lifted or blocked are the highest of the movement band,
+// so that a followPath event is not promoted above the battery's. Within a band, plans for the same trigger have distinct priorities in the
 // order mailbot.asl writes them (the default plan lowest), so shuffling the plans changes nothing:
 // test/test_priorities.py checks it on every conformance scenario.
 // The plans are mailbot.asl's, unchanged: see that file for what each does.
+
+blockedAfter(10).
+
+// Where the robot is heading, for reports made between post points (direction/2 is perceived on them only).
+destination(DOCK) :- charging & dockStation(DOCK).
+destination(RECEIVER) :- (not charging) & mailMission(_,RECEIVER) & haveMail.
+destination(SENDER) :- (not charging) & mailMission(SENDER,_) & (not haveMail).
 
 // ---- Listing 2. Collect and deliver mail plans
 @collectAndDeliverMail_receivedMission[priority(302)]
@@ -154,6 +162,23 @@
 		!goTo(LOCATION,1).
 
 // ---- Listing 5. Path following plans
+// (the first two: nothing is followed while lifted or blocked)
+@followPath_lifted[priority(108)]
++!followPath
+	:	liftedUp
+	<-	.broadcast(tell, followPath(lifted));
+		drive(stop);
+		.wait(500);
+		!followPath.
+
+@followPath_blocked[priority(107)]
++!followPath
+	:	obstacle(front)
+	<-	.broadcast(tell, followPath(blocked));
+		drive(stop);
+		!waitForWay(0);
+		!followPath.
+
 @followPath_atPostPoint[priority(106)]
 +!followPath
 	:	postPoint(A,B)
@@ -191,6 +216,66 @@
 	<-	.broadcast(tell, followPath(correct,DIRECTION));
 		drive(DIRECTION);
 		!followPath.
+
+// ---- Safety. An obstacle ahead: stop, wait, look again each second; report once at blockedAfter.
+@waitForWay_reportBlocked[priority(554)]
++!waitForWay(T)
+	:	obstacle(front) &
+		blockedAfter(N) &
+		(T == N) &
+		destination(POST)
+	<-	.broadcast(tell, mailUpdate(blocked,POST));
+		.wait(1000);
+		!waitForWay(T + 1).
+
+@waitForWay_reportBlockedUnknown[priority(553)]
++!waitForWay(T)
+	:	obstacle(front) &
+		blockedAfter(N) &
+		(T == N)
+	<-	.broadcast(tell, mailUpdate(blocked,unknown));
+		.wait(1000);
+		!waitForWay(T + 1).
+
+@waitForWay_waiting[priority(552)]
++!waitForWay(T)
+	:	obstacle(front)
+	<-	.broadcast(tell, waitForWay(waiting,T));
+		drive(stop);
+		.wait(1000);
+		!waitForWay(T + 1).
+
+@waitForWay_clear[priority(551)]
++!waitForWay(T)
+	<-	.broadcast(tell, waitForWay(clear,T)).
+
+// A cliff: the mission stops, the robot backs off the edge and says where the edge was seen.
+@cliff_backOff[priority(590)]
++cliff(SIDE)
+	:	(not cliffStop) &
+		(not liftedUp)
+	<-	+cliffStop;
+		.broadcast(tell, cliffAhead(backingOff,SIDE));
+		.drop_all_intentions;
+		drive(backward);
+		.wait(1000);
+		drive(stop);
+		.broadcast(tell, mailUpdate(cliff,SIDE));
+		-cliffStop.
+
+// Lifted: everything stops (Listing 5's first plan) until the robot is set down again.
+@lifted_stop[priority(592)]
++lifted
+	:	not liftedUp
+	<-	+liftedUp;
+		.broadcast(tell, mailUpdate(lifted));
+		drive(stop).
+
+@setDown_resume[priority(591)]
+-lifted
+	:	liftedUp
+	<-	-liftedUp;
+		.broadcast(tell, mailUpdate(setDown)).
 
 // ---- Listing 6. Default plans
 @collectAndDeliverMail_default[priority(301)]

@@ -72,7 +72,7 @@ def test_action_not_in_the_manifest_by_name_and_by_value(tmp_path):
     (f,) = _only(_lint(path), "unknown-action")
     assert (f.line, f.column) == _where(path, "zigzag")
     assert f.message == ("drive(zigzag): the body does not accept it: argument 1 of drive/1 is one of "
-                         "forward, left, right, stop, spiral (action_translator)")
+                         "forward, left, right, stop, spiral, backward (action_translator)")
 
 
 def test_percept_value_that_no_node_produces(tmp_path):
@@ -114,8 +114,8 @@ def test_plan_that_an_earlier_one_always_preempts(tmp_path):
     early = "+!followPath\n\t<-\t.broadcast(tell, followPath(default));\n\t\t!followPath.\n\n"
     path = _seed(tmp_path, "// ---- Listing 5. Path following plans\n", "// ---- Listing 5.\n" + early)
     found = _only(_lint(path), "unreachable-plan")
-    # the five Listing 5 plans after it, and the original default at the end
-    assert len(found) == 6
+    # the seven Listing 5 plans after it (two of them the Safety additions), and the original default at the end
+    assert len(found) == 8
     assert found[0].message.startswith(f"this plan for +!followPath is never chosen: the plan at line "
                                        f"{_where(path, early)[0]}")
 
