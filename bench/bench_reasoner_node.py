@@ -208,9 +208,9 @@ def main() -> int:
                      target_fmt="{:g}", detail=f"relay {relay.cpu:.0f}")
         card.info("paper_jason_cycle_ms", "100-106", "the paper's robot, for comparison")
         if not keeps_up:
-            print("note: with SAVI's semantics a cycle runs only when perceptions arrive and Jason handles one "
-                  "event per cycle, so two triggers taken by one cycle leave one event behind for good; "
-                  "~cycle_while_busy:=true (Jason's own loop) drains them")
+            print("note: Jason handles one event per cycle, so two triggers taken by one cycle need a second "
+                  "cycle; the reasoner runs it at once while external events are queued (~keep_up, the "
+                  "default): a backlog here means that cycle did not run")
         return card.exit_code()
     finally:
         nodes.stop_all()

@@ -243,6 +243,7 @@ def test_bad_program_raises_with_file_line_column(tmp_path):
 
 def test_savi_leaves_a_second_trigger_of_one_batch_for_the_next_perception(tmp_path):
     loop, q, actions, _, _ = make(tmp_path, "+go(N) <- act(N).\n")
+    loop.keep_up = False
     q.put("go(1)")
     q.put("go(2)")
     loop.step(timeout=1)
@@ -251,6 +252,40 @@ def test_savi_leaves_a_second_trigger_of_one_batch_for_the_next_perception(tmp_p
     q.put("go(2)")
     loop.step(timeout=1)
     assert actions == ["act(1)", "act(2)"]
+
+
+def test_keep_up_answers_every_trigger_of_one_batch_without_a_new_perception(tmp_path):
+    loop, q, actions, _, _ = make(tmp_path, "+go(N) <- act(N).\n")
+    q.put("go(1) go(2) go(3)")
+    reports = [loop.step(timeout=1)]
+    while loop.backlog():
+        reports.append(loop.step(timeout=1))
+    assert actions == ["act(1)", "act(2)", "act(3)"] and len(reports) == 3
+    # the extra cycles perceived nothing and did not update the beliefs (Jason's null percepts)
+    assert [r.messages for r in reports] == [1, 0, 0] and reports[1].oldest_age_ms is None
+    assert {str(b) for b in loop.agent.beliefs()} == {"go(1)[source(percept)]", "go(2)[source(percept)]",
+                                                       "go(3)[source(percept)]"}
+    assert loop.step(timeout=0.1) is None  # then it waits for perceptions again
+
+
+def test_keep_up_does_not_cycle_on_the_agents_own_subgoals(tmp_path):
+    # a recursive goal is an internal event: the loop still waits for the next perception
+    loop, q, actions, _, _ = make(tmp_path, "+go <- !loop.\n+!loop <- act; !loop.\n")
+    q.put("go")
+    loop.step(timeout=1)
+    assert not loop.backlog() and loop.agent.C.E  # the !loop event waits, internal
+    assert loop.step(timeout=0.1) is None
+
+
+def test_keep_up_takes_every_queued_inbox_message_one_per_cycle(tmp_path):
+    loop, q, actions, _, _ = make(tmp_path, "+!go(N)[source(user)] <- act(N).\n")
+    for n in (1, 2, 3):
+        loop.arch.inbox.put(f"<mid{n},user,achieve,0,go({n})>")
+    q.put("")
+    loop.step(timeout=1)
+    while loop.backlog() or loop.agent.C.I:
+        loop.step(timeout=1)
+    assert actions == ["act(1)", "act(2)", "act(3)"]
 
 
 def test_cycle_while_busy_runs_on_without_perceptions_until_idle(tmp_path):

@@ -17,7 +17,9 @@ what the agent sees and what leaves it is here and unit-tested without a master:
 * `SaviArchitecture`: an action is published and reported successful at once; `.send` and
   `.broadcast` publish the message text.
 * `SaviLoop`: one cycle = take perceptions, run Jason's reasoning cycle, report its wall-clock length
-  (`performance_message`: the `reasoningPerformance` text).
+  (`performance_message`: the `reasoningPerformance` text). While external events, accepted mail or
+  action feedback are still queued after a cycle, the next one runs without waiting for a perception
+  (and without a belief update), as Jason's own loop does: the agent keeps up with its triggers.
 """
 from __future__ import annotations
 
@@ -246,6 +248,11 @@ class SaviArchitecture(AgentArchitecture):
         self.publish_action(text)
         self.agent.action_feedback(action, True)
 
+    def feedback_waiting(self) -> bool:
+        """Whether an action's outcome came from outside and waits for a cycle: never here, where
+        every action succeeds within its own cycle (the next cycle resumes it, as in SAVI)."""
+        return False
+
     def send(self, message: Message) -> None:
         text = str(message)
         self.sent.append(text)
@@ -288,7 +295,7 @@ class SaviLoop:
     def __init__(self, agent: Agent, perceptions: PerceptionQueue,
                  on_cycle: Optional[Callable[[CycleReport], None]] = None,
                  clock: Callable[[], float] = time.perf_counter, cycle_while_busy: bool = False,
-                 reader: Optional[PerceptionReader] = None) -> None:
+                 reader: Optional[PerceptionReader] = None, keep_up: bool = True) -> None:
         if not isinstance(agent.arch, SaviArchitecture):
             raise TypeError("SaviLoop needs an agent built with a SaviArchitecture")
         self.agent = agent
@@ -302,10 +309,16 @@ class SaviLoop:
         # event per cycle). On (Jason's own agent loop): while the agent has events, intentions, mail
         # or action feedback to process, it cycles without waiting, with no belief update.
         self.cycle_while_busy = cycle_while_busy
+        # On (the default): while what came from outside is still queued (external events, accepted
+        # mail, action feedback), the next cycle runs at once, as in Jason's loop; its own subgoals
+        # do not count, so a recursive program still cycles at its perceptions' pace. Off: SAVI,
+        # where a second trigger taken by one cycle waits for the next perception.
+        self.keep_up = keep_up
 
     def step(self, timeout: Optional[float] = None) -> Optional[CycleReport]:
         """One cycle (after waiting for perceptions); None if closed or timed out before any arrived."""
-        if self.cycle_while_busy and self.busy() and not self.perceptions.closed:
+        if not self.perceptions.closed and ((self.cycle_while_busy and self.busy())
+                                            or (self.keep_up and self.backlog())):
             return self._cycle_on(self.perceptions.take_batch(0))
         batch = self.perceptions.take_batch(timeout)
         if batch is None:
@@ -316,6 +329,12 @@ class SaviLoop:
         if batch is None:
             return self.cycle(None)
         return self.cycle(batch.texts, batch.arrived, batch.oldest_age * 1000.0)
+
+    def backlog(self) -> bool:
+        """Whether something from outside waits for a cycle: an external event, mail, action feedback."""
+        C = self.agent.C
+        return bool(C.MB or len(self.arch.inbox) or self.arch.feedback_waiting()
+                    or any(e.intention is None for e in C.E))
 
     def busy(self) -> bool:
         C = self.agent.C

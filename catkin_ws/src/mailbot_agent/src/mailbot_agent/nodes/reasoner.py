@@ -7,6 +7,9 @@
     ~trusted_senders (list of str, [user]): senders whose messages reach the agent; others are
         dropped with a warning naming the sender.
     ~accept_plans (bool, false): accept tellHow/untellHow/askHow from trusted senders.
+    ~keep_up (bool, true): while external events or accepted inbox messages are still queued after
+        a cycle, the next cycle runs at once, without waiting for a perception and with no belief
+        update (Jason's loop); false is SAVI's, where they wait for the next perception.
     ~cycle_while_busy (bool, false): false is SAVI (a cycle only when perceptions arrive); true
         also cycles, with no belief update, while the agent has events or intentions pending, as
         Jason's own loop does (with mailbot.asl, whose goals recurse, that is continuous cycling).
@@ -71,6 +74,7 @@ class Reasoner:
         accept_plans = bool(rospy.get_param("~accept_plans", False))
         publish_cycles = bool(rospy.get_param("~publish_cycles", False))
         cycle_while_busy = bool(rospy.get_param("~cycle_while_busy", False))
+        keep_up = bool(rospy.get_param("~keep_up", True))
 
         self.pub_actions = _publisher("actions")
         self.pub_outbox = _publisher("outbox")
@@ -88,7 +92,8 @@ class Reasoner:
             self.queue = LatchedPerceptions(float(rospy.get_param("~latch_max_age", 0.25)), rospy.get_time)
         else:
             raise ValueError(f"~perception_mode must be 'savi' or 'latched', not '{mode}'")
-        self.loop = SaviLoop(agent, self.queue, on_cycle=self._on_cycle, cycle_while_busy=cycle_while_busy)
+        self.loop = SaviLoop(agent, self.queue, on_cycle=self._on_cycle, cycle_while_busy=cycle_while_busy,
+                             keep_up=keep_up)
         rospy.on_shutdown(self.queue.close)
         # queue_size=None: rospy keeps every message of a burst; the perception queue batches them.
         self.subs = [rospy.Subscriber("perceptions", String, lambda m: self.queue.put(m.data, m._connection_header.get("callerid", "")),
