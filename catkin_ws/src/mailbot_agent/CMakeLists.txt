@@ -1,8 +1,11 @@
 cmake_minimum_required(VERSION 3.0.2)
 project(mailbot_agent)
-find_package(catkin REQUIRED COMPONENTS rospy std_msgs)
+find_package(catkin REQUIRED COMPONENTS message_generation rospy std_msgs)
 catkin_python_setup()
-catkin_package(CATKIN_DEPENDS rospy std_msgs)
+# action feedback (~action_feedback): requests on action_requests, answers on action_status
+add_message_files(FILES Action.msg ActionStatus.msg)
+generate_messages(DEPENDENCIES std_msgs)
+catkin_package(CATKIN_DEPENDS message_runtime rospy std_msgs)
 catkin_install_python(PROGRAMS nodes/reasoner nodes/user_interface DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # launch/ and asl/ are the repository's root folders, linked from here so that $(find mailbot_agent) finds
 # them in the source tree too: the launch files bring up the agent's graph around its required reasoner,

@@ -10,6 +10,9 @@
   <depend>rospy</depend>
   <exec_depend>mailbot_common</exec_depend>  <!-- the node shell -->
   <depend>std_msgs</depend>
+  <!-- msg/Action.msg and msg/ActionStatus.msg (action feedback) -->
+  <build_depend>message_generation</build_depend>
+  <exec_depend>message_runtime</exec_depend>
   <exec_depend>jasonpy</exec_depend>
   <!-- the user interface checks post names against the map -->
   <exec_depend>mailbot_perception</exec_depend>

@@ -96,6 +96,7 @@ class PerceptionQueue:
         self._items: Deque[Tuple[float, str]] = deque()   # (arrival time, text)
         self._cond = threading.Condition()
         self._closed = False
+        self._woken = False
 
     def put(self, text: str, source: str = "") -> None:
         """Queue one message; `source` (its publisher) matters only to LatchedPerceptions."""
@@ -118,6 +119,12 @@ class PerceptionQueue:
             self._closed = True
             self._cond.notify_all()
 
+    def wake(self) -> None:
+        """End a blocked `take` now with None (something else than a perception needs a cycle)."""
+        with self._cond:
+            self._woken = True
+            self._cond.notify_all()
+
     @property
     def closed(self) -> bool:
         return self._closed
@@ -128,7 +135,7 @@ class PerceptionQueue:
     def take(self, timeout: Optional[float] = None) -> Optional[List[str]]:
         """Every message queued since the last take (waiting for one if there is none).
 
-        Returns None when closed, or when `timeout` (seconds) passes with nothing queued.
+        Returns None when closed, when woken (`wake`), or when `timeout` (seconds) passes with nothing queued.
         """
         batch = self.take_batch(timeout)
         return None if batch is None else batch.texts
@@ -136,8 +143,9 @@ class PerceptionQueue:
     def take_batch(self, timeout: Optional[float] = None) -> Optional[Batch]:
         """As `take`, with how many messages arrived and how long the oldest of them waited."""
         with self._cond:
-            if not self._items and not self._closed:
-                self._cond.wait_for(lambda: self._items or self._closed, timeout)
+            if not self._items and not self._closed and not self._woken:
+                self._cond.wait_for(lambda: self._items or self._closed or self._woken, timeout)
+            self._woken = False
             if self._closed or not self._items:
                 return None
             now = self.clock()
@@ -234,6 +242,8 @@ class SaviArchitecture(AgentArchitecture):
         self.mail: List[Message] = []
         self.acted: List[str] = []     # this cycle's actions and messages out, for its CycleReport
         self.sent: List[str] = []
+        self.outcomes: list = []       # actions completed or failed from outside (feedback mode)
+        self.wake: Callable[[], None] = lambda: None   # set by SaviLoop: ends its wait for perceptions
 
     def perceive(self):
         return self.percepts
@@ -252,6 +262,13 @@ class SaviArchitecture(AgentArchitecture):
         """Whether an action's outcome came from outside and waits for a cycle: never here, where
         every action succeeds within its own cycle (the next cycle resumes it, as in SAVI)."""
         return False
+
+    def feedback_due_in(self) -> Optional[float]:
+        """Seconds until a pending action times out (None: none can)."""
+        return None
+
+    def settle_feedback(self) -> None:
+        """Before a cycle: hand the outcomes that came from outside to the agent (none here)."""
 
     def send(self, message: Message) -> None:
         text = str(message)
@@ -277,6 +294,7 @@ class CycleReport:
     # when this cycle took them (None when none arrived: a cycle_while_busy cycle).
     arrived: int = 0
     oldest_age_ms: Optional[float] = None
+    feedback: Tuple[str, ...] = ()   # actions that completed or failed before this cycle (feedback mode)
 
 
 def rounded_ms(ms: Optional[float]) -> Optional[float]:
@@ -314,16 +332,27 @@ class SaviLoop:
         # do not count, so a recursive program still cycles at its perceptions' pace. Off: SAVI,
         # where a second trigger taken by one cycle waits for the next perception.
         self.keep_up = keep_up
+        self.arch.wake = perceptions.wake   # an action's status ends the wait for perceptions
 
     def step(self, timeout: Optional[float] = None) -> Optional[CycleReport]:
         """One cycle (after waiting for perceptions); None if closed or timed out before any arrived."""
         if not self.perceptions.closed and ((self.cycle_while_busy and self.busy())
                                             or (self.keep_up and self.backlog())):
             return self._cycle_on(self.perceptions.take_batch(0))
-        batch = self.perceptions.take_batch(timeout)
-        if batch is None:
-            return None
-        return self._cycle_on(batch)
+        end = None if timeout is None else time.monotonic() + timeout
+        while True:
+            left = None if end is None else max(0.0, end - time.monotonic())
+            due = self.arch.feedback_due_in()   # a pending action's timeout also ends the wait
+            wait = due if left is None else (left if due is None else min(left, due))
+            batch = self.perceptions.take_batch(wait)
+            if batch is not None:
+                return self._cycle_on(batch)
+            if self.perceptions.closed:
+                return None
+            if self.arch.feedback_waiting():
+                return self._cycle_on(None)
+            if left is not None and time.monotonic() >= end:
+                return None
 
     def _cycle_on(self, batch: Optional[Batch]) -> CycleReport:
         if batch is None:
@@ -355,6 +384,7 @@ class SaviLoop:
                 literals += lits
                 printed += texts
         self.arch.percepts = literals
+        self.arch.settle_feedback()
         # Wall time on purpose: under /use_sim_time this is still the reasoning's own cost.
         start = self.clock()
         self.agent.reasoning_cycle()
@@ -363,8 +393,9 @@ class SaviLoop:
         report = CycleReport(self.agent.cycle, len(messages or ()), tuple(printed),
                              tuple(str(m) for m in arch.mail),
                              tuple(arch.acted), tuple(arch.sent), ms,
-                             len(messages or ()) if arrived is None else arrived, oldest_age_ms)
-        arch.mail, arch.acted, arch.sent = [], [], []
+                             len(messages or ()) if arrived is None else arrived, oldest_age_ms,
+                             tuple(str(o) for o in arch.outcomes))
+        arch.mail, arch.acted, arch.sent, arch.outcomes = [], [], [], []
         if self.on_cycle is not None:
             self.on_cycle(report)
         return report

@@ -13,6 +13,11 @@
     ~cycle_while_busy (bool, false): false is SAVI (a cycle only when perceptions arrive); true
         also cycles, with no belief update, while the agent has events or intentions pending, as
         Jason's own loop does (with mailbot.asl, whose goals recurse, that is continuous cycling).
+    ~action_feedback (bool, false): false is SAVI's (an action succeeds when published); true
+        also sends each action with a fresh id on action_requests and suspends its intention until
+        a status with that id comes on action_status, or ~action_timeout passes; a failure or a
+        timeout fails the action as Jason does (mailbot_agent.feedback).
+    ~action_timeout (float, 30.0): s, in ROS time, before an unanswered action fails.
     ~publish_cycles (bool, false): publish what each cycle perceived on ~cycles (debugging, tests).
     ~perception_mode (str, "savi"): "savi": a cycle perceives the messages that arrived since the
         previous one (the paper's semantics); "latched": it perceives the newest message of every
@@ -23,8 +28,12 @@
         that is not is refused whole, with a warning); every message that arrived since the
         previous cycle is that cycle's percepts (SAVI's semantics). The loop waits while none has.
     inbox (std_msgs/String): Jason messages ``<mid,sender,ilf,receiver,content>``.
+:Subscribes (with ~action_feedback):
+    action_status (mailbot_agent/ActionStatus): the outcome of the request with that id.
 :Publishes:
-    actions (std_msgs/String): each action when the agent executes it (reported successful at once).
+    actions (std_msgs/String): each action when the agent executes it (reported successful at once,
+        unless ~action_feedback).
+    action_requests (mailbot_agent/Action): with ~action_feedback, each action and its id.
     outbox (std_msgs/String): ``.send``/``.broadcast`` messages, e.g. ``<mid1,0,tell,BROADCAST,...>``.
     reasoningPerformance (std_msgs/String): one JSON object per cycle, e.g.
         ``{"ms": 0.084, "perceptions": 1, "oldest_age_ms": 3.0}``: ``ms`` the cycle's length (wall
@@ -45,17 +54,18 @@ from std_msgs.msg import String
 
 from jasonpy import AslSyntaxError
 from mailbot_common.node_main import run_node
+from mailbot_agent.feedback import build_feedback_agent
 from mailbot_agent.savi import (CycleReport, LatchedPerceptions, PerceptionQueue, SaviLoop, build_agent,
                                 performance_message, rounded_ms)
 
 
-def _publisher(topic: str) -> rospy.Publisher:
+def _publisher(topic: str, kind=String) -> rospy.Publisher:
     # Synchronous publishers: publish() returns once the message is written to every connection,
     # so an action published before a shutdown is never left behind in a send queue, and the
     # reasoning thread hands the message to the socket itself (no queue thread in the latency).
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        return rospy.Publisher(topic, String, queue_size=None)
+        return rospy.Publisher(topic, kind, queue_size=None)
 
 
 def _string_list(value) -> list:
@@ -81,10 +91,7 @@ class Reasoner:
         self.pub_perf = _publisher("reasoningPerformance")
         self.pub_cycles = _publisher("~cycles") if publish_cycles else None
         # Loaded before subscribing: a program that fails to load never sees a perception.
-        agent = build_agent(self.asl, self.agent_name, self.trusted,
-                            lambda a: self._publish(self.pub_actions, a),
-                            lambda m: self._publish(self.pub_outbox, m), accept_plans,
-                            warn=rospy.logwarn, info=rospy.loginfo, debug=rospy.logdebug)
+        agent = self._build_agent(accept_plans)
         mode = str(rospy.get_param("~perception_mode", "savi"))
         if mode == "savi":
             self.queue = PerceptionQueue(rospy.get_time)
@@ -100,15 +107,37 @@ class Reasoner:
                                       queue_size=None, tcp_nodelay=True),
                      rospy.Subscriber("inbox", String, lambda m: agent.arch.inbox.put(m.data),
                                       queue_size=None, tcp_nodelay=True)]
+        if self.feedback:
+            from mailbot_agent.msg import ActionStatus
+            self.subs.append(rospy.Subscriber("action_status", ActionStatus,
+                                              lambda m: agent.arch.answer(m.id, m.status, m.reason),
+                                              queue_size=None, tcp_nodelay=True))
         rospy.loginfo(f"reasoner: agent '{self.agent_name}' running {self.asl} "
                       f"({len(list(agent.pl))} plans), trusting {', '.join(self.trusted) or 'nobody'}")
 
+    def _build_agent(self, accept_plans: bool):
+        self.feedback = bool(rospy.get_param("~action_feedback", False))
+        publish_action = lambda a: self._publish(self.pub_actions, a)  # noqa: E731
+        publish_outbox = lambda m: self._publish(self.pub_outbox, m)  # noqa: E731
+        logs = dict(warn=rospy.logwarn, info=rospy.loginfo, debug=rospy.logdebug)
+        if not self.feedback:
+            return build_agent(self.asl, self.agent_name, self.trusted, publish_action, publish_outbox,
+                               accept_plans, **logs)
+        from mailbot_agent.msg import Action
+        timeout = float(rospy.get_param("~action_timeout", 30.0))
+        if not timeout > 0:
+            raise ValueError(f"~action_timeout must be positive seconds, not {timeout}")
+        pub_requests = _publisher("action_requests", Action)
+        return build_feedback_agent(self.asl, self.agent_name, self.trusted, publish_action, publish_outbox,
+                                    lambda n, a: self._publish(pub_requests, Action(id=n, action=a)),
+                                    timeout, rospy.get_time, accept_plans, **logs)
+
     @staticmethod
-    def _publish(pub: rospy.Publisher, text: str) -> None:
+    def _publish(pub: rospy.Publisher, msg) -> None:
         try:
-            pub.publish(String(text))
+            pub.publish(String(msg) if isinstance(msg, str) else msg)
         except rospy.ROSException as exc:  # only during shutdown: the topic is already closed
-            rospy.logdebug(f"not published ({exc}): {text}")
+            rospy.logdebug(f"not published ({exc}): {msg}")
 
     def _on_cycle(self, r: CycleReport) -> None:
         self._publish(self.pub_perf, performance_message(r))
@@ -117,6 +146,7 @@ class Reasoner:
                                                        "arrived": r.arrived, "oldest_age_ms": rounded_ms(r.oldest_age_ms),
                                                        "percepts": list(r.percepts), "mail": list(r.mail),
                                                        "actions": list(r.actions), "sent": list(r.sent),
+                                                       "feedback": list(r.feedback),
                                                        "ms": round(r.ms, 3)}))
 
     def spin(self) -> int:
