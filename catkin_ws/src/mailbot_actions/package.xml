@@ -12,5 +12,8 @@
   <depend>geometry_msgs</depend>
   <!-- the wire format: actions and perceptions read with the agent's parser (jasonpy.wire) -->
   <exec_depend>jasonpy</exec_depend>
+  <!-- action feedback: mailbot_agent/Action and ActionStatus, create_driver/ChargingState -->
+  <exec_depend>mailbot_agent</exec_depend>
+  <exec_depend>create_driver</exec_depend>
   <test_depend>python3-pytest</test_depend>
 </package>

@@ -196,3 +196,113 @@ def test_perceptions_drive_the_turn_as_line_states_do():
     t.on_action("turn(left)", 0.0)
     assert t.on_perceptions("line(left) battery(ok)", 0.1) == []
     assert t.on_perceptions("battery(ok) line(center)", 0.2) == [Velocity(S.forward, 0.0)]
+
+
+# -- action feedback: every request answered once ---------------------------------------------------
+
+def answers(t):
+    return [(a.request, a.ok, a.timed_out) for a in t.take_answers()]
+
+
+def test_a_drive_request_succeeds_when_its_short_distance_is_done():
+    t, _ = make()
+    t.on_action("drive(forward)", 0.0, request=1)
+    assert answers(t) == [] and t.tick(0.4) == [Velocity(S.forward, 0.0)] and answers(t) == []
+    assert t.tick(0.51) == [STOP] and answers(t) == [(1, True, False)]
+    t.on_action("drive(stop)", 0.6, request=2)      # nothing under way: done at once
+    assert answers(t) == [(2, True, False)]
+
+
+def test_a_stop_request_during_a_drive_succeeds_when_the_drive_is_done():
+    t, _ = make()
+    t.on_action("drive(forward)", 0.0, request=1)
+    t.on_action("drive(stop)", 0.1, request=2)
+    assert answers(t) == []
+    t.tick(0.6)
+    assert answers(t) == [(1, True, False), (2, True, False)]
+
+
+def test_a_turn_request_succeeds_when_centred_and_off_the_post_and_times_out_otherwise():
+    t, _ = make()
+    t.on_line("center", 0.0)
+    t.on_action("turn(left)", 0.0, request=1)
+    t.on_line("right", 0.5)
+    t.on_line("center", 1.0)
+    assert answers(t) == []                       # centred, still driving off the post
+    t.tick(1.0 + S.turn_exit_time + 0.01)
+    assert answers(t) == [(1, True, False)]
+    t.on_action("turn(right)", 2.0, request=2)
+    t.tick(2.0 + S.turn_timeout + 0.1)
+    got = t.take_answers()
+    assert [(a.request, a.ok, a.timed_out) for a in got] == [(2, False, True)]
+    assert "turn(right) timed out after 3.0 s" in got[0].reason
+
+
+def test_dock_succeeds_when_the_create_reports_charging_and_times_out_when_it_does_not():
+    t, _ = make()
+    t.on_charging(False, 0.0)
+    assert t.on_action("station(dock)", 0.0, request=1) == [STOP, Dock()]
+    t.tick(1.0)
+    assert answers(t) == []
+    t.on_charging(True, 2.0)
+    assert answers(t) == [(1, True, False)]
+    t.on_action("station(undock)", 3.0, request=2)
+    t.on_charging(False, 4.0)
+    assert answers(t) == [(2, True, False)]
+    t.on_action("station(dock)", 5.0, request=3)
+    t.tick(5.0 + S.station_timeout - 0.1)
+    assert answers(t) == []
+    t.tick(5.0 + S.station_timeout + 0.1)
+    got = t.take_answers()
+    assert [(a.request, a.ok, a.timed_out) for a in got] == [(3, False, True)]
+    assert "did not report charging within 30 s" in got[0].reason
+
+
+@pytest.mark.parametrize("action", ["fly(away)", "drive(sideways)", "drive(", "station(park)"])
+def test_an_action_it_does_not_know_fails_at_once_naming_why(action):
+    t, _ = make()
+    assert t.on_action(action, 0.0, request=7) == [STOP]
+    got = t.take_answers()
+    assert [(a.request, a.ok) for a in got] == [(7, False)] and got[0].reason
+
+
+def test_set_destination_succeeds_at_once_also_during_a_turn():
+    t, _ = make()
+    t.on_action("turn(left)", 0.0, request=1)
+    assert t.on_action("setDestination(post4)", 0.1, request=2) == [SetDestination("post4")]
+    assert answers(t) == [(2, True, False)] and t.turning
+
+
+def test_a_motion_request_during_a_turn_takes_over_and_the_turn_fails_as_superseded():
+    # with feedback the agent waits for the turn: a drive now comes from an intention that replaced it
+    t, _ = make()
+    t.on_action("turn(left)", 0.0, request=1)
+    assert t.on_action("drive(forward)", 0.2, request=2) == [Velocity(S.forward, 0.0)]
+    got = t.take_answers()
+    assert [(a.request, a.ok) for a in got] == [(1, False)] and "superseded by drive(forward)" in got[0].reason
+    assert not t.turning
+    t.tick(0.8)
+    assert answers(t) == [(2, True, False)]
+
+
+def test_every_request_is_answered_exactly_once_whatever_the_sequence():
+    import random
+    rng = random.Random(4)
+    actions = ["drive(forward)", "drive(stop)", "drive(spiral)", "turn(left)", "station(dock)",
+               "station(undock)", "setDestination(post2)", "bogus(1)"]
+    t, _ = make()
+    now, got = 0.0, []
+    for n in range(300):
+        now += rng.uniform(0.0, 0.4)
+        t.on_action(rng.choice(actions), now, request=n)
+        if rng.random() < 0.3:
+            t.on_line(rng.choice(["center", "left", "lost"]), now)
+        if rng.random() < 0.1:
+            t.on_charging(rng.random() < 0.5, now)
+        t.tick(now)
+        got += t.take_answers()
+    for _ in range(200):
+        now += 1.0
+        t.tick(now)
+        got += t.take_answers()
+    assert sorted(a.request for a in got) == list(range(300))

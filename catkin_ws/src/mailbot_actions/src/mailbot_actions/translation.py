@@ -21,13 +21,22 @@ that is not a line of ground literals is refused as a whole (`on_perceptions` ra
 
 The core is clock-driven and ROS-free: the node calls `on_action`, `on_perceptions` (or `on_line`)
 and `tick(now)` and publishes the commands they return.
+
+Action feedback (an action given with a `request` id, `take_answers`): every request is answered
+once. A drive succeeds when its short distance is done (a drive(stop) at once, or when the drive
+under way is); a turn when the line is centred and the post left, and times out on `turn_timeout`;
+station(dock) when the Create reports charging (`on_charging`), and times out after
+`station_timeout`; station(undock) when it no longer does; setDestination at once; an unknown or
+malformed action fails at once. The agent waits for each answer, so a motion request that comes
+during a turn or a drive comes from an intention that replaced the waiting one: it takes over, and
+the request it replaces fails as superseded (without feedback, a turn still ignores them).
 """
 from __future__ import annotations
 
 import math
 from collections import Counter
 from dataclasses import dataclass
-from typing import Callable, List, Optional, Union
+from typing import Callable, List, Optional, Tuple, Union
 
 from jasonpy.wire import Struct, WireError, atom_arg, parse_line, parse_literal
 
@@ -83,6 +92,7 @@ class Speeds:
     drive_time: float = 0.5       # s one drive action lasts (the paper's "short distance")
     turn_timeout: float = 8.0     # s before a turn that never finds the line gives up
     turn_exit_time: float = 0.75  # s driven forward along the found line to leave the post
+    station_timeout: float = 30.0  # s before a station(dock|undock) request the Create never confirms fails
 
 
 Log = Callable[[str, str], None]  # (level: debug/info/warn/error, message)
@@ -90,6 +100,15 @@ Log = Callable[[str, str], None]  # (level: debug/info/warn/error, message)
 
 def _no_log(level: str, message: str) -> None:
     pass
+
+
+@dataclass(frozen=True)
+class Answer:
+    """The outcome of one action request (mailbot_agent/ActionStatus)."""
+    request: int
+    ok: bool
+    reason: str = ""
+    timed_out: bool = False
 
 
 @dataclass
@@ -100,6 +119,16 @@ class _Turn:
     seen_off_centre: bool
     ignored: Counter
     exit_until: Optional[float] = None  # set once the line is centred: driving off the post
+    request: Optional[int] = None
+
+
+@dataclass
+class _Station:
+    """A station request waiting for the Create's charging state."""
+    request: int
+    action: str
+    want_charging: bool
+    deadline: float
 
 
 class Translator:
@@ -112,6 +141,11 @@ class Translator:
         self._drive: Optional[Velocity] = None
         self._drive_until = 0.0
         self._turn: Optional[_Turn] = None
+        self.charging: Optional[bool] = None   # the Create's last word; None: not heard yet
+        self._answers: List[Answer] = []
+        self._drive_requests: List[Tuple[int, str]] = []   # answered when the drive under way ends
+        self._station: Optional[_Station] = None
+        self._request: Optional[int] = None     # the request of the action being handled
 
     @property
     def turning(self) -> bool:
@@ -156,7 +190,29 @@ class Translator:
             out += self.on_line(state, now)
         return out
 
-    def on_action(self, text: str, now: float) -> List[Command]:
+    def on_charging(self, charging: bool, now: float) -> List[Command]:
+        """The Create's charging state (create_driver's battery/charging_state)."""
+        self.charging = charging
+        st = self._station
+        if st is not None and charging == st.want_charging:
+            self._station = None
+            self._answer(st.request, True)
+        return []
+
+    def take_answers(self) -> List[Answer]:
+        """The requests answered since the last call, in order."""
+        out, self._answers = self._answers, []
+        return out
+
+    def on_action(self, text: str, now: float, request: Optional[int] = None) -> List[Command]:
+        """One action; with a `request` id it is answered (`take_answers`), now or when it ends."""
+        self._request = request
+        try:
+            return self._action(text, now)
+        finally:
+            self._request = None
+
+    def _action(self, text: str, now: float) -> List[Command]:
         try:
             lit = parse_literal(text)
         except WireError as exc:
@@ -166,9 +222,11 @@ class Translator:
         if handler is None or len(lit.args) != 1:
             return self._refuse(f"unknown action '{lit}' (expected drive/1, turn/1, station/1, setDestination/1)")
         if self._turn is not None and lit.functor != "setDestination":
-            self._turn.ignored[str(lit)] += 1
-            self.log("debug", f"ignored {lit} during {self._turn.action}")
-            return []
+            if self._request is None:
+                self._turn.ignored[str(lit)] += 1
+                self.log("debug", f"ignored {lit} during {self._turn.action}")
+                return []
+            self._supersede(str(lit))
         try:
             return handler(lit, now)
         except WireError as exc:
@@ -176,6 +234,12 @@ class Translator:
 
     def tick(self, now: float) -> List[Command]:
         """What to send now: the active motion repeated, or the stop that ends it."""
+        st = self._station
+        if st is not None and now >= st.deadline:
+            self._station = None
+            state = "charging" if st.want_charging else "not charging"
+            self._answer(st.request, False, f"{st.action}: the Create did not report {state} within "
+                                            f"{self.speeds.station_timeout:g} s", timed_out=True)
         if self._turn is not None:
             if self._turn.exit_until is not None:
                 if now < self._turn.exit_until:
@@ -183,12 +247,13 @@ class Translator:
                 return self._end_turn(now, "line centred and the post left behind")
             if now - self._turn.started > self.speeds.turn_timeout:
                 return self._end_turn(now, f"timed out after {self.speeds.turn_timeout:.1f} s without "
-                                           "finding the line centred", level="warn")
+                                           "finding the line centred", level="warn", ok=False)
             return [self._turn.velocity]
         if self._drive is not None:
             if now < self._drive_until:
                 return [self._drive]
             self._drive = None
+            self._drives_done()
             return [STOP]
         return []
 
@@ -200,8 +265,12 @@ class Translator:
             if self._drive is not None and now < self._drive_until:
                 self.log("debug", f"ignored {lit}: the current drive completes first "
                                   f"({self._drive_until - now:.2f} s left)")
+                if self._request is not None:   # done when that drive is
+                    self._drive_requests.append((self._request, str(lit)))
                 return []
             self._drive = None
+            self._drives_done()
+            self._answer(self._request, True)
             return [STOP]
         if how == "spiral":
             side = 1.0 if self.last_side == "left" else -1.0
@@ -215,6 +284,9 @@ class Translator:
             if velocity is None:
                 raise WireError(f"{lit}: drive direction must be forward, left, right, stop or spiral")
             self.search_started = None
+        for n, action in self._drive_requests:
+            self._answer(n, False, f"{action} superseded by {lit}")
+        self._drive_requests = [] if self._request is None else [(self._request, str(lit))]
         self._drive, self._drive_until = velocity, now + s.drive_time
         return [velocity]
 
@@ -224,36 +296,69 @@ class Translator:
             raise WireError(f"{lit}: turn direction must be left or right")
         rate = self.speeds.turn_angular if how == "left" else -self.speeds.turn_angular
         self._drive = None
+        self._supersede(str(lit))
         self.search_started = None
         self._turn = _Turn(str(lit), Velocity(0.0, rate), now,
-                           seen_off_centre=self.line not in (None, "center"), ignored=Counter())
+                           seen_off_centre=self.line not in (None, "center"), ignored=Counter(),
+                           request=self._request)
         return [self._turn.velocity]
 
     def _station_action(self, lit: Struct, now: float) -> List[Command]:
         how = atom_arg(lit, 0)
+        if how not in ("dock", "undock"):
+            raise WireError(f"{lit}: station takes dock or undock")
+        self._drive = None
+        self._supersede(str(lit))
+        if self._request is not None:
+            self._station = _Station(self._request, str(lit), how == "dock", now + self.speeds.station_timeout)
+            self.on_charging(bool(self.charging), now)   # already there: answered at once
         if how == "dock":
-            self._drive = None
             return [STOP, Dock()]  # the Create's own docking behaviour must not fight a cmd_vel
-        if how == "undock":
-            self._drive = None
-            return [Undock()]
-        raise WireError(f"{lit}: station takes dock or undock")
+        return [Undock()]
 
     def _destination_action(self, lit: Struct, now: float) -> List[Command]:
-        return [SetDestination(atom_arg(lit, 0))]
+        post = atom_arg(lit, 0)
+        self._answer(self._request, True)
+        return [SetDestination(post)]
+
+    # -- answers ------------------------------------------------------------------------------
+    def _answer(self, request: Optional[int], ok: bool, reason: str = "", timed_out: bool = False) -> None:
+        if request is not None:
+            self._answers.append(Answer(request, ok, reason, timed_out))
+
+    def _drives_done(self) -> None:
+        for n, _ in self._drive_requests:
+            self._answer(n, True)
+        self._drive_requests = []
+
+    def _supersede(self, by: str) -> None:
+        """A new motion took over: whatever request the old one answered fails, naming it."""
+        for n, action in self._drive_requests:
+            self._answer(n, False, f"{action} superseded by {by}")
+        self._drive_requests = []
+        if self._turn is not None and self._turn.request is not None:
+            self.log("info", f"{self._turn.action} superseded by {by}")
+            self._answer(self._turn.request, False, f"{self._turn.action} superseded by {by}")
+            self._turn = None
+        if self._station is not None:
+            self._answer(self._station.request, False, f"{self._station.action} superseded by {by}")
+            self._station = None
 
     # -- endings ------------------------------------------------------------------------------
-    def _end_turn(self, now: float, why: str, level: str = "info") -> List[Command]:
+    def _end_turn(self, now: float, why: str, level: str = "info", ok: bool = True) -> List[Command]:
         turn = self._turn
         self._turn = None
         ignored = ", ".join(f"{a} x{n}" for a, n in sorted(turn.ignored.items())) or "nothing"
         self.log(level, f"{turn.action} ended after {now - turn.started:.2f} s: {why}; ignored meanwhile: {ignored}")
+        self._answer(turn.request, ok, "" if ok else f"{turn.action} {why}", timed_out=not ok)
         return [STOP]
 
     def _refuse(self, why: str) -> List[Command]:
         if self._turn is not None:
             why += f" (aborting {self._turn.action})"
+        self._supersede("a refused action")
         self._turn = None
         self._drive = None
+        self._answer(self._request, False, why)
         self.log("error", f"{why}; stopping the robot")
         return [STOP]

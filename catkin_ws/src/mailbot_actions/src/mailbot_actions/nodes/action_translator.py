@@ -14,13 +14,21 @@ either line sensor backend), not from the simulator's raw topic.
     ~drive_time (float, 0.5): s one drive action lasts before the robot is stopped.
     ~turn_timeout (float, 8.0): s before a turn that never finds the line centred gives up.
     ~turn_exit_time (float, 0.75): s driven on along the found line after a turn, to leave the post.
+    ~action_feedback (bool, false): take the actions from action_requests and answer each on
+        action_status (the reasoner's ~action_feedback), instead of reading actions.
+    ~station_timeout (float, 30.0): s before a station(dock|undock) request fails when the Create
+        does not report charging (or no longer charging).
 :Subscribes:
     actions (std_msgs/String): one literal, e.g. ``drive(forward)``, ``turn(left)``, ``station(dock)``,
-        ``setDestination(post4)``.
+        ``setDestination(post4)``; not read with ~action_feedback.
+    action_requests (mailbot_agent/Action), battery/charging_state (create_driver/ChargingState):
+        with ~action_feedback.
     perceptions (std_msgs/String): ``line(X)`` is picked out of each message.
 :Publishes:
     cmd_vel (geometry_msgs/Twist), dock (std_msgs/Empty), undock (std_msgs/Empty),
     setDestination (std_msgs/String): the post name.
+    action_status (mailbot_agent/ActionStatus): with ~action_feedback, one answer per request
+        (see mailbot_actions.translation for when each action succeeds or fails).
 """
 import threading
 import time
@@ -33,6 +41,11 @@ from jasonpy.wire import WireError
 from mailbot_common.node_main import run_node
 from mailbot_actions.translation import Dock, SetDestination, Speeds, Translator, Undock, Velocity
 
+def charging_states(ChargingState) -> frozenset:  # noqa: N803 (the message class)
+    """The Open Interface states in which the Create is on its charger and charging."""
+    return frozenset((ChargingState.CHARGE_RECONDITION, ChargingState.CHARGE_FULL, ChargingState.CHARGE_TRICKLE))
+
+
 _LOG = {"debug": rospy.logdebug, "info": rospy.loginfo, "warn": rospy.logwarn, "error": rospy.logerr}
 
 
@@ -44,7 +57,8 @@ def speeds_from_params() -> Speeds:
                   spiral_linear=p("spiral_linear", d.spiral_linear), spiral_angular=p("spiral_angular", d.spiral_angular),
                   spiral_pitch=p("spiral_pitch", d.spiral_pitch), drive_time=p("drive_time", d.drive_time),
                   turn_timeout=p("turn_timeout", d.turn_timeout),
-                  turn_exit_time=p("turn_exit_time", d.turn_exit_time))
+                  turn_exit_time=p("turn_exit_time", d.turn_exit_time),
+                  station_timeout=p("station_timeout", d.station_timeout))
 
 
 class ActionTranslatorNode:
@@ -56,12 +70,32 @@ class ActionTranslatorNode:
         self.undock = rospy.Publisher("undock", Empty, queue_size=1)
         self.destination = rospy.Publisher("setDestination", String, queue_size=10)
         rospy.Subscriber("perceptions", String, self.on_perceptions, queue_size=20)
-        rospy.Subscriber("actions", String, self.on_action, queue_size=20)
+        self.status = None
+        if bool(rospy.get_param("~action_feedback", False)):
+            self._subscribe_requests()
+        else:
+            rospy.Subscriber("actions", String, self.on_action, queue_size=20)
         self.timer = rospy.Timer(rospy.Duration(1.0 / float(rospy.get_param("~rate", 20.0))), self.on_tick)
+
+    def _subscribe_requests(self) -> None:
+        from create_driver.msg import ChargingState
+        from mailbot_agent.msg import Action, ActionStatus
+        self.ActionStatus, self.charging_states = ActionStatus, charging_states(ChargingState)
+        self.status = rospy.Publisher("action_status", ActionStatus, queue_size=100)
+        rospy.Subscriber("action_requests", Action, self.on_request, queue_size=100)
+        rospy.Subscriber("battery/charging_state", ChargingState, self.on_charging, queue_size=5)
 
     def on_action(self, msg: String) -> None:
         with self.lock:
             self.send(self.translator.on_action(msg.data, time.monotonic()))
+
+    def on_request(self, msg) -> None:
+        with self.lock:
+            self.send(self.translator.on_action(msg.action, time.monotonic(), request=msg.id))
+
+    def on_charging(self, msg) -> None:
+        with self.lock:
+            self.send(self.translator.on_charging(msg.state in self.charging_states, time.monotonic()))
 
     def on_perceptions(self, msg: String) -> None:
         with self.lock:
@@ -77,6 +111,14 @@ class ActionTranslatorNode:
             self.send(self.translator.tick(time.monotonic()))
 
     def send(self, commands) -> None:
+        self._commands(commands)
+        if self.status is not None:
+            for a in self.translator.take_answers():
+                code = (self.ActionStatus.SUCCEEDED if a.ok else
+                        self.ActionStatus.TIMED_OUT if a.timed_out else self.ActionStatus.FAILED)
+                self.status.publish(self.ActionStatus(id=a.request, status=code, reason=a.reason))
+
+    def _commands(self, commands) -> None:
         for c in commands:
             if isinstance(c, Velocity):
                 t = Twist()
