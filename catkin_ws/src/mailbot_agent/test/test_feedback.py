@@ -110,3 +110,8 @@ def test_the_answer_for_a_dropped_intention_changes_nothing(tmp_path):
     assert loop.arch.answer(1, SUCCEEDED) and loop.arch.answer(2, SUCCEEDED)
     run_until_idle(loop)
     assert actions == ["act(1)", "stopped"] and len(loop.arch.pending) == 0 and not loop.agent.C.PA
+
+
+def test_the_core_status_codes_are_the_messages_constants():
+    from mailbot_agent.msg import ActionStatus
+    assert (SUCCEEDED, FAILED, TIMED_OUT) == (ActionStatus.SUCCEEDED, ActionStatus.FAILED, ActionStatus.TIMED_OUT)
