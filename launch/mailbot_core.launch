@@ -9,6 +9,9 @@
        semantics, perception:=savi, sees only what arrived since the last one, and the paper's
        path following then often misses the line). -->
   <arg name="perception" default="latched"/>
+  <!-- true: each action waits for the translator's answer (action_requests / action_status) and a
+       failed one fails its goal; false: SAVI's, an action succeeds when published -->
+  <arg name="action_feedback" default="false"/>
 
   <!-- Checked while roslaunch reads this file, so a missing or broken map or program stops the
        launch with file:line: reason before any node starts (the same pattern as xacro). -->
@@ -22,13 +25,16 @@
   <node pkg="mailbot_perception" type="map_markers" name="map_markers" respawn="true">
     <param name="map" value="$(arg map)"/>
   </node>
-  <node pkg="mailbot_actions" type="action_translator" name="action_translator" respawn="true"/>
+  <node pkg="mailbot_actions" type="action_translator" name="action_translator" respawn="true">
+    <param name="action_feedback" value="$(arg action_feedback)"/>
+  </node>
   <!-- Not respawned: a restarted agent would have lost its beliefs and its mission. -->
   <node pkg="mailbot_agent" type="reasoner" name="reasoner" required="true" output="screen">
     <param name="asl" value="$(arg asl)"/>
     <param name="agent_name" value="$(arg agent_name)"/>
     <param name="publish_cycles" value="$(arg publish_cycles)"/>
     <param name="perception_mode" value="$(arg perception)"/>
+    <param name="action_feedback" value="$(arg action_feedback)"/>
     <rosparam param="trusted_senders">[user]</rosparam>
   </node>
 </launch>

@@ -7,11 +7,13 @@
   <arg name="gpio_pins" default="[17, 27, 22]" doc="BCM pins of the left, centre, right line diodes"/>
   <arg name="rviz" default="false"/>
   <arg name="perception" default="latched" doc="latched (each sensor's newest message) or savi (the paper's semantics)"/>
+  <arg name="action_feedback" default="false" doc="true: actions complete or fail when the robot says so (use asl/mailbot_feedback.asl)"/>
 
   <include file="$(dirname)/mailbot_core.launch">
     <arg name="map" value="$(arg map)"/>
     <arg name="asl" value="$(arg asl)"/>
     <arg name="perception" value="$(arg perception)"/>
+    <arg name="action_feedback" value="$(arg action_feedback)"/>
   </include>
 
   <node pkg="create_driver" type="create_driver" name="create_driver" respawn="true">

@@ -16,6 +16,7 @@
   <arg name="publish_cycles" default="false" doc="the reasoner publishes each cycle's percepts on reasoner/cycles"/>
   <arg name="rviz" default="false"/>
   <arg name="perception" default="latched" doc="latched (each sensor's newest message) or savi (the paper's semantics)"/>
+  <arg name="action_feedback" default="false" doc="true: actions complete or fail when the robot says so (use asl/mailbot_feedback.asl)"/>
   <!-- Where the sim puts the stable link to its pty, one per master so two sims can share a machine. -->
   <arg name="link_dir" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/sim-' + optenv('ROS_MASTER_URI', 'http://localhost:11311').rstrip('/').rsplit(':', 1)[-1])"/>
 
@@ -25,6 +26,7 @@
     <arg name="map" value="$(arg map)"/>
     <arg name="asl" value="$(arg asl)"/>
     <arg name="perception" value="$(arg perception)"/>
+    <arg name="action_feedback" value="$(arg action_feedback)"/>
     <arg name="publish_cycles" value="$(arg publish_cycles)"/>
   </include>
 

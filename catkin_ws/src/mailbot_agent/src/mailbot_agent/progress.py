@@ -53,6 +53,13 @@ _TEMPLATES = {
     ("followPath", "across"): (DETAIL, "line across the sensor: correcting left"),
     ("followPath", "correct"): (DETAIL, "correcting {0}"),
     ("followPath", "default"): (DETAIL, "waiting for the line sensor"),
+    # asl/mailbot_feedback.asl's failure plans (action feedback)
+    ("goTo", "turnFailed"): (STEP, "turning {1} towards {0} failed ({2}): trying once more"),
+    ("goTo", "actionFailed"): (STEP, "an action on the way to {0} failed ({1}): going on"),
+    ("retryTurn", "again"): (DETAIL, "turning {0} again"),
+    ("mailUpdate", "turnFailedTwice"): (MILESTONE, "turning {0} failed twice ({1}): going on"),
+    ("mailUpdate", "stationFailed"): (MILESTONE, "station({0}) at {1} failed ({2}): trying again"),
+    ("chargeBattery", "actionFailed"): (STEP, "an action while charging failed ({0}): trying again"),
 }
 
 

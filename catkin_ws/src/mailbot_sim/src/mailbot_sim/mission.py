@@ -39,7 +39,7 @@ def default_program() -> Path:
 
 
 # What a run records: the agent's topics (the paper's section 6.4 logs) and the sensor-level ones.
-RECORDED_TOPICS = ("/perceptions", "/actions", "/inbox", "/outbox", "/reasoningPerformance",
+RECORDED_TOPICS = ("/perceptions", "/actions", "/action_requests", "/action_status", "/inbox", "/outbox", "/reasoningPerformance",
                    "/battery/charge_ratio", "/line_sensor/raw", "/camera/image_raw", "/postPoint",
                    "/setDestination", "/cmd_vel", "/odom", "/tf", "/tf_static", "/clock")
 
@@ -65,12 +65,14 @@ class MissionSpec:
     record_dir: Optional[Path] = None
     rviz: bool = False
     verbosity: str = STEP           # which progress lines are printed (milestone, step, detail)
+    action_feedback: bool = False   # actions wait for the translator's answer (with asl/mailbot_feedback.asl)
 
     def launch_args(self) -> List[str]:
         args = {"map": self.map, "asl": self.asl, "start": self.start, "battery": self.battery,
                 "rate_factor": self.rate_factor, "drain_factor": self.drain_factor,
                 "charge_factor": self.charge_factor, "line_flicker": self.line_flicker,
-                "qr_miss": self.qr_miss, "seed": self.seed, "rviz": str(self.rviz).lower()}
+                "qr_miss": self.qr_miss, "seed": self.seed, "rviz": str(self.rviz).lower(),
+                "action_feedback": str(self.action_feedback).lower()}
         return [f"{k}:={v}" for k, v in args.items()]
 
 
