@@ -335,7 +335,8 @@ class SaviLoop:
         self.arch.wake = perceptions.wake   # an action's status ends the wait for perceptions
 
     def step(self, timeout: Optional[float] = None) -> Optional[CycleReport]:
-        """One cycle (after waiting for perceptions); None if closed or timed out before any arrived."""
+        """One cycle (after waiting for perceptions, an action's status or its timeout); None if closed
+        or timed out before any came."""
         if not self.perceptions.closed and ((self.cycle_while_busy and self.busy())
                                             or (self.keep_up and self.backlog())):
             return self._cycle_on(self.perceptions.take_batch(0))
