@@ -284,6 +284,7 @@ class Cycle:
     mail: Tuple[str, ...]
     actions: Tuple[str, ...]
     sent: Tuple[str, ...]
+    arrived: int = 1   # 0: a cycle that took no perception (keep-up), hence no belief update
 
     def outcome(self) -> str:
         return f"cycle {self.number}: actions {list(self.actions)} sent {list(self.sent)}"
@@ -294,7 +295,7 @@ def cycles_recorded(bag: Bag) -> List[Cycle]:
     for m in bag.on("/reasoner/cycles"):
         d = json.loads(m.value)
         out.append(Cycle(m.t, d["cycle"], tuple(d["percepts"]), tuple(d["mail"]), tuple(d["actions"]),
-                         tuple(d["sent"])))
+                         tuple(d["sent"]), d.get("arrived", 1)))
     return out
 
 
@@ -311,7 +312,7 @@ def cycles_replayed(recorded: Sequence[Cycle], asl: Path = ASL) -> List[Cycle]:
     for c in recorded:
         for text in c.mail:
             agent.arch.inbox.put(text)
-        r = loop.cycle(list(c.percepts))
+        r = loop.cycle(list(c.percepts) if c.arrived else None)
         out.append(Cycle(c.t, c.number, r.percepts, r.mail, r.actions, r.sent))
     return out
 

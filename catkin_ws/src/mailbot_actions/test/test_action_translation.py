@@ -306,3 +306,29 @@ def test_every_request_is_answered_exactly_once_whatever_the_sequence():
         t.tick(now)
         got += t.take_answers()
     assert sorted(a.request for a in got) == list(range(300))
+
+
+def test_a_turn_request_is_answered_only_once_the_post_is_out_of_sight():
+    t, _ = make()
+    t.on_perceptions("line(center) postPoint(post2,post1)", 0.0)
+    t.on_action("turn(left)", 0.0, request=1)
+    t.on_perceptions("line(left) postPoint(post2,post1)", 0.5)
+    t.on_perceptions("line(center) postPoint(post2,post1)", 1.0)
+    end = 1.0 + S.turn_exit_time + 0.01
+    assert t.tick(end) == [Velocity(S.forward, 0.0)] and answers(t) == []   # still on the post: drive on
+    t.on_perceptions("battery(ok)", end)                    # another node's message changes nothing
+    assert t.tick(end + 0.1) == [Velocity(S.forward, 0.0)] and answers(t) == []
+    t.on_perceptions("line(center)", end + 0.2)
+    assert t.tick(end + 0.25) == [STOP] and answers(t) == [(1, True, False)]
+
+
+def test_a_turn_request_still_on_the_post_at_its_timeout_fails():
+    t, _ = make()
+    t.on_perceptions("line(right) postPoint(post2,post1)", 0.0)
+    t.on_action("turn(left)", 0.0, request=1)
+    t.on_perceptions("line(center) postPoint(post2,post1)", 0.5)
+    t.tick(S.turn_timeout - 0.1)
+    assert answers(t) == []
+    t.tick(S.turn_timeout + 0.1)
+    got = t.take_answers()
+    assert [(a.request, a.ok, a.timed_out) for a in got] == [(1, False, True)] and "still on the post" in got[0].reason

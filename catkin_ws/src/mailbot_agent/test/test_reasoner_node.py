@@ -91,7 +91,9 @@ def test_conformance_scenario_through_ros(conformance_dir, nodes, wait, graph, n
         lines.pop()
     inbox = ScriptedArchitecture.read_inbox((conf / "scenarios" / f"{name}.inbox").read_text())
     golden = (conf / "golden" / f"{name}.listings.trace").read_text().splitlines()
-    proc = start_reasoner(nodes, wait, graph, conf / "listings.asl")
+    # Jason's traces are one cycle per percepts line: the node in SAVI's cycling (no keep-up cycles
+    # between lines) must give them cycle for cycle
+    proc = start_reasoner(nodes, wait, graph, conf / "listings.asl", keep_up="false")
     rospy = graph.rospy
     for k, line in enumerate(lines, 1):
         if inbox.get(k):

@@ -43,8 +43,12 @@ from jasonpy.wire import Struct, WireError, atom_arg, parse_line, parse_literal
 
 def line_states(text: str) -> List[str]:
     """X of each `line(X)` (X an atom) in a perception message; WireError if the message is malformed."""
+    return _line_states(parse_line(text))
+
+
+def _line_states(lits) -> List[str]:
     out = []
-    for lit in parse_line(text):
+    for lit in lits:
         if lit.functor == "line" and len(lit.args) == 1 and not lit.neg:
             try:
                 out.append(atom_arg(lit, 0))
@@ -142,6 +146,7 @@ class Translator:
         self._drive_until = 0.0
         self._turn: Optional[_Turn] = None
         self.charging: Optional[bool] = None   # the Create's last word; None: not heard yet
+        self.on_post = False   # whether the line sensor's last message came with a post point
         self._answers: List[Answer] = []
         self._drive_requests: List[Tuple[int, str]] = []   # answered when the drive under way ends
         self._station: Optional[_Station] = None
@@ -185,8 +190,12 @@ class Translator:
 
     def on_perceptions(self, text: str, now: float) -> List[Command]:
         """A `perceptions` message: each `line(X)` in it is `on_line(X)`; WireError for a malformed one."""
+        lits = parse_line(text)
+        states = _line_states(lits)
+        if states:   # the sensor node's message: a post point is in it while one is in view
+            self.on_post = any(lit.functor == "postPoint" and not lit.neg for lit in lits)
         out: List[Command] = []
-        for state in line_states(text):
+        for state in states:
             out += self.on_line(state, now)
         return out
 
@@ -242,8 +251,14 @@ class Translator:
                                             f"{self.speeds.station_timeout:g} s", timed_out=True)
         if self._turn is not None:
             if self._turn.exit_until is not None:
-                if now < self._turn.exit_until:
+                # a request is answered only once the sensor no longer sees the post: an agent told
+                # "done" while it still perceives the post would be told to turn again
+                leaving = self._turn.request is not None and self.on_post
+                if now < self._turn.exit_until or (leaving and now - self._turn.started <= self.speeds.turn_timeout):
                     return [self._turn.velocity]
+                if leaving:
+                    return self._end_turn(now, f"timed out after {self.speeds.turn_timeout:.1f} s still on the post",
+                                          level="warn", ok=False)
                 return self._end_turn(now, "line centred and the post left behind")
             if now - self._turn.started > self.speeds.turn_timeout:
                 return self._end_turn(now, f"timed out after {self.speeds.turn_timeout:.1f} s without "
