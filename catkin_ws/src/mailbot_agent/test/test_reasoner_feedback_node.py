@@ -141,3 +141,12 @@ def test_a_robot_that_never_answers_times_the_action_out(feedback_graph, wait):
     trigger(graph, robot, wait, 5)
     assert wait(lambda: robot.id_of('failed(5,"no answer within 1 s")') is not None, 20), robot.requests
     assert robot.id_of("done(5)") is None
+
+
+def test_a_useless_action_timeout_is_refused_naming_the_parameter(nodes, tmp_path):
+    asl = tmp_path / "feedback.asl"
+    asl.write_text(PROGRAM)
+    proc = nodes.rosrun("mailbot_agent", "reasoner", "__name:=reasoner_bad_timeout", asl=str(asl),
+                        action_feedback="true", action_timeout=-1.0)
+    assert proc.wait(30) != 0
+    assert "~action_timeout must be positive" in proc.log_path.read_text()
