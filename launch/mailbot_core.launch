@@ -12,6 +12,7 @@
   <!-- true: each action waits for the translator's answer (action_requests / action_status) and a
        failed one fails its goal; false: SAVI's, an action succeeds when published -->
   <arg name="action_feedback" default="false"/>
+  <arg name="feedback_drive_time" default="0.15" doc="s one drive lasts with action_feedback"/>
 
   <!-- Checked while roslaunch reads this file, so a missing or broken map or program stops the
        launch with file:line: reason before any node starts (the same pattern as xacro). -->
@@ -27,6 +28,9 @@
   </node>
   <node pkg="mailbot_actions" type="action_translator" name="action_translator" respawn="true">
     <param name="action_feedback" value="$(arg action_feedback)"/>
+    <!-- With feedback the agent corrects its course only when a drive is done (without, each cycle's
+         drive replaces the last one at once): shorter drives keep the line in the sensor's view. -->
+    <param if="$(arg action_feedback)" name="drive_time" value="$(arg feedback_drive_time)"/>
   </node>
   <!-- Not respawned: a restarted agent would have lost its beliefs and its mission. -->
   <node pkg="mailbot_agent" type="reasoner" name="reasoner" required="true" output="screen">
