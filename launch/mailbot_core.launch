@@ -9,6 +9,10 @@
        semantics, perception:=savi, sees only what arrived since the last one, and the paper's
        path following then often misses the line). -->
   <arg name="perception" default="latched"/>
+  <!-- true: each action waits for the translator's answer (action_requests / action_status) and a
+       failed one fails its goal; false: SAVI's, an action succeeds when published -->
+  <arg name="action_feedback" default="false"/>
+  <arg name="feedback_drive_time" default="0.15" doc="s one drive lasts with action_feedback"/>
 
   <!-- Checked while roslaunch reads this file, so a missing or broken map or program stops the
        launch with file:line: reason before any node starts (the same pattern as xacro). -->
@@ -26,7 +30,12 @@
   <node pkg="mailbot_perception" type="map_markers" name="map_markers" respawn="true">
     <param name="map" value="$(arg map)"/>
   </node>
-  <node pkg="mailbot_actions" type="action_translator" name="action_translator" respawn="true"/>
+  <node pkg="mailbot_actions" type="action_translator" name="action_translator" respawn="true">
+    <param name="action_feedback" value="$(arg action_feedback)"/>
+    <!-- With feedback the agent corrects its course only when a drive is done (without, each cycle's
+         drive replaces the last one at once): shorter drives keep the line in the sensor's view. -->
+    <param if="$(arg action_feedback)" name="drive_time" value="$(arg feedback_drive_time)"/>
+  </node>
   <!-- The Create's bumpers, cliffs and wheel drops as percepts; the LEDs and songs for people. -->
   <node pkg="mailbot_perception" type="hazard_translator" name="hazard_translator" respawn="true"/>
   <node pkg="mailbot_actions" type="signals" name="signals" respawn="true"/>
@@ -36,6 +45,7 @@
     <param name="agent_name" value="$(arg agent_name)"/>
     <param name="publish_cycles" value="$(arg publish_cycles)"/>
     <param name="perception_mode" value="$(arg perception)"/>
+    <param name="action_feedback" value="$(arg action_feedback)"/>
     <rosparam param="trusted_senders">[user]</rosparam>
   </node>
 </launch>
