@@ -86,3 +86,13 @@ def test_actions_percepts_and_beliefs_against_a_manifest(tmp_path, capsys):
         f"{at('sideways')}: unknown-action: move(sideways): the body does not accept it: argument 1 of move/1 is "
         f"one of ahead, back (base)",
         f"{at('jump')}: unknown-action: action jump is not in the action manifest (accepted: move/1)"]
+
+
+def test_a_finding_in_an_included_file_names_that_file_and_line_and_its_suppressions_count(tmp_path):
+    (tmp_path / "lib.asl").write_text("// a library\n+!g(X) <- act(Y).\n"
+                                      "// lint: ignore singleton (kept as written)\n+!h(Z) <- act.\n")
+    main = tmp_path / "main.asl"
+    main.write_text('!g(1).\n!h(2).\n{ include("lib.asl") }\n+!k(W) <- act.\n')
+    found = sorted((f.file, f.line, f.column, f.kind) for f in lint(main))
+    lib = str(tmp_path / "lib.asl")
+    assert found == sorted([(lib, 2, 5, "singleton"), (lib, 2, 15, "singleton"), (str(main), 4, 5, "singleton")])

@@ -184,9 +184,13 @@ class Linter:
         self.program: Program = parse_program(text, str(self.path))
         self.manifest = manifest if manifest is not None else Manifest()
         self.loc = Locator(self.path, text)
+        self._locs: Dict[str, Locator] = {self.loc.file: self.loc}   # and each {include}d file's
         self.plans = list(self.program.plans)
-        lines = sorted({p.line for p in self.plans})
-        self._ends = {ln: (lines[k + 1] if k + 1 < len(lines) else 10 ** 9) for k, ln in enumerate(lines)}
+        self._ends: Dict[Tuple[str, int], int] = {}
+        for file in {p.file for p in self.plans}:
+            lines = sorted({p.line for p in self.plans if p.file == file})
+            self._ends.update({(file, ln): (lines[k + 1] if k + 1 < len(lines) else 10 ** 9)
+                               for k, ln in enumerate(lines)})
         self.findings: List[LintFinding] = []
         self.added = self._added()
 
@@ -213,12 +217,23 @@ class Linter:
         return out
 
     def report(self, kind: str, line: int, col: int, message: str, file: Optional[str] = None) -> None:
-        if file is None and self.loc.is_suppressed(kind, line):
+        """A finding in the program (file None), an included file (suppressions there count) or a manifest."""
+        loc = self._locs.get(file or self.loc.file)
+        if loc is not None and loc.is_suppressed(kind, line):
             return
         self.findings.append(LintFinding(file or self.loc.file, line, col, kind, message))
 
-    def at(self, plan: Plan, name: str, from_line: Optional[int] = None, nth: int = 0) -> Tuple[int, int]:
-        return self.loc.find(name, from_line or plan.line, self._ends.get(plan.line, plan.line + 1), nth)
+    def _loc_of(self, plan: Plan) -> Locator:
+        file = plan.file or self.loc.file
+        if file not in self._locs:
+            self._locs[file] = Locator(Path(file), Path(file).read_text())
+        return self._locs[file]
+
+    def at(self, plan: Plan, name: str, from_line: Optional[int] = None, nth: int = 0) -> Tuple[int, int, str]:
+        """line, column and file of the name in the plan."""
+        loc = self._loc_of(plan)
+        end = self._ends.get((plan.file, plan.line), plan.line + 1)
+        return (*loc.find(name, from_line or plan.line, end, nth), loc.file)
 
     def run(self) -> List[LintFinding]:
         self.check_goals()
@@ -250,13 +265,13 @@ class Linter:
                 if type(lit) is not Struct:
                     continue
                 if s.kind in (ACHIEVE, ACHIEVE_NF) and not self._relevant("!", lit):
-                    line, col = self.at(p, lit.functor, s.line)
+                    line, col, file = self.at(p, lit.functor, s.line)
                     self.report("no-plan", line, col, f"goal !{lit} has no relevant plan "
-                                f"(no +!{lit.functor}/{len(lit.args)}){self._hint('!', lit.functor)}")
+                                f"(no +!{lit.functor}/{len(lit.args)}){self._hint('!', lit.functor)}", file=file)
                 elif s.kind == TEST and not self._relevant("?", lit) and not self._answered(lit):
-                    line, col = self.at(p, lit.functor, s.line)
+                    line, col, file = self.at(p, lit.functor, s.line)
                     self.report("no-plan", line, col, f"test goal ?{lit} has no relevant plan and no belief "
-                                                      f"answers it")
+                                                      f"answers it", file=file)
         for e in self.manifest.entries("achieve"):
             goal = Struct(e.name, tuple(Var(f"A{k}") for k in range(len(e.args))))
             if not self._relevant("!", goal):
@@ -279,7 +294,7 @@ class Linter:
                 if s.kind != ACTION or type(s.term) is not Struct or (s.term.functor == "true" and not s.term.args):
                     continue      # `<- true` is Jason's empty body
                 lit = s.term
-                line, col = self.at(p, lit.functor, s.line)
+                line, col, file = self.at(p, lit.functor, s.line)
                 entry = self.manifest.get("actions", lit.functor, len(lit.args))
                 if entry is None:
                     accepted = ", ".join(sorted(e.indicator for es in known.values() for e in es))
@@ -288,7 +303,7 @@ class Linter:
                     else:
                         close = difflib.get_close_matches(lit.functor, sorted(known), n=1)
                         why = f"did you mean '{close[0]}'?" if close else f"accepted: {accepted}"
-                    self.report("unknown-action", line, col, f"action {lit} is not in the action manifest ({why})")
+                    self.report("unknown-action", line, col, f"action {lit} is not in the action manifest ({why})", file=file)
                     continue
                 self._check_values("unknown-action", p, s.line, lit, entry, "the body does not accept it")
 
@@ -299,8 +314,8 @@ class Linter:
                 continue
             why = entry.refusal(k, text)
             if why is not None:
-                line, col = self.at(plan, text, from_line)
-                self.report(kind, line, col, f"{lit}: {what}: {why} ({entry.by})")
+                line, col, file = self.at(plan, text, from_line)
+                self.report(kind, line, col, f"{lit}: {what}: {why} ({entry.by})", file=file)
 
     # unknown-percept, never-added -----------------------------------------------------------------
     def _reads(self) -> Iterator[Tuple[Plan, int, Struct]]:
@@ -325,7 +340,7 @@ class Linter:
         decidable = not self._adds_any()
         for p, from_line, lit in self._reads():
             key = _key(lit)
-            line, col = self.at(p, lit.functor, from_line)
+            line, col, file = self.at(p, lit.functor, from_line)
             if key in self.added or key in rule_heads:
                 continue
             entry = sources.get(key)
@@ -334,13 +349,13 @@ class Linter:
             elif lit.functor in percepts:
                 arities = " or ".join(e.indicator for e in percepts[lit.functor])
                 self.report("unknown-percept", line, col, f"{lit}: no node perceives {lit.functor}/{len(lit.args)} "
-                                                          f"(the percept is {arities})")
+                                                          f"(the percept is {arities})", file=file)
             elif decidable:
                 close = difflib.get_close_matches(lit.functor, sorted({k[0] for k in self.added | set(sources)}), n=1)
                 hint = f" (did you mean '{close[0]}'?)" if close else ""
                 self.report("never-added", line, col,
                             f"belief {lit.functor}/{len(lit.args)} is read but never added: not by this "
-                            f"program, not a percept, not a message{hint}")
+                            f"program, not a percept, not a message{hint}", file=file)
 
     # no-failure-plan ----------------------------------------------------------------------------
     def check_failure_plans(self) -> None:
@@ -379,11 +394,11 @@ class Linter:
                 continue
             if k in covered:
                 continue
-            line, col = self.at(first, k[0])
+            line, col, file = self.at(first, k[0])
             self.report("no-failure-plan", line, col,
                         f"goal !{k[0]}/{k[1]} can fail (every plan for it has a context or a specific "
                         f"trigger) and no -!{k[0]}/{k[1]} plan handles it, nor one for a goal that posts it: "
-                        f"Jason drops the intention")
+                        f"Jason drops the intention", file=file)
 
     # unreachable-plan ---------------------------------------------------------------------------
     def _selection_order(self, plans: List[Plan]) -> List[Plan]:
@@ -403,10 +418,10 @@ class Linter:
                 target = _ground(q.trigger.lit)
                 for p in ordered[:j]:
                     if _always_applies(p) and unify(rename_vars(p.trigger.lit, {}), target, {}):
-                        line, col = self.at(q, q.trigger.lit.functor)
+                        line, col, file = self.at(q, q.trigger.lit.functor)
                         self.report("unreachable-plan", line, col,
                                     f"this plan for {q.trigger} is never chosen: the plan at line {p.line} "
-                                    f"({p.trigger}) has no context and is chosen first")
+                                    f"({p.trigger}) has no context and is chosen first", file=file)
                         break
 
     # singleton ----------------------------------------------------------------------------------
@@ -421,9 +436,9 @@ class Linter:
                     term_vars(s.term, names)
             for name in sorted(set(names), key=names.index):
                 if names.count(name) == 1 and not name.startswith("_"):
-                    line, col = self.at(p, name)
+                    line, col, file = self.at(p, name)
                     self.report("singleton", line, col, f"variable {name} is used only once in this plan "
-                                                        f"(write _ or _{name} if that is meant)")
+                                                        f"(write _ or _{name} if that is meant)", file=file)
 
 
 def lint(path, manifest: Optional[Manifest] = None) -> List[LintFinding]:

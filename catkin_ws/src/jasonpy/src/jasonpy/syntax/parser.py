@@ -155,7 +155,7 @@ class Parser:
         if self.is_op("<-"):
             self.next()
             body = tuple(self.body(terminators=(".", "}")))
-        return Plan(label, trig, ctx, body, line=self.line_of(first))
+        return Plan(label, trig, ctx, body, line=self.line_of(first), file=self.file)
 
     def trigger(self) -> Trigger:
         t = self.next()

@@ -90,16 +90,17 @@ class BodyStep:
 
 
 class Plan:
-    __slots__ = ("label", "trigger", "context", "body", "atomic", "source", "line")
+    __slots__ = ("label", "trigger", "context", "body", "atomic", "source", "line", "file")
 
     def __init__(self, label: Optional[Struct], trigger: Trigger, context: Optional[Term],
-                 body: Tuple[BodyStep, ...], source: str = "self", line: int = 0) -> None:
+                 body: Tuple[BodyStep, ...], source: str = "self", line: int = 0, file: str = "") -> None:
         self.label = label
         self.trigger = trigger
         self.context = context
         self.body = body
         self.source = source
         self.line = line
+        self.file = file      # where it was written (an {include}d file's own name), "" when not parsed
         self.atomic = bool(label is not None and any(
             type(a) is Struct and a.functor == "atomic" and not a.args for a in label.annots))
 
