@@ -103,14 +103,16 @@ def literal(ag, args, u):
 @internal_action(".term2string")
 def term2string(ag, args, u):
     a, b = args
+    if type(a) is not Var and type(b) is Str:
+        return str(a) == b.val
     if type(a) is not Var:
-        return unify(b, Str(str(a)), u)
-    if type(b) is Str:
-        try:
-            return unify(a, parse_term(b.val), u)
-        except AslSyntaxError as e:
-            raise IAError(f".term2string: {e}")
-    raise IAError(".term2string needs a term or a string", "wrong_arguments")
+        return unify(Str(str(a)), b, u)
+    text = b.val if type(b) is Str else str(b)
+    try:
+        return unify(a, parse_term(text), u)
+    except AslSyntaxError:
+        # Jason: text that is not a term becomes an atom of that text
+        return unify(a, Struct(text), u)
 
 
 @internal_action(".random")

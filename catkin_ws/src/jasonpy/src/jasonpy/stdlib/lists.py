@@ -66,8 +66,14 @@ def length(ag, args, u):
 @internal_action(".concat")
 def concat(ag, args, u):
     *ins, out = args
-    if all(type(a) is Str for a in ins):
-        return unify(out, Str("".join(a.val for a in ins)), u)
+    if not ins:
+        raise IAError(".concat needs at least one argument and a result", "wrong_arguments")
+    if list_items(ins[0]) is None:
+        # Jason: anything but a list first makes a string of the plain text of every argument
+        from .strings import plain
+        if type(out) is not Str and type(out) is not Var:
+            out = Str(str(out))
+        return unify(Str("".join(plain(a) for a in ins)), out, u)
     res = []
     for a in ins:
         res.extend(_items(a))
