@@ -4,7 +4,7 @@ from __future__ import annotations
 from typing import Dict, List, Optional
 
 from ..syntax.plans import Plan, Trigger
-from ..syntax.terms import Struct
+from ..syntax.terms import SOURCE_SELF, Struct
 
 
 def _key(t: Trigger):
@@ -21,15 +21,23 @@ class PlanLibrary:
         self.var_plans: List[Plan] = []   # plans whose trigger literal is a variable
         self.by_label: Dict[str, Plan] = {}
         self._auto = 0
+        # Jason's hasUserKqmlReceivedPlans: a program's own kqml_received plan turns off the
+        # shortcut that adds told beliefs and achieve goals without going through the KQML plans
+        self.user_kqml = False
 
-    def add(self, plan: Plan, end: bool = True) -> Plan:
+    def add(self, plan: Plan, end: bool = True, src: Struct = SOURCE_SELF) -> Plan:
         if plan.label is None:
             self._auto += 1
-            plan.label = Struct(f"l__{self._auto}")
+            plan.label = Struct(f"p__{self._auto}")
         elif plan.label.functor in self.by_label:
             raise ValueError(f"there already is a plan with label {plan.label.functor}")
+        if not plan.label.has_source():
+            # Jason's labels carry who gave the plan: printed in plan terms, used by .remove_plan
+            plan.label = plan.label.add_annots((src,))
         self.by_label[plan.label.functor] = plan
         k = _key(plan.trigger)
+        if k is not None and k[2] == "kqml_received" and plan.source != "kqml":
+            self.user_kqml = True
         if k is None:
             lst = self.var_plans
         else:

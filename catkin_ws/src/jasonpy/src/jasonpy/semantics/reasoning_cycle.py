@@ -97,9 +97,12 @@ class Agent:
         global _kqml_program
         if _kqml_program is None:
             _kqml_program = parse_program(_KQML_FILE.read_text(), str(_KQML_FILE))
+        url = (Struct("url", (Str(Path(self.source_file).name),)),) if self.source_file != "<text>" else ()
         for p in program.plans:
             p.source = "self"
             self.pl.add(p)
+            if url:
+                p.label = p.label.add_annots(url)  # Jason: url("file.asl") on a file's plans
         for p in _kqml_program.plans:
             self.pl.add(Plan(p.label, p.trigger, p.context, p.body, "kqml", p.line))
         for b in reversed(program.beliefs):
@@ -681,7 +684,7 @@ class Agent:
         if not self.soc_acc(m):
             return
         sender = "self" if m.sender == self.name else m.sender
-        if type(content) is Struct and m.ilf in ("achieve", "tell"):
+        if type(content) is Struct and m.ilf in ("achieve", "tell") and not self.pl.user_kqml:
             lit = content.add_annots([source(sender)])
             if m.ilf == "achieve":
                 C.add_event(Event(Trigger("+", "!", lit)))
@@ -737,14 +740,21 @@ class Agent:
         for cond, key, resume in self.waiters:
             if key not in self.C.PI:
                 continue
+            im = self.C.PI[key].peek()
             if isinstance(cond, PlanTerm):
                 trig = cond.trigger
-                hit = trig is not None and any(
-                    e.trigger.op == trig.op and e.trigger.kind == trig.kind and unify(trig.lit, e.trigger.lit, {})
-                    for e in self.C.E)
+                hit = None
+                for e in (self.C.E if trig is not None else ()):
+                    u2 = dict(im.unif)
+                    if e.trigger.op == trig.op and e.trigger.kind == trig.kind and \
+                            unify(trig.lit, e.trigger.lit, u2):
+                        hit = u2
+                        break
             else:
-                hit = first(cond, self, dict(self.C.PI[key].peek().unif)) is not None
-            if hit:
+                hit = first(cond, self, dict(im.unif))
+            if hit is not None:
+                # Jason's WaitEvent unifies into the plan's own unifier: the bindings stay
+                im.unif = hit
                 self.timers = [t for t in self.timers if t[1] != key]
                 resume(key)
             else:
@@ -791,6 +801,8 @@ def _calls(im: IntendedMeans, lit: Term) -> bool:
 def _return_values(im: IntendedMeans, step: BodyStep, top_lit: Term) -> None:
     """Bindings the finished sub-goal made flow back into the caller (joinRenamedVars)."""
     goal = step.term
+    if type(goal) is Var:
+        goal = capply(goal, im.unif)  # `?CA` / `!G` with the goal in a variable (kqml askOne)
     if type(goal) is not Struct or type(top_lit) is not Struct:
         return
     u = im.unif

@@ -3,7 +3,9 @@ from __future__ import annotations
 
 from ..semantics.message import Message
 from ..semantics.reasoning_cycle import IAError, SuspendIntention
-from ..semantics.unifier import unify
+from ..semantics.logic import solve
+from ..semantics.unifier import capply, rename_vars, unify
+from ..syntax.plans import Rule
 from ..syntax.terms import SOURCE_SELF, Str, Struct, Var, list_items
 from . import internal_action
 
@@ -56,6 +58,10 @@ def bel_no_source_self(ag, args, u):
         return
     pattern = content.with_annots(())
     for b in list(ag.bb.candidates(pattern)):
+        if type(b) is Rule:
+            # Jason's query `Content[|LA]` is answered by rules too: the head, as solved
+            yield from _by_rule(ag, b, pattern, ans, u)
+            continue
         if type(b) is not Struct:
             continue
         u2 = dict(u)
@@ -63,3 +69,18 @@ def bel_no_source_self(ag, args, u):
             answer = b.with_annots(tuple(a for a in b.annots if a != SOURCE_SELF))
             if unify(ans, answer, u2):
                 yield u2
+
+
+def _by_rule(ag, rule, pattern, ans, u):
+    m = {}
+    head = rename_vars(rule.head, m)
+    body = rename_vars(rule.body, m)
+    u2 = dict(u)
+    if not unify(pattern, head.with_annots(()), u2):
+        return
+    for s in solve(body, ag, u2):
+        answer = capply(pattern, s).with_annots(
+            tuple(a for a in head.annots if a != SOURCE_SELF))
+        s2 = dict(s)
+        if unify(ans, answer, s2):
+            yield s2

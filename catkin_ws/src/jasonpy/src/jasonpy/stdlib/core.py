@@ -10,7 +10,9 @@ from ..semantics.reasoning_cycle import IAError
 from ..semantics.unifier import is_list, unify
 from ..syntax.lexer import AslSyntaxError
 from ..syntax.parser import parse_term
-from ..syntax.terms import (Cons, NIL, Num, Str, Struct, Var, list_items, make_list, source)
+from ..syntax.plans import Plan
+from ..syntax.terms import (Cons, NIL, Num, PlanTerm, Str, Struct, Var, list_items, make_list,
+                            source)
 from . import internal_action
 
 log = logging.getLogger("jasonpy")
@@ -166,6 +168,10 @@ def remove_source_annot(ag, args, u):
 
 
 def _unsourced(t):
+    if isinstance(t, PlanTerm) and t.plan is not None and t.plan.label is not None:
+        p = t.plan
+        label = _unsourced(p.label)
+        return PlanTerm(plan=Plan(label, p.trigger, p.context, p.body, p.source, p.line))
     if type(t) is Struct:
         return t.with_annots(tuple(a for a in t.annots
                                    if not (type(a) is Struct and a.functor == "source")))

@@ -206,11 +206,16 @@ def wait(ag, args, u):
     i = C.SI
     timeout = None
     cond = None
-    for a in args:
-        if type(a) is Num:
-            timeout = a.val / 1000.0
-        elif type(a) is not Var:
-            cond = a
+    elapsed = None  # `.wait(E, MS, Elapsed)`: a timeout then resumes, binding the time waited
+    if args and type(args[0]) is Num:
+        timeout = args[0].val / 1000.0
+    elif args:
+        cond = args[0]
+        if len(args) >= 2 and type(args[1]) is Num:
+            timeout = args[1].val / 1000.0
+        if len(args) == 3:
+            elapsed = args[2]
+    start = ag.clock()
     if cond is not None and not isinstance(cond, PlanTerm):
         from ..semantics.logic import first
         s = first(cond, ag, u)
@@ -224,6 +229,11 @@ def wait(ag, args, u):
         intention = C.PI.pop(k, None)
         if intention is None:
             return
+        if ok and elapsed is not None:
+            im = intention.peek()
+            u2 = dict(im.unif)
+            if unify(elapsed, Num(int((ag.clock() - start) * 1000)), u2):
+                im.unif = u2
         if ok:
             intention.peek().remove_current()
             C.add_running(intention)
@@ -232,7 +242,7 @@ def wait(ag, args, u):
 
     if timeout is not None:
         ag.timers.append((ag.clock() + timeout, key,
-                          lambda k: resume_now(k, ok=cond is None)))
+                          lambda k: resume_now(k, ok=cond is None or elapsed is not None)))
     if cond is not None:
         ag.waiters.append((cond, key, resume_now))
     raise SuspendIntention()

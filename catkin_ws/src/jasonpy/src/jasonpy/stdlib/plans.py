@@ -20,10 +20,7 @@ def _to_plan(t, src) -> Plan:
             raise IAError(f".add_plan: {e}")
     else:
         raise IAError(f".add_plan: {t} is not a plan", "wrong_arguments")
-    label = p.label
-    if label is not None:
-        label = label.add_annots([Struct("source", (src,))])
-    return Plan(label, p.trigger, p.context, p.body, str(src), p.line)
+    return Plan(p.label, p.trigger, p.context, p.body, str(src), p.line)
 
 
 @internal_action(".add_plan")
@@ -33,7 +30,7 @@ def add_plan(ag, args, u):
     items = list_items(args[0])
     for t in (items if items is not None else [args[0]]):
         try:
-            ag.pl.add(_to_plan(t, src), end=end)
+            ag.pl.add(_to_plan(t, src), end=end, src=Struct("source", (src,)))
         except ValueError as e:
             raise IAError(f".add_plan: {e}")
     return True
@@ -41,14 +38,27 @@ def add_plan(ag, args, u):
 
 @internal_action(".remove_plan")
 def remove_plan(ag, args, u):
-    items = list_items(args[0])
-    for t in (items if items is not None else [args[0]]):
-        name = t.val if type(t) is Str else (t.functor if type(t) is Struct else str(t))
-        ag.pl.remove(name)
+    """Jason: takes the source off the plan's label; the plan goes when it has no source left."""
+    src = Struct("source", (args[1] if len(args) > 1 else Struct("self"),))
+    label = args[0].plan.label if isinstance(args[0], PlanTerm) and args[0].plan else args[0]
+    items = list_items(label)
+    for t in (items if items is not None else [label]):
+        name = t.val.lstrip("@") if type(t) is Str else (t.functor if type(t) is Struct else str(t))
+        p = ag.pl.by_label.get(name)
+        if p is None or src not in p.label.annots:
+            continue
+        p.label = p.label.with_annots(tuple(a for a in p.label.annots if a != src))
+        if not p.label.has_source():
+            ag.pl.remove(name)
     return True
 
 
 def _relevant(ag, t):
+    if type(t) is Str:  # Jason's Trigger.tryToGetTrigger reads a trigger from a string too
+        try:
+            t = PlanTerm(trigger=parse_plan(t.val + ".", "trigger string").trigger)
+        except AslSyntaxError:
+            raise IAError(f".relevant_plans: {t} is not a trigger", "wrong_arguments")
     trig = t.trigger if isinstance(t, PlanTerm) and t.trigger is not None else None
     if trig is None and isinstance(t, PlanTerm) and t.plan is not None:
         trig = t.plan.trigger

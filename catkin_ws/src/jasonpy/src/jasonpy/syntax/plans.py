@@ -4,7 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import List, Optional, Tuple
 
-from .terms import Struct, Term, term_str
+from .terms import TRUE, Struct, Term, term_str
 
 # body step kinds
 ACTION, INTERNAL, ACHIEVE, ACHIEVE_NF, TEST, ADD_BEL, ADD_BEL_BEGIN, ADD_BEL_END, ADD_BEL_NF, \
@@ -104,15 +104,19 @@ class Plan:
             type(a) is Struct and a.functor == "atomic" and not a.args for a in label.annots))
 
     def __repr__(self) -> str:
+        return self.text() + "."
+
+    def text(self) -> str:
+        """As Jason prints it, without the final `.` (a plan term adds braces instead)."""
         s = ""
         if self.label is not None:
             s = "@" + term_str(self.label) + " "
         s += str(self.trigger)
-        if self.context is not None:
+        if self.context is not None and self.context != TRUE:
             s += " : " + term_str(self.context)
         if self.body:
             s += " <- " + "; ".join(map(str, self.body))
-        return s + "."
+        return s
 
     __str__ = __repr__
 

@@ -274,7 +274,7 @@ class PlanTerm(Term):
 
     def __repr__(self) -> str:
         if self.plan is not None:
-            return "{ " + str(self.plan) + " }"
+            return "{ " + self.plan.text() + " }"
         if self.trigger is not None:
             return "{ " + str(self.trigger) + " }"
         return "{ " + "; ".join(str(s) for s in (self.body or ())) + " }"
