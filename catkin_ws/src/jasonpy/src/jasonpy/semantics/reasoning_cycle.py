@@ -19,7 +19,7 @@ from .circumstance import ActionExec, Circumstance, Event, IntendedMeans, Intent
 from .logic import first, solve
 from .message import Message, MessageError, parse_message
 from .plan_library import PlanLibrary
-from .unifier import Unifier, capply, deref, rename_vars, unify
+from .unifier import Unifier, capply, current_agent, deref, rename_vars, unify
 
 log = logging.getLogger("jasonpy")
 
@@ -219,6 +219,7 @@ class Agent:
 
     # -- the reasoning cycle --------------------------------------------------------------------
     def reasoning_cycle(self) -> None:
+        current_agent[0] = self
         self.cycle += 1
         self.sense()
         self.deliberate()

@@ -13,6 +13,10 @@ log = logging.getLogger("jasonpy")
 
 # arithmetic functions: (name, arity) -> python function over evaluated terms; filled by stdlib
 ARITH_FUNCS: Dict[tuple, object] = {}
+# the agent whose cycle runs: `.count(F)` in an expression queries its belief base (Jason's ts)
+current_agent: list = [None]
+# `math.pi`, `system.time`: a function of no arguments, parsed as Arith(FUNC0, name)
+FUNC0 = "func0"
 
 
 class NoValue(Exception):
@@ -182,8 +186,11 @@ def capply(t: Term, u: Unifier) -> Term:
             return t
         args = tuple([capply(a, u) for a in t.args]) if t.args else ()
         f = ARITH_FUNCS.get((t.functor, len(args))) if args else None
-        if f is not None and all(x.is_ground() for x in args):
-            return evaluate_func(t.functor, f, args)
+        if f is not None:
+            if getattr(f, "over_beliefs", False):  # `.count(b(_))`: a query, ground or not
+                return evaluate_func(t.functor, f, (current_agent[0],) + args)
+            if all(x.is_ground() for x in args):
+                return evaluate_func(t.functor, f, args)
         annots = t.annots
         if annots and not all(a.is_ground() for a in annots):
             from ..syntax.terms import merge_annots
@@ -201,6 +208,8 @@ def capply(t: Term, u: Unifier) -> Term:
             tail = Cons(x, tail)
         return tail
     if tt is Arith:
+        if t.op == FUNC0:
+            return evaluate_func(t.a.functor, ARITH_FUNCS[(t.a.functor, 0)], ())
         a = capply(t.a, u)
         b = capply(t.b, u) if t.b is not None else None
         if a.is_ground() and (b is None or b.is_ground()):

@@ -458,7 +458,20 @@ class Parser:
                     raise self.err(self.peek(), "annotation tails are not supported")
                 annots = merge_annots((), al)
             self.expect("]")
+        if not args and not annots and "." in functor and not neg:
+            func0 = _function_of_no_arguments(functor)
+            if func0 is not None:
+                return func0
         return Struct(functor, args, annots, neg)
+
+
+def _function_of_no_arguments(name: str):
+    """`math.pi`, `math.e`, `math.random`, `system.time`: evaluated wherever they stand, as in Jason."""
+    from .. import stdlib  # noqa: F401  (the functions register themselves)
+    from ..semantics.unifier import ARITH_FUNCS, FUNC0
+    if (name, 0) in ARITH_FUNCS:
+        return Arith(FUNC0, Struct(name))
+    return None
 
 
 def parse_program(text: str, file: str = "<text>") -> Program:

@@ -396,6 +396,8 @@ def _write(t: Term, out: list) -> None:
             out.append("|")
             _write(t, out)
         out.append("]")
+    elif tt is Arith and t.op == "func0":
+        out.append(t.a.functor)
     elif tt is Arith:
         out.append("(")
         if t.b is None:
