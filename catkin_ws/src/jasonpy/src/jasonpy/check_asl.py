@@ -18,6 +18,7 @@ from typing import FrozenSet, Iterator, List, Optional, Set, Tuple
 from . import Agent, AgentArchitecture, AslSyntaxError
 from .semantics.unifier import ARITH_FUNCS
 from .stdlib import REGISTRY
+from .stdlib.refused import REFUSED, refusal
 from .syntax.lexer import Token, line_col, tokenize
 
 
@@ -27,14 +28,15 @@ class Finding:
     line: int
     column: int
     message: str
+    severity: str = "warning"
 
     def __str__(self) -> str:
-        return f"{self.file}:{self.line}:{self.column}: warning: {self.message}"
+        return f"{self.file}:{self.line}:{self.column}: {self.severity}: {self.message}"
 
 
 def known_internal_actions() -> FrozenSet[str]:
     """Internal actions and the dotted arithmetic functions (`.length(L)` in an expression)."""
-    return frozenset(REGISTRY) | {name for name, _ in ARITH_FUNCS if name.startswith(".")}
+    return frozenset(set(REGISTRY) - set(REFUSED)) | {name for name, _ in ARITH_FUNCS if name.startswith(".")}
 
 
 def unknown_internal_actions(path: Path) -> List[Finding]:
@@ -45,6 +47,16 @@ def unknown_internal_actions(path: Path) -> List[Finding]:
         if tok.kind == "ia" and tok.text not in known:
             line, col = line_col(text, tok.pos)
             out.append(Finding(file, line, col, _unknown_message(tok.text, known)))
+    return out
+
+
+def refused_internal_actions(path: Path) -> List[Finding]:
+    """Every Jason internal action the program uses that needs a runtime jasonpy has not (errors)."""
+    out = []
+    for file, text, tok in _tokens(path, set()):
+        if tok.kind == "ia" and tok.text in REFUSED:
+            line, col = line_col(text, tok.pos)
+            out.append(Finding(file, line, col, refusal(tok.text), "error"))
     return out
 
 
@@ -91,6 +103,11 @@ def main(argv: Optional[List[str]] = None) -> int:
         return 1
     except OSError as err:
         print(f"agent program error: {a.program}: cannot read: {err.strerror or err}", file=sys.stderr)
+        return 1
+    refused = refused_internal_actions(Path(a.program))
+    for f in refused:
+        print(f, file=sys.stderr)
+    if refused:
         return 1
     for w in unknown_internal_actions(Path(a.program)):
         print(w, file=sys.stderr)

@@ -150,7 +150,8 @@ def _finish_goal(ag, pat, fail: bool):
                 while i.peek() is not im:
                     i.pop()
                 i.pop()
-                if i.stack:
+                if i.stack and C.SI is not i:
+                    # the running intention: its `!g` step goes when the action returns (Jason)
                     i.peek().remove_current()
                 if C.SI is not i:
                     C.drop_running(i)

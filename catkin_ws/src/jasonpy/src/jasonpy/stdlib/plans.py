@@ -6,7 +6,7 @@ from ..semantics.unifier import unify
 from ..syntax.lexer import AslSyntaxError
 from ..syntax.parser import parse_plan
 from ..syntax.plans import Plan
-from ..syntax.terms import NIL, PlanTerm, Str, Struct, list_items, make_list
+from ..syntax.terms import NIL, PlanTerm, Str, Struct, Var, list_items, make_list
 from . import internal_action
 
 
@@ -54,6 +54,16 @@ def remove_plan(ag, args, u):
 
 
 def _relevant(ag, t):
+    trig = _trigger_of(t)
+    out = []
+    for p in ag.pl.candidates(trig):
+        if unify(p.trigger.lit, trig.lit, {}) or unify(trig.lit, p.trigger.lit, {}):
+            out.append(p)
+    return out
+
+
+def _trigger_of(t):
+    """The trigger of `{+!g}`, of a plan term, or of a string `"+!g"` (Jason's tryToGetTrigger)."""
     if type(t) is Str:  # Jason's Trigger.tryToGetTrigger reads a trigger from a string too
         try:
             t = PlanTerm(trigger=parse_plan(t.val + ".", "trigger string").trigger)
@@ -63,12 +73,8 @@ def _relevant(ag, t):
     if trig is None and isinstance(t, PlanTerm) and t.plan is not None:
         trig = t.plan.trigger
     if trig is None:
-        raise IAError(".relevant_plans needs a trigger like {+!g}", "wrong_arguments")
-    out = []
-    for p in ag.pl.candidates(trig):
-        if unify(p.trigger.lit, trig.lit, {}) or unify(trig.lit, p.trigger.lit, {}):
-            out.append(p)
-    return out
+        raise IAError(f"{t} is not a trigger like {{+!g}}", "wrong_arguments")
+    return trig
 
 
 @internal_action(".relevant_plans")
@@ -82,7 +88,12 @@ def relevant_plans(ag, args, u):
 
 @internal_action(".plan_label")
 def plan_label(ag, args, u):
+    """The plan of a label, the label of a plan term, or (both unbound) every plan in turn."""
     label = args[1]
+    if type(label) is Var and isinstance(args[0], PlanTerm) and args[0].plan is not None:
+        return unify(label, args[0].plan.label, u)
+    if type(label) is Var:
+        return _every_plan(ag, args[0], label, u)
     name = label.functor if type(label) is Struct else str(label)
     p = ag.pl.by_label.get(name)
     if p is None:
@@ -91,3 +102,10 @@ def plan_label(ag, args, u):
 
 
 _ = NIL
+
+
+def _every_plan(ag, plan_var, label_var, u):
+    for p in list(ag.pl):
+        u2 = dict(u)
+        if unify(label_var, p.label, u2) and unify(plan_var, PlanTerm(plan=p), u2):
+            yield u2
