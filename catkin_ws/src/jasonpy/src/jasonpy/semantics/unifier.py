@@ -5,7 +5,7 @@ import logging
 import math
 from typing import Dict, Iterator, Optional
 
-from ..syntax.terms import (Arith, Cons, Log, NIL, Num, OpNode, PlanTerm, Rel, Str, Struct, Term,
+from ..syntax.terms import (AnnVar, Arith, Cons, Log, NIL, Num, OpNode, PlanTerm, Rel, Str, Struct, Term,
                             Var, compare, fresh_var, list_items)
 
 Unifier = Dict[str, Term]
@@ -110,7 +110,22 @@ def unify(a: Term, b: Term, u: Unifier) -> bool:
         return False
     if ta is Rel or ta is Log:
         return tb is ta and _unify_operands(a, b, u)
+    if ta is AnnVar:
+        return _unify_annotated_var(a, b, u)
+    if tb is AnnVar:
+        return _unify_annotated_var(b, a, u)
     return a == b
+
+
+def _unify_annotated_var(a: AnnVar, b: Term, u: Unifier) -> bool:
+    v = u.get(a.name)
+    if v is not None:
+        v = deref(v, u)
+        return type(v) is Struct and unify(v.add_annots(a.annots), b, u)
+    if type(b) is not Struct or not annots_subset(a.annots, b.annots, u):
+        return False
+    u[a.name] = b.with_annots(())
+    return True
 
 
 def _unify_operands(a: OpNode, b: OpNode, u: Unifier) -> bool:
@@ -217,6 +232,13 @@ def capply(t: Term, u: Unifier) -> Term:
         return Arith(t.op, a, b)
     if tt is Rel or tt is Log:
         return t.map(capply, u)
+    if tt is AnnVar:
+        annots = tuple(capply(x, u) for x in t.annots)
+        v = u.get(t.name)
+        if v is not None:
+            v = capply(v, u)
+            return v.add_annots(annots) if type(v) is Struct else v
+        return AnnVar(t.name, annots)
     return t
 
 
@@ -286,6 +308,9 @@ def rename_vars(t: Term, mapping: Dict[str, Var]) -> Term:
         return Cons(rename_vars(t.head, mapping), rename_vars(t.tail, mapping))
     if tt is Arith or tt is Rel or tt is Log:
         return t.map(rename_vars, mapping)
+    if tt is AnnVar:
+        return AnnVar(rename_vars(Var(t.name), mapping).name,
+                      tuple(rename_vars(a, mapping) for a in t.annots))
     return t
 
 
@@ -302,6 +327,10 @@ def term_vars(t: Term, out: list) -> list:
     elif tt is Cons:
         term_vars(t.head, out)
         term_vars(t.tail, out)
+    elif tt is AnnVar:
+        term_vars(Var(t.name), out)
+        for a in t.annots:
+            term_vars(a, out)
     elif tt in (Arith, Rel, Log):
         term_vars(t.a, out)
         if t.b is not None:

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import functools
+import re
 
 from ..semantics.logic import solve
 from ..semantics.reasoning_cycle import IAError
@@ -133,11 +134,43 @@ def reverse(ag, args, u):
 
 @internal_action(".delete")
 def delete(ag, args, u):
-    what, lst, out = args
-    if type(what) is Num and type(lst) is not Var and list_items(lst) is not None and False:
-        pass
-    res = [x for x in _items(lst) if not unify(what, x, dict(u))]
-    return unify(out, make_list(res), u)
+    if len(args) not in (3, 4):
+        raise IAError(".delete needs 3 or 4 arguments", "wrong_arguments")
+    if type(args[0]) is Num:
+        start = int(args[0].val)
+        end, rest = start + 1, args[1:]
+        if len(args) == 4 and type(args[1]) is Num:
+            end, rest = int(args[1].val), args[2:]
+        src, out = rest[0], rest[1]
+        if type(src) is Str:
+            s = src.val
+            return unify(out, Str(s[:start] + s[end:]) if 0 <= start <= end <= len(s) else src, u)
+        if list_items(src) is not None:
+            items = list_items(src)
+            return unify(out, make_list([x for k, x in enumerate(items) if k < start or k >= end]), u)
+    what, lst, out = args[0], args[1], args[2]
+    if type(what) is Str:
+        # Jason: a string is a regular expression taken out of the other argument's text
+        text = lst.val if type(lst) is Str else str(lst)
+        return unify(out, Str(re.sub(what.val, "", text)), u)
+    if list_items(lst) is None:
+        raise IAError(f"incorrect use of .delete: {lst} is not a list", "wrong_arguments")
+    return unify(out, make_list(_delete_matches(what, _items(lst), u)), u)
+
+
+def _delete_matches(what, items, u):
+    # Jason's loop keeps the bindings of the first match, so `f(_)` then deletes only f(1)s
+    state = dict(u)
+    first = True
+    keep = []
+    for x in items:
+        trial = dict(state)
+        if unify(what, x, trial):
+            if first:
+                state, first = trial, False
+        else:
+            keep.append(x)
+    return keep
 
 
 @internal_action(".union")
@@ -163,11 +196,15 @@ def difference(ag, args, u):
 def sublist(ag, args, u):
     sub, lst = args
     items = _items(lst)
-    for i in range(len(items) + 1):
-        for j in range(len(items), i - 1, -1):
+    # Jason's order: every non-empty prefix of each suffix, longest first, and [] once at the end
+    for i in range(len(items)):
+        for j in range(len(items), i, -1):
             u2 = dict(u)
             if unify(sub, make_list(items[i:j]), u2):
                 yield u2
+    u2 = dict(u)
+    if unify(sub, NIL, u2):
+        yield u2
 
 
 @internal_action(".prefix")

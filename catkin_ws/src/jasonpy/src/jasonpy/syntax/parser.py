@@ -10,7 +10,7 @@ from .lexer import AslSyntaxError, Token, error_at, tokenize
 from .plans import (ACHIEVE, ACHIEVE_NF, ACTION, ADD_BEL, ADD_BEL_BEGIN, ADD_BEL_END, ADD_BEL_NF,
                     BodyStep, CONSTRAINT, DEL_ADD_BEL, DEL_BEL, DEL_BEL_NF, FOR, IF, INTERNAL, Plan,
                     Program, Rule, TEST, Trigger, VAR_STEP, WHILE)
-from .terms import (Arith, Cons, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term, Var, merge_annots)
+from .terms import (AnnVar, Arith, Cons, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term, Var, merge_annots)
 
 _anon = itertools.count(1)
 _REL_OPS = ("==", "\\==", "=..", "=", "<=", ">=", "<", ">")
@@ -411,6 +411,21 @@ class Parser:
     def term(self) -> Term:
         return self.log_expr()
 
+    def annotations(self) -> Tuple[Term, ...]:
+        """`[a, b(X)]` after a literal or a variable (sorted, duplicates merged)."""
+        self.next()
+        annots: Tuple[Term, ...] = ()
+        if not self.is_op("]"):
+            al = [self.term()]
+            while self.is_op(","):
+                self.next()
+                al.append(self.term())
+            if self.is_op("|"):
+                raise self.err(self.peek(), "annotation tails are not supported")
+            annots = merge_annots((), al)
+        self.expect("]")
+        return annots
+
     def literal(self) -> Term:
         neg = False
         if self.is_op("~"):
@@ -424,7 +439,8 @@ class Parser:
                 raise self.namespace_error(t)
             v = Var(f"_{next(_anon)}") if t.text == "_" else Var(t.text)
             if self.is_op("["):
-                raise self.err(self.peek(), "annotations on a variable are not supported")
+                annots = self.annotations()
+                return AnnVar(v.name, annots) if annots else v
             return v
         if t.kind not in ("atom", "ia"):
             raise self.err(t, f"expected a literal but found {self.describe(t)}")
@@ -446,18 +462,7 @@ class Parser:
                 al.append(self.term())
             self.expect(")")
             args = tuple(al)
-        annots: Tuple[Term, ...] = ()
-        if self.is_op("["):
-            self.next()
-            if not self.is_op("]"):
-                al = [self.term()]
-                while self.is_op(","):
-                    self.next()
-                    al.append(self.term())
-                if self.is_op("|"):
-                    raise self.err(self.peek(), "annotation tails are not supported")
-                annots = merge_annots((), al)
-            self.expect("]")
+        annots: Tuple[Term, ...] = self.annotations() if self.is_op("[") else ()
         if not args and not annots and "." in functor and not neg:
             func0 = _function_of_no_arguments(functor)
             if func0 is not None:

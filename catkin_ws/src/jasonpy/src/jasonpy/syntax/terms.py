@@ -35,6 +35,30 @@ class Var(Term):
         return False
 
 
+class AnnVar(Term):
+    """A variable with annotations, `G[error(E)]`: matches a literal that has those annotations
+    and is bound to the literal without them (as Jason's `-!G[error(E)]` plans do)."""
+    __slots__ = ("name", "annots")
+
+    def __init__(self, name: str, annots: Tuple[Term, ...]) -> None:
+        self.name = name
+        self.annots = annots
+
+    def __eq__(self, other) -> bool:
+        return type(other) is AnnVar and other.name == self.name and other.annots == self.annots
+
+    def __hash__(self) -> int:
+        return hash((self.name, self.annots))
+
+    def __repr__(self) -> str:
+        return term_str(self)
+
+    __str__ = __repr__
+
+    def is_ground(self) -> bool:
+        return False
+
+
 _fresh = itertools.count(1)
 
 
@@ -395,6 +419,14 @@ def _write(t: Term, out: list) -> None:
         if t is not NIL:
             out.append("|")
             _write(t, out)
+        out.append("]")
+    elif tt is AnnVar:
+        out.append(t.name)
+        out.append("[")
+        for k, a in enumerate(t.annots):
+            if k:
+                out.append(",")
+            _write(a, out)
         out.append("]")
     elif tt is Arith and t.op == "func0":
         out.append(t.a.functor)
