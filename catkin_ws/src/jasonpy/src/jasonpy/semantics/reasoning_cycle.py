@@ -685,10 +685,13 @@ class Agent:
         if not self.soc_acc(m):
             return
         sender = "self" if m.sender == self.name else m.sender
-        if type(content) is Struct and m.ilf in ("achieve", "tell") and not self.pl.user_kqml:
+        if type(content) is Struct and m.ilf in ("achieve", "tell", "signal") and not self.pl.user_kqml:
             lit = content.add_annots([source(sender)])
             if m.ilf == "achieve":
                 C.add_event(Event(Trigger("+", "!", lit)))
+            elif m.ilf == "signal":
+                # an event handled by `+content` plans that changes no belief
+                C.add_event(Event(Trigger("+", "", lit.add_annots((Struct("signal"),)))))
             else:
                 self.add_bel(lit)
             return

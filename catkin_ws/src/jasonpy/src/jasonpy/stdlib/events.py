@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 from ..semantics.circumstance import Event
-from ..semantics.unifier import unify
+from ..semantics.unifier import capply, unify
 from ..syntax.plans import ACHIEVE, ACHIEVE_NF, Trigger
 from ..syntax.terms import SOURCE_SELF, Str, Struct, Var
 from . import internal_action
@@ -27,7 +27,7 @@ def _is_goal_event(e, pat) -> bool:
 def signal(ag, args, u):
     """`.signal({+e})`: a new external event, as if perceived (source(self) unless given)."""
     trig = _trigger_of(args[0])
-    lit = trig.lit
+    lit = capply(trig.lit, u)  # `{+CA}`: a plan term keeps its variables until used
     if type(lit) is Struct and len(args) == 2 and args[1] == Struct("type_signal"):
         lit = lit.add_annots((Struct("signal"),))
     if type(lit) is Struct and not lit.has_source():

@@ -86,6 +86,11 @@
       .remove_source_annot(ListOfPlans, ListOfPlansAn);
       .send(Sender, tellHow, ListOfPlansAn, MsgId).
 
+@kqmlReceivedSignal
++!kqml_received(Sender, signal, Content, _)
+   :  not .list(Content) & .add_nested_source(Content, Sender, CA)
+   <- .signal({+CA}, type_signal).
+
 @kqmlError
 -!kqml_received(_Sender, _Per, _Content, _MsgId)[error(EID), error_msg(EMsg)]
    <- .print("Communication error -- ", EID, ": ", EMsg).

@@ -8,6 +8,6 @@ for n in "$@"; do
   n=$(basename "${n%.asl}")
   [ -f "$n.percepts" ] || yes '' | head -"${CYCLES:-40}" > "$n.percepts"
   [ -f "$n.inbox" ] || : > "$n.inbox"
-  "$oracle" "$n.asl" "$n.percepts" --inbox "$n.inbox" --agent-name 0 > "$n.trace"
+  timeout 120 "$oracle" "$n.asl" "$n.percepts" --inbox "$n.inbox" --agent-name 0 > "$n.trace"
   echo "$n: $(wc -l < "$n.trace") trace lines"
 done
