@@ -349,6 +349,10 @@ class Agent:
         if a is not None:
             C.A = None
             C.PA[a.intention.id] = a
+            if a.intention.atomic_count > 0:
+                # Jason's atomicIntSuspended: no event and no other intention until the feedback
+                C.AI = a.intention
+                a.intention.suspended = True
             self.arch.act(a)
 
     def proc_act(self) -> None:
@@ -360,6 +364,7 @@ class Agent:
             i = a.intention
             if C.PA.pop(i.id, None) is None:
                 continue  # the intention was dropped meanwhile: ignore its feedback
+            i.suspended = False
             if a.result:
                 self.remove_action_requeue(i)
                 self.clr_int(i)

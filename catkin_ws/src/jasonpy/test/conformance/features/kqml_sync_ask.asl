@@ -4,7 +4,7 @@
 +!start
    <- .send(bob, askOne, price(apple, P), A1);
       report(one(A1));
-      .send(bob, askAll, price(_, _), A2);
+      .send(bob, askAll, price(Fruit, Cost), A2);
       report(all(A2));
       .send(carol, askOne, price(pear, 3), price(pear, 4));
       report(never).
