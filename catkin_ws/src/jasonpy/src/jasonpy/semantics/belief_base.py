@@ -46,8 +46,9 @@ class BeliefBase:
         else:
             self.percepts.pop(k, None)
 
-    def add(self, lit: Struct, end: bool = False) -> bool:
-        """True when the BB changed (new belief, or new annotations on an existing one)."""
+    def add(self, lit: Struct, end: bool = False):
+        """What changed, falsy when nothing did: lit for a new belief, lit with only the annotations
+        it added to a belief already there (Jason's event literal), False otherwise."""
         pi = (lit.functor, len(lit.args), lit.neg)
         e = self.entries.get(pi)
         if e is None:
@@ -59,7 +60,7 @@ class BeliefBase:
             if not new_annots:
                 return False
             self._replace(e, old, old.add_annots(new_annots))
-            return True
+            return lit.with_annots(tuple(new_annots))
         if end:
             e.items.append(lit)
         else:
@@ -68,7 +69,7 @@ class BeliefBase:
         if _has(lit, SOURCE_PERCEPT):
             self.percepts[k] = lit
         self.size += 1
-        return True
+        return lit
 
     def add_rule(self, rule: Rule, end: bool = False) -> None:
         pi = _pi(rule.head)

@@ -187,14 +187,16 @@ class Agent:
                     C.add_event(Event(te))
         for lit in new.values():
             lp = lit.add_annots((SOURCE_PERCEPT,)) if lit.annots else lit.with_annots((SOURCE_PERCEPT,))
-            if bb.add(lp):
-                C.add_event(Event(Trigger("+", "", lp)))
+            added = bb.add(lp)
+            if added:
+                C.add_event(Event(Trigger("+", "", added)))
 
     def add_bel(self, lit: Struct) -> bool:
         if not lit.has_source():
             lit = lit.add_annots([SOURCE_SELF])
-        if self.bb.add(lit):
-            self.C.add_event(Event(Trigger("+", "", lit)))
+        added = self.bb.add(lit)
+        if added:
+            self.C.add_event(Event(Trigger("+", "", added)))
             return True
         return False
 
@@ -472,7 +474,7 @@ class Agent:
                 if dl is not None:
                     C.add_event(Event(Trigger("-", "", dl)))
             lit = self.prepare_event_literal(term, u)
-            added = lit if self.bb.add(lit, end=(kind == ADD_BEL_END)) else None
+            added = self.bb.add(lit, end=(kind == ADD_BEL_END)) or None
             self._belief_changed("+", added, i, same_focus=kind != ADD_BEL_NF)
             return True
         if kind in (DEL_BEL, DEL_BEL_NF):

@@ -365,7 +365,9 @@ def rel_holds(op: str, a: Term, b: Term) -> bool:
 def univ_list(t: Term) -> Optional[Term]:
     from ..syntax.terms import make_list
     if type(t) is Struct:
-        return make_list([Struct("default"), Struct(t.functor), make_list(t.args), make_list(t.annots)])
+        # Jason prints a strongly negated functor with its `~` (an atom `~q`)
+        functor = Struct("~" + t.functor if t.neg else t.functor)
+        return make_list([Struct("default"), functor, make_list(t.args), make_list(t.annots)])
     if type(t) in (Num, Str):
         return make_list([t, NIL, NIL])
     return None
@@ -386,7 +388,11 @@ def univ_build(lst: Term) -> Optional[Term]:
     annots = list_items(items[2])
     if args is None or annots is None:
         return None
-    return Struct(items[0].functor, tuple(args), merge_annots((), annots))
+    f = items[0].functor
+    if items[0].neg:  # `~r` written in the list
+        return Struct(f, tuple(args), merge_annots((), annots), True)
+    neg = f.startswith("~") and len(f) > 1
+    return Struct(f[1:] if neg else f, tuple(args), merge_annots((), annots), neg)
 
 
 def is_list(t: Term) -> bool:

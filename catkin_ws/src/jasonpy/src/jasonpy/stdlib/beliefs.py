@@ -32,8 +32,9 @@ def belief(ag, args, u):
 
 def _assert(ag, lit: Struct, end: bool) -> bool:
     # Jason's brf, then updateEvents with no intention: an external event, the plan goes on
-    if ag.bb.add(lit, end=end):
-        ag.C.add_event(Event(Trigger("+", "", lit)))
+    added = ag.bb.add(lit, end=end)
+    if added:
+        ag.C.add_event(Event(Trigger("+", "", added)))
     return True
 
 
