@@ -94,7 +94,8 @@ def list_(ag, args, u):
 
 @internal_action(".structure")
 def structure(ag, args, u):
-    return type(args[0]) is Struct or type(args[0]) is Cons
+    t = args[0]  # Jason: an atom is no structure, the empty list is one
+    return (type(t) is Struct and bool(t.args or t.annots or t.neg)) or type(t) is Cons or t is NIL
 
 
 @internal_action(".literal")
@@ -186,6 +187,8 @@ def abolish(ag, args, u):
     from ..semantics.circumstance import Event
     from ..syntax.plans import Rule, Trigger
     pat = args[0]
+    if type(pat) is not Struct:
+        return True  # Jason: nothing in the belief base matches a formula
     for b in list(ag.bb.candidates(pat)):
         if type(b) is Rule:
             continue
