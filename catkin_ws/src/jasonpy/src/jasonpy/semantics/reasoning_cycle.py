@@ -12,7 +12,7 @@ from ..syntax.parser import parse_literal, parse_program
 from ..syntax.plans import (ACHIEVE, ACHIEVE_NF, ACTION, ADD_BEL, ADD_BEL_BEGIN, ADD_BEL_END,
                             ADD_BEL_NF, CONSTRAINT, DEL_ADD_BEL, DEL_BEL, DEL_BEL_NF, FOR, IF,
                             INTERNAL, Plan, Program, Rule, TEST, Trigger, VAR_STEP, WHILE, BodyStep)
-from ..syntax.terms import (Log, NIL, ObjTerm, PlanTerm, Rel, SOURCE_PERCEPT, SOURCE_SELF, Str,
+from ..syntax.terms import (list_items, Log, NIL, ObjTerm, PlanTerm, Rel, SOURCE_PERCEPT, SOURCE_SELF, Str,
                             Struct, Term, Var, make_list, source)
 from .belief_base import BeliefBase
 from .circumstance import ActionExec, Circumstance, Event, IntendedMeans, Intention, Option
@@ -74,6 +74,7 @@ class Agent:
         self.ias = REGISTRY
         self.cycle = 0
         self.mid_counter = 0
+        self._ask_answers: Dict[str, List[Term]] = {}  # answers so far of an ask sent to a list
         self.timers: List = []            # (deadline, key, callback) for .wait
         self.waiters: List = []           # (condition, key, callback) for .wait(Cond)
         self._percept_cache: Dict[str, Optional[Struct]] = {}
@@ -707,8 +708,23 @@ class Agent:
         C.add_event(Event(Trigger("+", "!", rec)))
 
     def _resume_sync_ask(self, m: Message, content: Term) -> None:
-        i = self.C.PI.pop(m.in_reply_to)
+        i = self.C.PI[m.in_reply_to]
         im = i.peek()
+        receivers = list_items(capply(im.current().term.args[0], im.unif))
+        if receivers is not None:
+            # an ask of several agents resumes with the list of answers once all have answered
+            answers = self._ask_answers.setdefault(m.in_reply_to, [])
+            answers.append(self._answer(m, im, content))
+            if len(answers) < len(receivers):
+                return
+            content = make_list(self._ask_answers.pop(m.in_reply_to))
+        else:
+            content = self._answer(m, im, content)
+        del self.C.PI[m.in_reply_to]
+        self._resume_with(i, im, content)
+
+    def _answer(self, m: Message, im: IntendedMeans, content: Term) -> Term:
+        """The reply's content as the asking .send binds it (Jason's applyProcMsg)."""
         send = im.current().term
         perf = str(capply(send.args[1], im.unif))
         if m.ilf == "untell" and perf == "askOne":
@@ -716,9 +732,12 @@ class Agent:
         elif type(content) is Struct:
             content = content.add_annots([source(m.sender)])
         elif perf == "askAll":
-            from ..syntax.terms import list_items
             items = list_items(content) or []
             content = make_list([x.add_annots([source(m.sender)]) if type(x) is Struct else x for x in items])
+        return content
+
+    def _resume_with(self, i: Intention, im: IntendedMeans, content: Term) -> None:
+        send = im.current().term
         im.remove_current()
         u2 = dict(im.unif)
         if unify(send.args[3], content, u2):

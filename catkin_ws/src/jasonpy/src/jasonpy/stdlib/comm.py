@@ -6,7 +6,7 @@ from ..semantics.reasoning_cycle import IAError, SuspendIntention
 from ..semantics.logic import solve
 from ..semantics.unifier import capply, rename_vars, unify
 from ..syntax.plans import Rule
-from ..syntax.terms import SOURCE_SELF, Str, Struct, Var, list_items
+from ..syntax.terms import SOURCE_SELF, Num, Str, Struct, Var, list_items, make_list
 from . import internal_action
 
 
@@ -39,6 +39,13 @@ def send(ag, args, u):
     if sync:
         i = ag.C.SI
         ag.C.PI[mid] = i
+        if len(args) >= 5:
+            if type(args[4]) is not Num:
+                raise IAError(f"the 5th argument of .send must be a timeout in ms, not {args[4]}",
+                              "wrong_arguments")
+            ag.timers.append((ag.clock() + args[4].val / 1000.0, mid,
+                              lambda key: _ask_timed_out(ag, key, type(rec) is not Var and
+                                                         list_items(rec) is not None)))
         raise SuspendIntention()
     return True
 
@@ -84,3 +91,18 @@ def _by_rule(ag, rule, pattern, ans, u):
         s2 = dict(s)
         if unify(ans, answer, s2):
             yield s2
+
+
+def _ask_timed_out(ag, mid: str, to_list: bool) -> None:
+    """Jason: still unanswered, the ask binds `timeout` (a list ask: the answers so far)."""
+    i = ag.C.PI.pop(mid, None)
+    if i is None:
+        return
+    answers = ag._ask_answers.pop(mid, [])
+    im = i.peek()
+    send = im.current().term
+    im.remove_current()
+    u2 = dict(im.unif)
+    if unify(send.args[3], make_list(answers) if to_list else Struct("timeout"), u2):
+        im.unif = u2
+    ag.C.add_running(i)

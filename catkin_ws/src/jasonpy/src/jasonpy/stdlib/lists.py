@@ -9,6 +9,7 @@ from ..semantics.reasoning_cycle import IAError
 from ..semantics.unifier import capply, unify
 from ..syntax.terms import NIL, Num, Str, Var, compare, list_items, make_list
 from . import internal_action
+from .containers import QueueTerm, SetTerm, size
 
 _key = functools.cmp_to_key(compare)
 
@@ -51,7 +52,7 @@ def count(ag, args, u):
 @internal_action(".member")
 def member(ag, args, u):
     elem, lst = args
-    for x in _items(lst):
+    for x in (lst.items if type(lst) in (SetTerm, QueueTerm) else _items(lst)):
         u2 = dict(u)
         if unify(elem, x, u2):
             yield u2
@@ -60,7 +61,9 @@ def member(ag, args, u):
 @internal_action(".length")
 def length(ag, args, u):
     t = args[0]
-    n = len(t.val) if type(t) is Str else len(_items(t))
+    n = len(t.val) if type(t) is Str else size(t)
+    if n is None:
+        n = len(_items(t))
     return unify(args[1], Num(n), u)
 
 

@@ -1,0 +1,2 @@
+b(1).
++!from_inc <- report(from_included_file).
