@@ -1,7 +1,8 @@
-"""Event and goal-state internal actions: .drop_event .signal .suspended .done .drop_future_intention."""
+"""Event and goal-state internal actions: .drop_event .signal .suspended .done .drop_future_intention .at."""
 from __future__ import annotations
 
 from ..semantics.circumstance import Event
+from ..semantics.reasoning_cycle import IAError
 from ..semantics.unifier import capply, unify
 from ..syntax.plans import ACHIEVE, ACHIEVE_NF, Trigger
 from ..syntax.terms import SOURCE_SELF, Str, Struct, Var
@@ -82,3 +83,44 @@ def drop_future_intention(ag, args, u):
 
 
 _ = drop_desire
+
+
+_AT_UNITS = (("s", 1000), ("second", 1000), ("m", 60000), ("minute", 60000), ("h", 3600000),
+             ("hour", 3600000), ("d", 86400000), ("day", 86400000))
+
+
+def _at_delay_ms(text: str) -> int:
+    """Jason's `.at` times: "now +N" (ms) or "now +N unit" (s/second, m/minute, h/hour, d/day)."""
+    t = text.strip()
+    if not t.startswith("now"):
+        raise IAError(f"the time parameter ('{text}') of .at is not implemented", "wrong_arguments")
+    t = t[3:].strip()
+    if not t.startswith("+"):
+        raise IAError(f"the time parameter ('{text}') of .at did not parse", "wrong_arguments")
+    number, _, unit = t[1:].strip().partition(" ")
+    try:
+        n = int(number)
+    except ValueError:
+        raise IAError(f"the time parameter ('{text}') of .at did not parse", "wrong_arguments")
+    unit = unit.strip()
+    for name, ms in _AT_UNITS:
+        if unit == name or (len(name) > 1 and unit.startswith(name)):
+            return n * ms
+    return n
+
+
+@internal_action(".at")
+def at(ag, args, u):
+    """`.at("now +2 s", {+!g})`: the event is added when the time comes (a timer of the agent's
+    clock, checked each cycle; `.drop_all_intentions` cancels it, as in Jason)."""
+    if len(args) != 2 or type(args[0]) is not Str:
+        raise IAError(".at needs a time string and an event", "wrong_arguments")
+    delay = _at_delay_ms(args[0].val)
+    trig = _trigger_of(args[1])
+    lit = capply(trig.lit, u)
+    if type(lit) is Struct and not lit.has_source():
+        lit = lit.add_annots((SOURCE_SELF,))
+    event = Trigger(trig.op, trig.kind, lit)
+    ag.timers.append((ag.clock() + delay / 1000.0, f"at-{id(event)}",
+                      lambda key: ag.C.add_event(Event(event))))
+    return True

@@ -15,6 +15,7 @@ from .terms import (AnnVar, Arith, Cons, Log, NIL, Num, PlanTerm, Rel, Str, Stru
 _anon = itertools.count(1)
 _REL_OPS = ("==", "\\==", "=..", "=", "<=", ">=", "<", ">")
 _KEYWORDS_EXPR = {"div", "mod", "not"}
+_KEYWORDS_STATEMENT = {"if", "elif", "else", "for", "while"}
 # A name written as a bare atom (Jason's ATOM token without dots or quotes), and the words the
 # grammar keeps for itself, which do not read back as plain atoms everywhere.
 PLAIN_NAME = r"[a-z][A-Za-z0-9_]*"
@@ -446,6 +447,10 @@ class Parser:
             raise self.err(t, f"expected a literal but found {self.describe(t)}")
         functor = t.text
         if t.kind == "atom" and functor in _KEYWORDS_EXPR and not self.is_op("("):
+            raise self.err(t, f"unexpected keyword '{functor}'")
+        if t.kind == "atom" and (functor in _KEYWORDS_STATEMENT or
+                                 (functor in ("true", "false") and self.is_op("("))):
+            # Jason's grammar has these words only as statements (or as the constants true/false)
             raise self.err(t, f"unexpected keyword '{functor}'")
         if self.is_op("::"):
             # only the default namespace exists here: `default::p` is `p`, any other is refused
