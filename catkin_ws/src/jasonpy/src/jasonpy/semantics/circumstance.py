@@ -79,8 +79,9 @@ _ids = itertools.count(1)
 class Intention:
     __slots__ = ("id", "stack", "atomic_count", "suspended")
 
-    def __init__(self) -> None:
-        self.id = next(_ids)
+    def __init__(self, id: Optional[int] = None) -> None:
+        # ids count per agent (Circumstance.new_intention), as Jason's do per run: 1, 2, ...
+        self.id = next(_ids) if id is None else id
         self.stack: List[IntendedMeans] = []
         self.atomic_count = 0
         self.suspended = False
@@ -147,6 +148,10 @@ class Circumstance:
         self.A: Optional[ActionExec] = None
         self.SE: Optional[Event] = None
         self.SI: Optional[Intention] = None
+        self._intention_ids = itertools.count(1)
+
+    def new_intention(self) -> Intention:
+        return Intention(next(self._intention_ids))
 
     def add_event(self, ev: Event) -> None:
         if ev.intention is not None and ev.intention.atomic_count > 0:

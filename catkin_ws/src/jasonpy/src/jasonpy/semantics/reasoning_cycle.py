@@ -105,7 +105,7 @@ class Agent:
             if url:
                 p.label = p.label.add_annots(url)  # Jason: url("file.asl") on a file's plans
         for p in _kqml_program.plans:
-            self.pl.add(Plan(p.label, p.trigger, p.context, p.body, "kqml", p.line))
+            self.pl.add(Plan(p.label, p.trigger, p.context, p.body, "kqml", p.line, p.src_line))
         for b in reversed(program.beliefs):
             if isinstance(b, Rule):
                 self.bb.add_rule(b)
@@ -317,7 +317,7 @@ class Agent:
         im = IntendedMeans(opt, Trigger(ev.trigger.op, ev.trigger.kind, capply(ev.trigger.lit, opt.unif)))
         C = self.C
         if ev.intention is None:
-            i = Intention()
+            i = C.new_intention()
             i.push(im)
             C.add_running(i)
             return

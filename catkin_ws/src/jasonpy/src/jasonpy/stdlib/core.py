@@ -172,7 +172,7 @@ def _unsourced(t):
     if isinstance(t, PlanTerm) and t.plan is not None and t.plan.label is not None:
         p = t.plan
         label = _unsourced(p.label)
-        return PlanTerm(plan=Plan(label, p.trigger, p.context, p.body, p.source, p.line))
+        return PlanTerm(plan=Plan(label, p.trigger, p.context, p.body, p.source, p.line, p.src_line))
     if type(t) is Struct:
         return t.with_annots(tuple(a for a in t.annots
                                    if not (type(a) is Struct and a.functor == "source")))

@@ -35,7 +35,7 @@ def fork(ag, args, u):
     for body in args[1:]:
         if not isinstance(body, PlanTerm) or body.body is None:
             raise IAError(f".fork: {body} is not a plan body {{ ... }}", "wrong_arguments")
-        i = Intention()
+        i = C.new_intention()
         i.atomic_count = cur.atomic_count
         i.stack = list(cur.stack[:-1])
         im = copy.copy(top)

@@ -20,7 +20,7 @@ def _to_plan(t, src) -> Plan:
             raise IAError(f".add_plan: {e}")
     else:
         raise IAError(f".add_plan: {t} is not a plan", "wrong_arguments")
-    return Plan(p.label, p.trigger, p.context, p.body, str(src), p.line)
+    return Plan(p.label, p.trigger, p.context, p.body, str(src), p.line, p.src_line)
 
 
 @internal_action(".add_plan")

@@ -148,6 +148,7 @@ class Parser:
             if type(label) is not Struct:
                 raise self.err(first, "a plan label must be a literal")
         trig = self.trigger()
+        src_line = self.line_of(first) if label is not None else self.line_of(self.peek())
         ctx = None
         if self.is_op(":"):
             self.next()
@@ -156,7 +157,7 @@ class Parser:
         if self.is_op("<-"):
             self.next()
             body = tuple(self.body(terminators=(".", "}")))
-        return Plan(label, trig, ctx, body, line=self.line_of(first))
+        return Plan(label, trig, ctx, body, line=self.line_of(first), src_line=src_line)
 
     def trigger(self) -> Trigger:
         t = self.next()

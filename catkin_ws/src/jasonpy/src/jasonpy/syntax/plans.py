@@ -90,10 +90,14 @@ class BodyStep:
 
 
 class Plan:
-    __slots__ = ("label", "trigger", "context", "body", "atomic", "source", "line")
+    __slots__ = ("label", "trigger", "context", "body", "atomic", "source", "line", "src_line")
 
     def __init__(self, label: Optional[Struct], trigger: Trigger, context: Optional[Term],
-                 body: Tuple[BodyStep, ...], source: str = "self", line: int = 0) -> None:
+                 body: Tuple[BodyStep, ...], source: str = "self", line: int = 0,
+                 src_line: Optional[int] = None) -> None:
+        # line: where the plan starts; src_line: Jason's code_line for it (the label's line, or
+        # else the line of the first `:`, `<-` or `.` after the trigger)
+        self.src_line = line if src_line is None else src_line
         self.label = label
         self.trigger = trigger
         self.context = context
