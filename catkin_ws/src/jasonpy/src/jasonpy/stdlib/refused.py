@@ -23,6 +23,7 @@ REFUSED: Dict[str, str] = {
     ".namespace": "namespaces, which jasonpy refuses",
     ".namespace_get_prop": "namespaces, which jasonpy refuses",
     ".namespace_set_prop": "namespaces, which jasonpy refuses",
+    ".get_src_info": "the source position of every term, which jasonpy does not keep",
 }
 
 

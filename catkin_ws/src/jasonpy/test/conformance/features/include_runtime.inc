@@ -1,0 +1,3 @@
+extra(5).
+!from_inc.
++!from_inc <- report(inc_goal).
