@@ -6,7 +6,7 @@ from typing import Optional
 
 from ..syntax.lexer import AslSyntaxError
 from ..syntax.parser import parse_term
-from ..syntax.terms import Term, term_str
+from ..syntax.terms import Struct, Term, list_items, make_list, term_str
 
 PERFORMATIVES = ("tell", "untell", "achieve", "unachieve", "askOne", "askAll", "tellHow",
                  "untellHow", "askHow", "signal")
@@ -64,3 +64,16 @@ def parse_message(text: str) -> Message:
     except AslSyntaxError as e:
         raise MessageError(f"malformed message content {content_text!r}: {e.message}")
     return Message(ilf, sender, receiver, content, mid, irt)
+
+
+def nested_source(t: Term, sender: Term) -> Term:
+    """Jason's add_nested_source: the sender becomes the source, annotated with the sources the
+    content already named (`b[source(carol)]` from bob is `b[source(bob)[source(carol)]]`)."""
+    if type(t) is Struct:
+        old = tuple(a for a in t.annots if type(a) is Struct and a.functor == "source")
+        rest = tuple(a for a in t.annots if not (type(a) is Struct and a.functor == "source"))
+        return t.with_annots(rest).add_annots((Struct("source", (sender,), old),))
+    items = list_items(t)
+    if items is not None:
+        return make_list([nested_source(x, sender) for x in items])
+    return t

@@ -17,7 +17,7 @@ from ..syntax.terms import (list_items, Log, NIL, ObjTerm, PlanTerm, Rel, SOURCE
 from .belief_base import BeliefBase
 from .circumstance import ActionExec, Circumstance, Event, IntendedMeans, Intention, Option
 from .logic import first, solve
-from .message import Message, MessageError, parse_message
+from .message import Message, MessageError, nested_source, parse_message
 from .plan_library import PlanLibrary
 from .unifier import Unifier, capply, current_agent, deref, rename_vars, unify
 
@@ -694,7 +694,7 @@ class Agent:
             return
         sender = "self" if m.sender == self.name else m.sender
         if type(content) is Struct and m.ilf in ("achieve", "tell", "signal") and not self.pl.user_kqml:
-            lit = content.add_annots([source(sender)])
+            lit = nested_source(content, Struct(sender))
             if m.ilf == "achieve":
                 C.add_event(Event(Trigger("+", "!", lit)))
             elif m.ilf == "signal":
@@ -730,10 +730,10 @@ class Agent:
         if m.ilf == "untell" and perf == "askOne":
             content = Struct("false")
         elif type(content) is Struct:
-            content = content.add_annots([source(m.sender)])
+            content = nested_source(content, Struct(m.sender))
         elif perf == "askAll":
             items = list_items(content) or []
-            content = make_list([x.add_annots([source(m.sender)]) if type(x) is Struct else x for x in items])
+            content = make_list([nested_source(x, Struct(m.sender)) for x in items])
         return content
 
     def _resume_with(self, i: Intention, im: IntendedMeans, content: Term) -> None:
@@ -771,6 +771,9 @@ class Agent:
             if key not in self.C.PI:
                 continue
             im = self.C.PI[key].peek()
+            if im is None:  # its goal was achieved or dropped meanwhile (.succeed_goal)
+                del self.C.PI[key]
+                continue
             if isinstance(cond, PlanTerm):
                 trig = cond.trigger
                 hit = None

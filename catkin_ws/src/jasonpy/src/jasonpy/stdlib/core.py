@@ -6,6 +6,7 @@ import logging
 import random
 import time
 
+from ..semantics.message import nested_source
 from ..semantics.reasoning_cycle import IAError
 from ..semantics.unifier import is_list, unify
 from ..syntax.lexer import AslSyntaxError
@@ -154,12 +155,7 @@ def add_nested_source(ag, args, u):
 
 
 def _nested(t, src):
-    if type(t) is Struct:
-        return t.add_annots([Struct("source", (src,))])
-    items = list_items(t)
-    if items is not None:
-        return make_list([_nested(x, src) for x in items])
-    return t
+    return nested_source(t, src)
 
 
 @internal_action(".remove_source_annot")
