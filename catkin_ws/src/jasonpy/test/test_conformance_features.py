@@ -12,7 +12,8 @@ CASES = sorted(p.stem for p in FEATURES.glob("*.asl"))
 
 
 def test_every_case_has_its_recorded_files():
-    assert len(CASES) >= 10
+    # with the 18 shared cases of conformance/language, at least 100 programs (issue 12)
+    assert len(CASES) + len(list((FEATURES.parent / "language").glob("*.asl"))) >= 100
     for name in CASES:
         for ext in ("percepts", "inbox", "trace"):
             assert (FEATURES / f"{name}.{ext}").is_file(), f"{name}.{ext} is missing"
