@@ -1,10 +1,11 @@
 """`check_asl PROGRAM.asl`: load an agent program as the reasoner will; exit 1 if it cannot.
 
 Used by the launch files (`<param command=...>`) so a missing program or a syntax error stops roslaunch
-with `file:line:column: message` before any node starts; on success it prints a one-line summary on
-stdout (the parameter's value) and, on stderr, a warning with file:line:column for every internal
-action that jasonpy does not have (the program loads, but a plan step running it fails and a context
-using it never holds).
+with `file:line:column: message` before any node starts, as does a Jason internal action jasonpy
+refuses by name (one needing a multi-agent runtime, JADE or a GUI: stdlib/refused.py); on success it
+prints a one-line summary on stdout (the parameter's value) and, on stderr, a warning with
+file:line:column for every internal action in no library (the program loads, but a plan step
+running it fails and a context using it never holds).
 """
 from __future__ import annotations
 
