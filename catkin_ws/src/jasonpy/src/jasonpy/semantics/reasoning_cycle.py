@@ -16,6 +16,7 @@ from ..syntax.terms import (list_items, Log, NIL, ObjTerm, PlanTerm, Rel, SOURCE
                             Struct, Term, Var, make_list, source)
 from .belief_base import BeliefBase
 from .circumstance import ActionExec, Circumstance, Event, IntendedMeans, Intention, Option
+from .java_order import bucket, capacity
 from .logic import first, solve
 from .message import Message, MessageError, nested_source, parse_message
 from .plan_library import PlanLibrary
@@ -78,6 +79,7 @@ class Agent:
         self.timers: List = []            # (deadline, key, callback) for .wait
         self.waiters: List = []           # (condition, key, callback) for .wait(Cond)
         self._percept_cache: Dict[str, Optional[Struct]] = {}
+        self._percept_capacity = 16  # of Jason's HashSet of percepts in the BB (it never shrinks)
         self._warned_tokens = set()
         self.listeners: List[Callable[[str], None]] = []
         self._custom_option = type(self).select_option is not Agent.select_option
@@ -174,11 +176,18 @@ class Agent:
                 new[k] = lit
         bb = self.bb
         C = self.C
+        perceived = len(new)
         if bb.percepts:
-            for k, bel in list(bb.percepts.items()):
+            gone = []
+            for k, bel in bb.percepts.items():
                 if k in new:
                     del new[k]
-                    continue
+                else:
+                    gone.append((k, bel))
+            if len(gone) > 1:  # in the order Jason's HashSet of percepts has them
+                cap = self._percept_capacity
+                gone.sort(key=lambda kb: bucket(kb[1], cap))
+            for k, bel in gone:
                 bb.del_annots(bel, (SOURCE_PERCEPT,))
                 bb.percepts.pop(k, None)
                 te = Trigger("-", "", bel)
@@ -186,11 +195,17 @@ class Agent:
                     # Jason rebuilds the literal from functor and terms: annotations and `~` are lost
                     te = Trigger("-", "", Struct(bel.functor, bel.args, (SOURCE_PERCEPT,)))
                     C.add_event(Event(te))
-        for lit in new.values():
+        adds = list(new.values())
+        if len(adds) > 1:  # in the order of Jason's HashSet of this cycle's percepts
+            cap = capacity(perceived)
+            adds.sort(key=lambda lit: bucket(lit, cap))
+        for lit in adds:
             lp = lit.add_annots((SOURCE_PERCEPT,)) if lit.annots else lit.with_annots((SOURCE_PERCEPT,))
             added = bb.add(lp)
             if added:
                 C.add_event(Event(Trigger("+", "", added)))
+        if len(bb.percepts) > self._percept_capacity * 3 // 4:
+            self._percept_capacity = capacity(len(bb.percepts))
 
     def add_bel(self, lit: Struct) -> bool:
         if not lit.has_source():
