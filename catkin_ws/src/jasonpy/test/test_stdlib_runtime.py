@@ -135,3 +135,53 @@ def test_unknown_action_at_run_time_fails_the_plan_and_the_agent_goes_on(caplog)
     ag, arch, _ = _agent("!g.\n!h.\n+!g <- .nosuch(1); report(unreached).\n+!h <- report(h).\n")
     _cycles(ag, 6)
     assert _actions(arch) == ["report(h)"]
+
+
+# -- fuzzing: the string and term library raises only its own error, whatever it is given --------
+
+from hypothesis import given, settings, strategies as st  # noqa: E402
+
+from jasonpy import Num, Str, Struct, Var  # noqa: E402
+from jasonpy.semantics.java_order import bucket, capacity  # noqa: E402
+from jasonpy.semantics.reasoning_cycle import IAError  # noqa: E402
+
+_terms = st.recursive(
+    st.one_of(st.text(max_size=8).map(Str), st.integers(-5, 5).map(Num),
+              st.sampled_from(["a", "b1", "x"]).map(Struct), st.just(Var("V"))),
+    lambda inner: st.lists(inner, max_size=3).map(lambda xs: Struct("f", tuple(xs))),
+    max_leaves=6)
+
+_STRING_ACTIONS = [".substring", ".upper_case", ".lower_case", ".replace", ".concat", ".delete",
+                   ".term2string", ".length", ".type", ".range", ".nth", ".puts", ".add_annot"]
+
+
+@settings(max_examples=300, deadline=None)
+@given(name=st.sampled_from(_STRING_ACTIONS), args=st.lists(_terms, min_size=1, max_size=4))
+def test_string_and_term_actions_raise_only_their_own_error(name, args):
+    ag = Agent.from_text("", arch=ScriptedArchitecture([""]))
+    try:
+        res = REGISTRY[name](ag, tuple(args), {})
+        if res not in (True, False, None):
+            for _ in zip(range(50), res):
+                pass
+    except IAError:
+        pass
+
+
+@settings(max_examples=200, deadline=None)
+@given(_terms)
+def test_every_percept_has_a_bucket_inside_the_table(t):
+    lit = t if type(t) is Struct else Struct("p", (t,))
+    for n in (1, 13, 100):
+        assert 0 <= bucket(lit, capacity(n)) < capacity(n)
+
+
+def test_a_wrong_number_of_arguments_fails_the_plan_with_jasons_reason():
+    ag, arch, _ = _agent("!g1.\n!g2.\n+!g1 <- .length([a]).\n+!g2 <- .upper_case(\"a\", B, c).\n"
+                         "-!G[error(E), error_msg(M)] <- report(failed(G, E, M)).\n")
+    _cycles(ag, 8)
+    assert _actions(arch) == [
+        "report(failed(g1,wrong_arguments,\"The internal action 'length' has not received the "
+        "required number of argument(s). 2 arguments are expected.\"))",
+        "report(failed(g2,wrong_arguments,\"The internal action 'upper_case' has not received the "
+        "required number of argument(s). 2 arguments are expected.\"))"]

@@ -20,3 +20,9 @@ def internal_action(name: str):
 
 from . import arith, core, lists, intentions, comm, plans  # noqa: E402,F401  (registration)
 from . import strings, generators, functions, beliefs, meta, events, refused, containers, fork, control, introspection, files  # noqa
+
+from .arity import ARITY, checked  # noqa: E402
+
+for _name in ARITY:
+    if _name in REGISTRY:
+        REGISTRY[_name] = checked(_name, REGISTRY[_name])
