@@ -246,11 +246,12 @@ def test_savi_leaves_a_second_trigger_of_one_batch_for_the_next_perception(tmp_p
     q.put("go(1)")
     q.put("go(2)")
     loop.step(timeout=1)
-    assert actions == ["act(1)"]
-    assert loop.step(timeout=0.1) is None and actions == ["act(1)"]  # waits: nothing perceived
+    # Jason takes percepts of one batch in its HashSet's order: go(2) before go(1) (jason_debug)
+    assert actions == ["act(2)"]
+    assert loop.step(timeout=0.1) is None and actions == ["act(2)"]  # waits: nothing perceived
     q.put("go(2)")
     loop.step(timeout=1)
-    assert actions == ["act(1)", "act(2)"]
+    assert actions == ["act(2)", "act(1)"]
 
 
 def test_cycle_while_busy_runs_on_without_perceptions_until_idle(tmp_path):
