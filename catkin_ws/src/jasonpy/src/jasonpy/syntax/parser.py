@@ -155,7 +155,9 @@ class Parser:
             ctx = self.log_expr()
         body: Tuple[BodyStep, ...] = ()
         if self.is_op("<-"):
-            self.next()
+            arrow = self.next()
+            if self.is_op(".") or self.is_op("}"):
+                raise self.err(arrow, "a plan body is expected after '<-'")
             body = tuple(self.body(terminators=(".", "}")))
         return Plan(label, trig, ctx, body, line=self.line_of(first), src_line=src_line)
 
@@ -246,6 +248,12 @@ class Parser:
             return BodyStep(VAR_STEP, f, None, line), False
         if type(f) in (Rel, Log):
             return BodyStep(CONSTRAINT, f, None, line), False
+        if type(f) is Cons or f is NIL or type(f) is PlanTerm:
+            # Jason runs a list or a plan term written as a step as an action ({a} as a)
+            if type(f) is PlanTerm and f.body is not None and len(f.body) == 1 \
+                    and f.body[0].kind == ACTION:
+                f = f.body[0].term
+            return BodyStep(ACTION, f, None, line), False
         raise self.err(t, f"'{f}' cannot be a plan body formula")
 
     def else_part(self):
@@ -284,6 +292,8 @@ class Parser:
             nxt = self.peek(1)
             if not (nxt.kind == "op" and nxt.text in (")", ",", ".", ";", "]", "&", "|", ":-", "<-")):
                 self.next()
+                if self.peek().kind == "atom" and self.peek().text == "not":
+                    raise self.err(self.peek(), "unexpected 'not' after 'not' (write not (not F))")
                 return Log("not", self.not_expr(), None)
         return self.rel_expr()
 
@@ -381,7 +391,10 @@ class Parser:
         tail: Term = NIL
         if self.is_op("|"):
             self.next()
+            where = self.peek()
             tail = self.and_expr()
+            if type(tail) is not Var and type(tail) is not Cons and tail is not NIL:
+                raise self.err(where, f"the tail of a list must be a list or a variable, not '{tail}'")
         self.expect("]")
         out = tail
         for x in reversed(items):
@@ -418,10 +431,10 @@ class Parser:
         self.next()
         annots: Tuple[Term, ...] = ()
         if not self.is_op("]"):
-            al = [self.term()]
+            al = [self.and_expr()]
             while self.is_op(","):
                 self.next()
-                al.append(self.term())
+                al.append(self.and_expr())
             if self.is_op("|"):
                 raise self.err(self.peek(), "annotation tails are not supported")
             annots = merge_annots((), al)

@@ -1,0 +1,110 @@
+"""Which programs Jason 3.3.2 accepts and which it rejects: jasonpy's parser decides the same
+(each case below was given to Jason's own parser, through the oracle, and its verdict recorded).
+The one exception is by design: namespaces (`x::a`), which jasonpy refuses at load."""
+import pytest
+
+from jasonpy import AslSyntaxError, parse_program
+
+# (program, Jason accepts it)
+CASES = [
+    ('+!g <- a; .\n', True),
+    ('+!g <- a;.\n+!h.\n', True),
+    ('+!g : <- a.\n', False),
+    ('p(X) :- .\n', False),
+    ('@l +!g.\n', True),
+    ('@l[atomic] +!g <- a.\n', True),
+    ('+!g <- a; b\n', False),
+    ('+!g <- {a}.\n', True),
+    ('+!g <- if (true) { a } else { b }.\n', True),
+    ('+!g <- if (true) { a }; elif (false) { b }.\n', False),
+    ('+!g <- while (true) { }.\n', True),
+    ('+!g <- for (p(X)) { }.\n', True),
+    ('+!g <- X = [a|b].\n', False),
+    ('+!g <- X = [a,b|[c]].\n', True),
+    ('+!g <- X = "a\\"b".\n', True),
+    ("+!g <- X = 'Quoted atom'.\n", True),
+    ('+!g <- X = 1e3 + .5.\n', True),
+    ('+!g <- X = -a.\n', False),
+    ('+!g <- X = - 3.\n', True),
+    ('+!g <- X = 3 mod 2 div 1.\n', True),
+    ('+!g <- X = 2 ** 3 ** 2.\n', True),
+    ('+!g <- X == Y.\n', True),
+    ('+!g <- X \\== Y.\n', True),
+    ('+!g <- not p.\n', True),
+    ('+!g <- ~p(1).\n', True),
+    ('+!g <- +~p(1).\n', True),
+    ('+!g : not not p <- a.\n', False),
+    ('+!g : p & (q | r) <- a.\n', True),
+    ('+!g <- !!~g.\n', True),
+    ('+!g <- ?X.\n', True),
+    ('+!g <- -+X.\n', True),
+    ('b(1) :- true.\n', True),
+    ('b(X)[a] :- c(X).\n', True),
+    ('~b(1).\n', True),
+    ('!g(1)[a].\n', True),
+    ('+!g[source(S)] : S \\== self <- a.\n', True),
+    ('+b(X) : X > 1 <- a.\n', True),
+    ('-!g[error(E)] <- a.\n', True),
+    ('+?q(X) <- X = 1.\n', True),
+    ('-?q(X) <- a.\n', True),
+    ('+!g <- .print("x" , 1, [a], f(x)).\n', True),
+    ('+!g <- a(1,).\n', False),
+    ('+!g <- a(,1).\n', False),
+    ('+!g <- f(X)[].\n', True),
+    ('+!g <- [1,2].\n', True),
+    ('+!g <- 1.\n', False),
+    ('+!g <- "str".\n', False),
+    ('+!g <- X.\n', True),
+    ('+!g <- true.\n', True),
+    ('+!g <- false.\n', True),
+    ('+!g <- a & b.\n', True),
+    ('+!g <- (a).\n', True),
+    ('+!g <- {+!h}.\n', True),
+    ('+!g <- .add_plan({+!h <- a; b}).\n', True),
+    ('+!g <- .add_plan({ @lab +!h : c <- a }).\n', True),
+    ('+p : true.\n', True),
+    ('+p <- .\n', False),
+    ('+p <- ;.\n', False),
+    ('+!g <- a;; b.\n', False),
+    ('p(1).p(2).\n', False),
+    ('p(1) . p(2) .\n', True),
+    ('!g. !h.\n', True),
+    ('+!g <- a. +!h <- b.\n', True),
+    ('+!g <- A = f(1); A.\n', True),
+    ('+!g <- .my_name(N); .send(N, tell, hi).\n', True),
+    ('+!g <- X = 0.1e-5.\n', True),
+    ('+!g <- X = 10E2.\n', True),
+    ('+!g <- X = 0x10.\n', False),
+    ('+!g <- X = 007.\n', True),
+    ('+!g <- X = _Y.\n', True),
+    ('+!g <- X = _.\n', True),
+    ('+!g <- p(_, _).\n', True),
+    ('+!g <- X = p[a, b|c].\n', False),
+    ('+!g <- .wait(100).\n', True),
+    ('+!g <- .wait({+b}, 100).\n', True),
+    ('+!g <- X = `a`.\n', False),
+    ("+!g <- X = 'a'(1).\n", True),
+    ('+!g <- X = "a\nb".\n', False),
+    ('+!g <- X = 5 / 0.\n', True),
+    ('+!g <- X =.. Y.\n', True),
+    ('+!g <- X = p(1)[source(a)][b].\n', False),
+    ('/* comment */ +!g <- a.\n', True),
+    ('// comment\n+!g <- a.\n', True),
+    ('+!g <- a. // trailing\n', True),
+    ('+!g <- a /* mid */ ; b.\n', True),
+    ('+!G <- a.\n', True),
+    ('+!g(X) : X <- a.\n', True),
+    ('+!g : .member(X, [1]) <- a.\n', True),
+    ('+!g : .print(1) <- a.\n', True),
+]
+
+
+@pytest.mark.parametrize("text, jason_accepts", CASES)
+def test_jasonpy_accepts_what_jason_accepts_and_rejects_what_it_rejects(text, jason_accepts):
+    try:
+        parse_program(text, "case.asl")
+        accepted = True
+    except AslSyntaxError as e:
+        accepted = False
+        assert str(e).startswith("case.asl:")  # file:line:column
+    assert accepted == jason_accepts
