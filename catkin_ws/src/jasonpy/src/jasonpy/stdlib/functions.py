@@ -1,4 +1,4 @@
-"""The rest of Jason's arithmetic functions (jason.functions): trigonometry, statistics, .count, system.time."""
+"""The rest of Jason's arithmetic functions (jason.functions): trigonometry, statistics, .count."""
 from __future__ import annotations
 
 import math

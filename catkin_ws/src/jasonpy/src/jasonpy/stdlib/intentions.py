@@ -7,7 +7,7 @@ from ..semantics.circumstance import Event
 from ..semantics.reasoning_cycle import IAError, SuspendIntention, error_annots
 from ..semantics.unifier import unify
 from ..syntax.plans import Trigger
-from ..syntax.terms import Num, PlanTerm, Struct, Var
+from ..syntax.terms import Num, PlanTerm, Struct
 from . import internal_action
 
 log = logging.getLogger("jasonpy")

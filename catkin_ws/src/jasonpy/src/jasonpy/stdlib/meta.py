@@ -1,5 +1,6 @@
 """Internal actions about terms and the interpreter itself: .type .eval .internal_action .version
-.nano_time .set_random_seed .shuffle .puts .print_unifier .list_plans .relevant_plan .perceive .log .verbose."""
+.nano_time .set_random_seed .shuffle .puts .print_unifier .list_plans .relevant_plan .perceive .log
+.verbose."""
 from __future__ import annotations
 
 import random
