@@ -80,6 +80,7 @@ class Agent:
         self.waiters: List = []           # (condition, key, callback) for .wait(Cond)
         self._percept_cache: Dict[str, Optional[Struct]] = {}
         self._percept_capacity = 16  # of Jason's HashSet of percepts in the BB (it never shrinks)
+        self._percept_threshold = 12
         self._warned_tokens = set()
         self.listeners: List[Callable[[str], None]] = []
         self._custom_option = type(self).select_option is not Agent.select_option
@@ -176,14 +177,14 @@ class Agent:
                 new[k] = lit
         bb = self.bb
         C = self.C
-        perceived = len(new)
+        perceived = len(new)  # the size of Jason's HashSet of this cycle's percepts
         if bb.percepts:
             gone = []
-            for k, bel in bb.percepts.items():
-                if k in new:
-                    del new[k]
+            for kb in bb.percepts.items():
+                if kb[0] in new:
+                    del new[kb[0]]
                 else:
-                    gone.append((k, bel))
+                    gone.append(kb)
             if len(gone) > 1:  # in the order Jason's HashSet of percepts has them
                 cap = self._percept_capacity
                 gone.sort(key=lambda kb: bucket(kb[1], cap))
@@ -195,17 +196,18 @@ class Agent:
                     # Jason rebuilds the literal from functor and terms: annotations and `~` are lost
                     te = Trigger("-", "", Struct(bel.functor, bel.args, (SOURCE_PERCEPT,)))
                     C.add_event(Event(te))
-        adds = list(new.values())
-        if len(adds) > 1:  # in the order of Jason's HashSet of this cycle's percepts
+        adds = new.values()
+        if len(new) > 1:  # in the order of Jason's HashSet of this cycle's percepts
             cap = capacity(perceived)
-            adds.sort(key=lambda lit: bucket(lit, cap))
+            adds = sorted(adds, key=lambda lit: bucket(lit, cap))
         for lit in adds:
             lp = lit.add_annots((SOURCE_PERCEPT,)) if lit.annots else lit.with_annots((SOURCE_PERCEPT,))
             added = bb.add(lp)
             if added:
                 C.add_event(Event(Trigger("+", "", added)))
-        if len(bb.percepts) > self._percept_capacity * 3 // 4:
+        if len(bb.percepts) > self._percept_threshold:
             self._percept_capacity = capacity(len(bb.percepts))
+            self._percept_threshold = self._percept_capacity * 3 // 4
 
     def add_bel(self, lit: Struct) -> bool:
         if not lit.has_source():

@@ -223,7 +223,7 @@ def capply(t: Term, u: Unifier) -> Term:
             tail = Cons(x, tail)
         return tail
     if tt is Arith:
-        if t.op == FUNC0:
+        if t.op is FUNC0:  # the marker object itself (parser.py), never a parsed operator
             return evaluate_func(t.a.functor, ARITH_FUNCS[(t.a.functor, 0)], ())
         a = capply(t.a, u)
         b = capply(t.b, u) if t.b is not None else None
