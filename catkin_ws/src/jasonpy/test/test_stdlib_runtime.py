@@ -185,3 +185,11 @@ def test_a_wrong_number_of_arguments_fails_the_plan_with_jasons_reason():
         "required number of argument(s). 2 arguments are expected.\"))",
         "report(failed(g2,wrong_arguments,\"The internal action 'upper_case' has not received the "
         "required number of argument(s). 2 arguments are expected.\"))"]
+
+
+def test_two_plans_with_one_label_are_refused_at_load_with_file_and_line(tmp_path, capsys):
+    path = tmp_path / "prog.asl"
+    path.write_text("@a +!g <- x.\n// another\n@a +!h <- y.\n")
+    assert check_asl([str(path)]) == 1
+    assert capsys.readouterr().err.startswith(f"agent program error: {path}:3:1: there already is a plan "
+                                              "with label a")

@@ -104,7 +104,10 @@ class Agent:
         url = (Struct("url", (Str(Path(self.source_file).name),)),) if self.source_file != "<text>" else ()
         for p in program.plans:
             p.source = "self"
-            self.pl.add(p)
+            try:
+                self.pl.add(p)
+            except ValueError as e:  # Jason: "There already is a plan with label ..."
+                raise AslSyntaxError(str(e), self.source_file, p.line) from None
             if url:
                 p.label = p.label.add_annots(url)  # Jason: url("file.asl") on a file's plans
         for p in _kqml_program.plans:
