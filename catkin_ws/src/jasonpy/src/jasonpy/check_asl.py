@@ -1,10 +1,11 @@
 """`check_asl PROGRAM.asl`: load an agent program as the reasoner will; exit 1 if it cannot.
 
 Used by the launch files (`<param command=...>`) so a missing program or a syntax error stops roslaunch
-with `file:line:column: message` before any node starts; on success it prints a one-line summary on
-stdout (the parameter's value) and, on stderr, a warning with file:line:column for every internal
-action that jasonpy does not have (the program loads, but a plan step running it fails and a context
-using it never holds).
+with `file:line:column: message` before any node starts, as does a Jason internal action jasonpy
+refuses by name (one needing a multi-agent runtime, JADE or a GUI: stdlib/refused.py); on success it
+prints a one-line summary on stdout (the parameter's value) and, on stderr, a warning with
+file:line:column for every internal action in no library (the program loads, but a plan step
+running it fails and a context using it never holds).
 
 With `--lint` it also reads the program against what its world offers (`--manifest FILE`, any number:
 the actions the body accepts, the percepts and messages it is sent; jasonpy.manifest) and reports
@@ -23,6 +24,7 @@ from typing import FrozenSet, Iterator, List, Optional, Set, Tuple
 from . import Agent, AgentArchitecture, AslSyntaxError
 from .semantics.unifier import ARITH_FUNCS
 from .stdlib import REGISTRY
+from .stdlib.refused import REFUSED, refusal
 from .syntax.lexer import Token, line_col, tokenize
 
 
@@ -32,14 +34,15 @@ class Finding:
     line: int
     column: int
     message: str
+    severity: str = "warning"
 
     def __str__(self) -> str:
-        return f"{self.file}:{self.line}:{self.column}: warning: {self.message}"
+        return f"{self.file}:{self.line}:{self.column}: {self.severity}: {self.message}"
 
 
 def known_internal_actions() -> FrozenSet[str]:
     """Internal actions and the dotted arithmetic functions (`.length(L)` in an expression)."""
-    return frozenset(REGISTRY) | {name for name, _ in ARITH_FUNCS if name.startswith(".")}
+    return frozenset(set(REGISTRY) - set(REFUSED)) | {name for name, _ in ARITH_FUNCS if name.startswith(".")}
 
 
 def unknown_internal_actions(path: Path) -> List[Finding]:
@@ -50,6 +53,16 @@ def unknown_internal_actions(path: Path) -> List[Finding]:
         if tok.kind == "ia" and tok.text not in known:
             line, col = line_col(text, tok.pos)
             out.append(Finding(file, line, col, _unknown_message(tok.text, known)))
+    return out
+
+
+def refused_internal_actions(path: Path) -> List[Finding]:
+    """Every Jason internal action the program uses that needs a runtime jasonpy has not (errors)."""
+    out = []
+    for file, text, tok in _tokens(path, set()):
+        if tok.kind == "ia" and tok.text in REFUSED:
+            line, col = line_col(text, tok.pos)
+            out.append(Finding(file, line, col, refusal(tok.text), "error"))
     return out
 
 
@@ -101,6 +114,11 @@ def main(argv: Optional[List[str]] = None) -> int:
         return 1
     except OSError as err:
         print(f"agent program error: {a.program}: cannot read: {err.strerror or err}", file=sys.stderr)
+        return 1
+    refused = refused_internal_actions(Path(a.program))
+    for f in refused:
+        print(f, file=sys.stderr)
+    if refused:
         return 1
     for w in unknown_internal_actions(Path(a.program)):
         print(w, file=sys.stderr)

@@ -12,15 +12,16 @@ from ..syntax.parser import parse_literal, parse_program
 from ..syntax.plans import (ACHIEVE, ACHIEVE_NF, ACTION, ADD_BEL, ADD_BEL_BEGIN, ADD_BEL_END,
                             ADD_BEL_NF, CONSTRAINT, DEL_ADD_BEL, DEL_BEL, DEL_BEL_NF, FOR, IF,
                             INTERNAL, Plan, Program, Rule, TEST, Trigger, VAR_STEP, WHILE, BodyStep)
-from ..syntax.terms import (Log, NIL, ObjTerm, PlanTerm, Rel, SOURCE_PERCEPT, SOURCE_SELF, Str,
+from ..syntax.terms import (list_items, Log, NIL, ObjTerm, PlanTerm, Rel, SOURCE_PERCEPT, SOURCE_SELF, Str,
                             Struct, Term, Var, make_list, source)
 from .belief_base import BeliefBase
 from .circumstance import ActionExec, Circumstance, Event, IntendedMeans, Intention, Option
+from .java_order import bucket, capacity
 from .logic import first, solve
-from .message import Message, MessageError, parse_message
+from .message import Message, MessageError, nested_source, parse_message
 from .plan_library import PlanLibrary
 from . import priorities
-from .unifier import Unifier, capply, deref, rename_vars, unify
+from .unifier import Unifier, capply, current_agent, deref, rename_vars, unify
 
 log = logging.getLogger("jasonpy")
 
@@ -76,9 +77,12 @@ class Agent:
         self.ias = REGISTRY
         self.cycle = 0
         self.mid_counter = 0
+        self._ask_answers: Dict[str, List[Term]] = {}  # answers so far of an ask sent to a list
         self.timers: List = []            # (deadline, key, callback) for .wait
         self.waiters: List = []           # (condition, key, callback) for .wait(Cond)
         self._percept_cache: Dict[str, Optional[Struct]] = {}
+        self._percept_capacity = 16  # of Jason's HashSet of percepts in the BB (it never shrinks)
+        self._percept_threshold = 12
         self._warned_tokens = set()
         self.listeners: List[Callable[[str], None]] = []
         self._custom_option = type(self).select_option is not Agent.select_option
@@ -99,11 +103,17 @@ class Agent:
         global _kqml_program
         if _kqml_program is None:
             _kqml_program = parse_program(_KQML_FILE.read_text(), str(_KQML_FILE))
+        url = (Struct("url", (Str(Path(self.source_file).name),)),) if self.source_file != "<text>" else ()
         for p in program.plans:
             p.source = "self"
-            self.pl.add(p)
+            try:
+                self.pl.add(p)
+            except ValueError as e:  # Jason: "There already is a plan with label ..."
+                raise AslSyntaxError(str(e), self.source_file, p.line) from None
+            if url:
+                p.label = p.label.add_annots(url)  # Jason: url("file.asl") on a file's plans
         for p in _kqml_program.plans:
-            self.pl.add(Plan(p.label, p.trigger, p.context, p.body, "kqml", p.line))
+            self.pl.add(Plan(p.label, p.trigger, p.context, p.body, "kqml", p.line, p.src_line))
         for b in reversed(program.beliefs):
             if isinstance(b, Rule):
                 self.bb.add_rule(b)
@@ -177,11 +187,18 @@ class Agent:
                 new[k] = lit
         bb = self.bb
         C = self.C
+        perceived = len(new)  # the size of Jason's HashSet of this cycle's percepts
         if bb.percepts:
-            for k, bel in list(bb.percepts.items()):
-                if k in new:
-                    del new[k]
-                    continue
+            gone = []
+            for kb in bb.percepts.items():
+                if kb[0] in new:
+                    del new[kb[0]]
+                else:
+                    gone.append(kb)
+            if len(gone) > 1:  # in the order Jason's HashSet of percepts has them
+                cap = self._percept_capacity
+                gone.sort(key=lambda kb: bucket(kb[1], cap))
+            for k, bel in gone:
                 bb.del_annots(bel, (SOURCE_PERCEPT,))
                 bb.percepts.pop(k, None)
                 te = Trigger("-", "", bel)
@@ -189,16 +206,25 @@ class Agent:
                     # Jason rebuilds the literal from functor and terms: annotations and `~` are lost
                     te = Trigger("-", "", Struct(bel.functor, bel.args, (SOURCE_PERCEPT,)))
                     C.add_event(Event(te))
-        for lit in new.values():
+        adds = new.values()
+        if len(new) > 1:  # in the order of Jason's HashSet of this cycle's percepts
+            cap = capacity(perceived)
+            adds = sorted(adds, key=lambda lit: bucket(lit, cap))
+        for lit in adds:
             lp = lit.add_annots((SOURCE_PERCEPT,)) if lit.annots else lit.with_annots((SOURCE_PERCEPT,))
-            if bb.add(lp):
-                C.add_event(Event(Trigger("+", "", lp)))
+            added = bb.add(lp)
+            if added:
+                C.add_event(Event(Trigger("+", "", added)))
+        if len(bb.percepts) > self._percept_threshold:
+            self._percept_capacity = capacity(len(bb.percepts))
+            self._percept_threshold = self._percept_capacity * 3 // 4
 
     def add_bel(self, lit: Struct) -> bool:
         if not lit.has_source():
             lit = lit.add_annots([SOURCE_SELF])
-        if self.bb.add(lit):
-            self.C.add_event(Event(Trigger("+", "", lit)))
+        added = self.bb.add(lit)
+        if added:
+            self.C.add_event(Event(Trigger("+", "", added)))
             return True
         return False
 
@@ -223,6 +249,7 @@ class Agent:
 
     # -- the reasoning cycle --------------------------------------------------------------------
     def reasoning_cycle(self) -> None:
+        current_agent[0] = self
         self.cycle += 1
         self.sense()
         self.deliberate()
@@ -319,7 +346,7 @@ class Agent:
         im = IntendedMeans(opt, Trigger(ev.trigger.op, ev.trigger.kind, capply(ev.trigger.lit, opt.unif)))
         C = self.C
         if ev.intention is None:
-            i = Intention()
+            i = C.new_intention()
             i.push(im)
             C.add_running(i)
             return
@@ -354,6 +381,10 @@ class Agent:
         if a is not None:
             C.A = None
             C.PA[a.intention.id] = a
+            if a.intention.atomic_count > 0:
+                # Jason's atomicIntSuspended: no event and no other intention until the feedback
+                C.AI = a.intention
+                a.intention.suspended = True
             self.arch.act(a)
 
     def proc_act(self) -> None:
@@ -365,6 +396,7 @@ class Agent:
             i = a.intention
             if C.PA.pop(i.id, None) is None:
                 continue  # the intention was dropped meanwhile: ignore its feedback
+            i.suspended = False
             if a.result:
                 self.remove_action_requeue(i)
                 self.clr_int(i)
@@ -472,7 +504,7 @@ class Agent:
                 if dl is not None:
                     C.add_event(Event(Trigger("-", "", dl)))
             lit = self.prepare_event_literal(term, u)
-            added = lit if self.bb.add(lit, end=(kind == ADD_BEL_END)) else None
+            added = self.bb.add(lit, end=(kind == ADD_BEL_END)) or None
             self._belief_changed("+", added, i, same_focus=kind != ADD_BEL_NF)
             return True
         if kind in (DEL_BEL, DEL_BEL_NF):
@@ -690,10 +722,13 @@ class Agent:
         if not self.soc_acc(m):
             return
         sender = "self" if m.sender == self.name else m.sender
-        if type(content) is Struct and m.ilf in ("achieve", "tell"):
-            lit = content.add_annots([source(sender)])
+        if type(content) is Struct and m.ilf in ("achieve", "tell", "signal") and not self.pl.user_kqml:
+            lit = nested_source(content, Struct(sender))
             if m.ilf == "achieve":
                 C.add_event(Event(Trigger("+", "!", lit)))
+            elif m.ilf == "signal":
+                # an event handled by `+content` plans that changes no belief
+                C.add_event(Event(Trigger("+", "", lit.add_annots((Struct("signal"),)))))
             else:
                 self.add_bel(lit)
             return
@@ -702,18 +737,36 @@ class Agent:
         C.add_event(Event(Trigger("+", "!", rec)))
 
     def _resume_sync_ask(self, m: Message, content: Term) -> None:
-        i = self.C.PI.pop(m.in_reply_to)
+        i = self.C.PI[m.in_reply_to]
         im = i.peek()
+        receivers = list_items(capply(im.current().term.args[0], im.unif))
+        if receivers is not None:
+            # an ask of several agents resumes with the list of answers once all have answered
+            answers = self._ask_answers.setdefault(m.in_reply_to, [])
+            answers.append(self._answer(m, im, content))
+            if len(answers) < len(receivers):
+                return
+            content = make_list(self._ask_answers.pop(m.in_reply_to))
+        else:
+            content = self._answer(m, im, content)
+        del self.C.PI[m.in_reply_to]
+        self._resume_with(i, im, content)
+
+    def _answer(self, m: Message, im: IntendedMeans, content: Term) -> Term:
+        """The reply's content as the asking .send binds it (Jason's applyProcMsg)."""
         send = im.current().term
         perf = str(capply(send.args[1], im.unif))
         if m.ilf == "untell" and perf == "askOne":
             content = Struct("false")
         elif type(content) is Struct:
-            content = content.add_annots([source(m.sender)])
+            content = nested_source(content, Struct(m.sender))
         elif perf == "askAll":
-            from ..syntax.terms import list_items
             items = list_items(content) or []
-            content = make_list([x.add_annots([source(m.sender)]) if type(x) is Struct else x for x in items])
+            content = make_list([nested_source(x, Struct(m.sender)) for x in items])
+        return content
+
+    def _resume_with(self, i: Intention, im: IntendedMeans, content: Term) -> None:
+        send = im.current().term
         im.remove_current()
         u2 = dict(im.unif)
         if unify(send.args[3], content, u2):
@@ -746,14 +799,24 @@ class Agent:
         for cond, key, resume in self.waiters:
             if key not in self.C.PI:
                 continue
+            im = self.C.PI[key].peek()
+            if im is None:  # its goal was achieved or dropped meanwhile (.succeed_goal)
+                del self.C.PI[key]
+                continue
             if isinstance(cond, PlanTerm):
                 trig = cond.trigger
-                hit = trig is not None and any(
-                    e.trigger.op == trig.op and e.trigger.kind == trig.kind and unify(trig.lit, e.trigger.lit, {})
-                    for e in self.C.E)
+                hit = None
+                for e in (self.C.E if trig is not None else ()):
+                    u2 = dict(im.unif)
+                    if e.trigger.op == trig.op and e.trigger.kind == trig.kind and \
+                            unify(trig.lit, e.trigger.lit, u2):
+                        hit = u2
+                        break
             else:
-                hit = first(cond, self, dict(self.C.PI[key].peek().unif)) is not None
-            if hit:
+                hit = first(cond, self, dict(im.unif))
+            if hit is not None:
+                # Jason's WaitEvent unifies into the plan's own unifier: the bindings stay
+                im.unif = hit
                 self.timers = [t for t in self.timers if t[1] != key]
                 resume(key)
             else:
@@ -800,6 +863,8 @@ def _calls(im: IntendedMeans, lit: Term) -> bool:
 def _return_values(im: IntendedMeans, step: BodyStep, top_lit: Term) -> None:
     """Bindings the finished sub-goal made flow back into the caller (joinRenamedVars)."""
     goal = step.term
+    if type(goal) is Var:
+        goal = capply(goal, im.unif)  # `?CA` / `!G` with the goal in a variable (kqml askOne)
     if type(goal) is not Struct or type(top_lit) is not Struct:
         return
     u = im.unif

@@ -5,7 +5,7 @@ import logging
 import math
 from typing import Dict, Iterator, Optional
 
-from ..syntax.terms import (Arith, Cons, Log, NIL, Num, OpNode, PlanTerm, Rel, Str, Struct, Term,
+from ..syntax.terms import (AnnVar, Arith, Cons, Log, NIL, Num, OpNode, PlanTerm, Rel, Str, Struct, Term,
                             Var, compare, fresh_var, list_items)
 
 Unifier = Dict[str, Term]
@@ -13,6 +13,10 @@ log = logging.getLogger("jasonpy")
 
 # arithmetic functions: (name, arity) -> python function over evaluated terms; filled by stdlib
 ARITH_FUNCS: Dict[tuple, object] = {}
+# the agent whose cycle runs: `.count(F)` in an expression queries its belief base (Jason's ts)
+current_agent: list = [None]
+# `math.pi`, `system.time`: a function of no arguments, parsed as Arith(FUNC0, name)
+FUNC0 = "func0"
 
 
 class NoValue(Exception):
@@ -106,7 +110,22 @@ def unify(a: Term, b: Term, u: Unifier) -> bool:
         return False
     if ta is Rel or ta is Log:
         return tb is ta and _unify_operands(a, b, u)
+    if ta is AnnVar:
+        return _unify_annotated_var(a, b, u)
+    if tb is AnnVar:
+        return _unify_annotated_var(b, a, u)
     return a == b
+
+
+def _unify_annotated_var(a: AnnVar, b: Term, u: Unifier) -> bool:
+    v = u.get(a.name)
+    if v is not None:
+        v = deref(v, u)
+        return type(v) is Struct and unify(v.add_annots(a.annots), b, u)
+    if type(b) is not Struct or not annots_subset(a.annots, b.annots, u):
+        return False
+    u[a.name] = b.with_annots(())
+    return True
 
 
 def _unify_operands(a: OpNode, b: OpNode, u: Unifier) -> bool:
@@ -182,8 +201,11 @@ def capply(t: Term, u: Unifier) -> Term:
             return t
         args = tuple([capply(a, u) for a in t.args]) if t.args else ()
         f = ARITH_FUNCS.get((t.functor, len(args))) if args else None
-        if f is not None and all(x.is_ground() for x in args):
-            return evaluate_func(t.functor, f, args)
+        if f is not None:
+            if getattr(f, "over_beliefs", False):  # `.count(b(_))`: a query, ground or not
+                return evaluate_func(t.functor, f, (current_agent[0],) + args)
+            if all(x.is_ground() for x in args):
+                return evaluate_func(t.functor, f, args)
         annots = t.annots
         if annots and not all(a.is_ground() for a in annots):
             from ..syntax.terms import merge_annots
@@ -201,6 +223,8 @@ def capply(t: Term, u: Unifier) -> Term:
             tail = Cons(x, tail)
         return tail
     if tt is Arith:
+        if t.op is FUNC0:  # the marker object itself (parser.py), never a parsed operator
+            return evaluate_func(t.a.functor, ARITH_FUNCS[(t.a.functor, 0)], ())
         a = capply(t.a, u)
         b = capply(t.b, u) if t.b is not None else None
         if a.is_ground() and (b is None or b.is_ground()):
@@ -208,6 +232,13 @@ def capply(t: Term, u: Unifier) -> Term:
         return Arith(t.op, a, b)
     if tt is Rel or tt is Log:
         return t.map(capply, u)
+    if tt is AnnVar:
+        annots = tuple(capply(x, u) for x in t.annots)
+        v = u.get(t.name)
+        if v is not None:
+            v = capply(v, u)
+            return v.add_annots(annots) if type(v) is Struct else v
+        return AnnVar(t.name, annots)
     return t
 
 
@@ -277,6 +308,9 @@ def rename_vars(t: Term, mapping: Dict[str, Var]) -> Term:
         return Cons(rename_vars(t.head, mapping), rename_vars(t.tail, mapping))
     if tt is Arith or tt is Rel or tt is Log:
         return t.map(rename_vars, mapping)
+    if tt is AnnVar:
+        return AnnVar(rename_vars(Var(t.name), mapping).name,
+                      tuple(rename_vars(a, mapping) for a in t.annots))
     return t
 
 
@@ -293,6 +327,10 @@ def term_vars(t: Term, out: list) -> list:
     elif tt is Cons:
         term_vars(t.head, out)
         term_vars(t.tail, out)
+    elif tt is AnnVar:
+        term_vars(Var(t.name), out)
+        for a in t.annots:
+            term_vars(a, out)
     elif tt in (Arith, Rel, Log):
         term_vars(t.a, out)
         if t.b is not None:
@@ -327,7 +365,9 @@ def rel_holds(op: str, a: Term, b: Term) -> bool:
 def univ_list(t: Term) -> Optional[Term]:
     from ..syntax.terms import make_list
     if type(t) is Struct:
-        return make_list([Struct("default"), Struct(t.functor), make_list(t.args), make_list(t.annots)])
+        # Jason prints a strongly negated functor with its `~` (an atom `~q`)
+        functor = Struct("~" + t.functor if t.neg else t.functor)
+        return make_list([Struct("default"), functor, make_list(t.args), make_list(t.annots)])
     if type(t) in (Num, Str):
         return make_list([t, NIL, NIL])
     return None
@@ -348,7 +388,11 @@ def univ_build(lst: Term) -> Optional[Term]:
     annots = list_items(items[2])
     if args is None or annots is None:
         return None
-    return Struct(items[0].functor, tuple(args), merge_annots((), annots))
+    f = items[0].functor
+    if items[0].neg:  # `~r` written in the list
+        return Struct(f, tuple(args), merge_annots((), annots), True)
+    neg = f.startswith("~") and len(f) > 1
+    return Struct(f[1:] if neg else f, tuple(args), merge_annots((), annots), neg)
 
 
 def is_list(t: Term) -> bool:

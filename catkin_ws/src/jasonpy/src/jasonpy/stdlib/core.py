@@ -6,11 +6,14 @@ import logging
 import random
 import time
 
+from ..semantics.message import nested_source
 from ..semantics.reasoning_cycle import IAError
 from ..semantics.unifier import is_list, unify
 from ..syntax.lexer import AslSyntaxError
 from ..syntax.parser import parse_term
-from ..syntax.terms import (Cons, NIL, Num, Str, Struct, Var, list_items, make_list, source)
+from ..syntax.plans import Plan
+from ..syntax.terms import (Cons, NIL, Num, PlanTerm, Str, Struct, Var, list_items, make_list,
+                            source)
 from . import internal_action
 
 log = logging.getLogger("jasonpy")
@@ -92,7 +95,8 @@ def list_(ag, args, u):
 
 @internal_action(".structure")
 def structure(ag, args, u):
-    return type(args[0]) is Struct or type(args[0]) is Cons
+    t = args[0]  # Jason: an atom is no structure, the empty list is one
+    return (type(t) is Struct and bool(t.args or t.annots or t.neg)) or type(t) is Cons or t is NIL
 
 
 @internal_action(".literal")
@@ -103,14 +107,16 @@ def literal(ag, args, u):
 @internal_action(".term2string")
 def term2string(ag, args, u):
     a, b = args
+    if type(a) is not Var and type(b) is Str:
+        return str(a) == b.val
     if type(a) is not Var:
-        return unify(b, Str(str(a)), u)
-    if type(b) is Str:
-        try:
-            return unify(a, parse_term(b.val), u)
-        except AslSyntaxError as e:
-            raise IAError(f".term2string: {e}")
-    raise IAError(".term2string needs a term or a string", "wrong_arguments")
+        return unify(Str(str(a)), b, u)
+    text = b.val if type(b) is Str else str(b)
+    try:
+        return unify(a, parse_term(text), u)
+    except AslSyntaxError:
+        # Jason: text that is not a term becomes an atom of that text
+        return unify(a, Struct(text), u)
 
 
 @internal_action(".random")
@@ -149,12 +155,7 @@ def add_nested_source(ag, args, u):
 
 
 def _nested(t, src):
-    if type(t) is Struct:
-        return t.add_annots([Struct("source", (src,))])
-    items = list_items(t)
-    if items is not None:
-        return make_list([_nested(x, src) for x in items])
-    return t
+    return nested_source(t, src)
 
 
 @internal_action(".remove_source_annot")
@@ -164,6 +165,10 @@ def remove_source_annot(ag, args, u):
 
 
 def _unsourced(t):
+    if isinstance(t, PlanTerm) and t.plan is not None and t.plan.label is not None:
+        p = t.plan
+        label = _unsourced(p.label)
+        return PlanTerm(plan=Plan(label, p.trigger, p.context, p.body, p.source, p.line, p.src_line))
     if type(t) is Struct:
         return t.with_annots(tuple(a for a in t.annots
                                    if not (type(a) is Struct and a.functor == "source")))
@@ -178,6 +183,8 @@ def abolish(ag, args, u):
     from ..semantics.circumstance import Event
     from ..syntax.plans import Rule, Trigger
     pat = args[0]
+    if type(pat) is not Struct:
+        return True  # Jason: nothing in the belief base matches a formula
     for b in list(ag.bb.candidates(pat)):
         if type(b) is Rule:
             continue

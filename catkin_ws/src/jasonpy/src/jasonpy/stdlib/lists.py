@@ -2,12 +2,14 @@
 from __future__ import annotations
 
 import functools
+import re
 
 from ..semantics.logic import solve
 from ..semantics.reasoning_cycle import IAError
 from ..semantics.unifier import capply, unify
 from ..syntax.terms import NIL, Num, Str, Var, compare, list_items, make_list
 from . import internal_action
+from .containers import QueueTerm, SetTerm, size
 
 _key = functools.cmp_to_key(compare)
 
@@ -50,7 +52,7 @@ def count(ag, args, u):
 @internal_action(".member")
 def member(ag, args, u):
     elem, lst = args
-    for x in _items(lst):
+    for x in (lst.items if type(lst) in (SetTerm, QueueTerm) else _items(lst)):
         u2 = dict(u)
         if unify(elem, x, u2):
             yield u2
@@ -59,15 +61,23 @@ def member(ag, args, u):
 @internal_action(".length")
 def length(ag, args, u):
     t = args[0]
-    n = len(t.val) if type(t) is Str else len(_items(t))
+    n = len(t.val) if type(t) is Str else size(t)
+    if n is None:
+        n = len(_items(t))
     return unify(args[1], Num(n), u)
 
 
 @internal_action(".concat")
 def concat(ag, args, u):
     *ins, out = args
-    if all(type(a) is Str for a in ins):
-        return unify(out, Str("".join(a.val for a in ins)), u)
+    if not ins:
+        raise IAError(".concat needs at least one argument and a result", "wrong_arguments")
+    if list_items(ins[0]) is None:
+        # Jason: anything but a list first makes a string of the plain text of every argument
+        from .strings import plain
+        if type(out) is not Str and type(out) is not Var:
+            out = Str(str(out))
+        return unify(Str("".join(plain(a) for a in ins)), out, u)
     res = []
     for a in ins:
         res.extend(_items(a))
@@ -127,11 +137,43 @@ def reverse(ag, args, u):
 
 @internal_action(".delete")
 def delete(ag, args, u):
-    what, lst, out = args
-    if type(what) is Num and type(lst) is not Var and list_items(lst) is not None and False:
-        pass
-    res = [x for x in _items(lst) if not unify(what, x, dict(u))]
-    return unify(out, make_list(res), u)
+    if len(args) not in (3, 4):
+        raise IAError(".delete needs 3 or 4 arguments", "wrong_arguments")
+    if type(args[0]) is Num:
+        start = int(args[0].val)
+        end, rest = start + 1, args[1:]
+        if len(args) == 4 and type(args[1]) is Num:
+            end, rest = int(args[1].val), args[2:]
+        src, out = rest[0], rest[1]
+        if type(src) is Str:
+            s = src.val
+            return unify(out, Str(s[:start] + s[end:]) if 0 <= start <= end <= len(s) else src, u)
+        if list_items(src) is not None:
+            items = list_items(src)
+            return unify(out, make_list([x for k, x in enumerate(items) if k < start or k >= end]), u)
+    what, lst, out = args[0], args[1], args[2]
+    if type(what) is Str:
+        # Jason: a string is a regular expression taken out of the other argument's text
+        text = lst.val if type(lst) is Str else str(lst)
+        return unify(out, Str(re.sub(what.val, "", text)), u)
+    if list_items(lst) is None:
+        raise IAError(f"incorrect use of .delete: {lst} is not a list", "wrong_arguments")
+    return unify(out, make_list(_delete_matches(what, _items(lst), u)), u)
+
+
+def _delete_matches(what, items, u):
+    # Jason's loop keeps the bindings of the first match, so `f(_)` then deletes only f(1)s
+    state = dict(u)
+    first = True
+    keep = []
+    for x in items:
+        trial = dict(state)
+        if unify(what, x, trial):
+            if first:
+                state, first = trial, False
+        else:
+            keep.append(x)
+    return keep
 
 
 @internal_action(".union")
@@ -157,11 +199,15 @@ def difference(ag, args, u):
 def sublist(ag, args, u):
     sub, lst = args
     items = _items(lst)
-    for i in range(len(items) + 1):
-        for j in range(len(items), i - 1, -1):
+    # Jason's order: every non-empty prefix of each suffix, longest first, and [] once at the end
+    for i in range(len(items)):
+        for j in range(len(items), i, -1):
             u2 = dict(u)
             if unify(sub, make_list(items[i:j]), u2):
                 yield u2
+    u2 = dict(u)
+    if unify(sub, NIL, u2):
+        yield u2
 
 
 @internal_action(".prefix")

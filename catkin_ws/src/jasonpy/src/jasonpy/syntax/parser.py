@@ -10,11 +10,12 @@ from .lexer import AslSyntaxError, Token, error_at, tokenize
 from .plans import (ACHIEVE, ACHIEVE_NF, ACTION, ADD_BEL, ADD_BEL_BEGIN, ADD_BEL_END, ADD_BEL_NF,
                     BodyStep, CONSTRAINT, DEL_ADD_BEL, DEL_BEL, DEL_BEL_NF, FOR, IF, INTERNAL, Plan,
                     Program, Rule, TEST, Trigger, VAR_STEP, WHILE)
-from .terms import (Arith, Cons, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term, Var, merge_annots)
+from .terms import (AnnVar, Arith, Cons, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term, Var, merge_annots)
 
 _anon = itertools.count(1)
 _REL_OPS = ("==", "\\==", "=..", "=", "<=", ">=", "<", ">")
 _KEYWORDS_EXPR = {"div", "mod", "not"}
+_KEYWORDS_STATEMENT = {"if", "elif", "else", "for", "while"}
 # A name written as a bare atom (Jason's ATOM token without dots or quotes), and the words the
 # grammar keeps for itself, which do not read back as plain atoms everywhere.
 PLAIN_NAME = r"[a-z][A-Za-z0-9_]*"
@@ -147,15 +148,18 @@ class Parser:
             if type(label) is not Struct:
                 raise self.err(first, "a plan label must be a literal")
         trig = self.trigger()
+        src_line = self.line_of(first) if label is not None else self.line_of(self.peek())
         ctx = None
         if self.is_op(":"):
             self.next()
             ctx = self.log_expr()
         body: Tuple[BodyStep, ...] = ()
         if self.is_op("<-"):
-            self.next()
+            arrow = self.next()
+            if self.is_op(".") or self.is_op("}"):
+                raise self.err(arrow, "a plan body is expected after '<-'")
             body = tuple(self.body(terminators=(".", "}")))
-        return Plan(label, trig, ctx, body, line=self.line_of(first), file=self.file)
+        return Plan(label, trig, ctx, body, line=self.line_of(first), src_line=src_line, file=self.file)
 
     def trigger(self) -> Trigger:
         t = self.next()
@@ -244,6 +248,12 @@ class Parser:
             return BodyStep(VAR_STEP, f, None, line), False
         if type(f) in (Rel, Log):
             return BodyStep(CONSTRAINT, f, None, line), False
+        if type(f) is Cons or f is NIL or type(f) is PlanTerm:
+            # Jason runs a list or a plan term written as a step as an action ({a} as a)
+            if type(f) is PlanTerm and f.body is not None and len(f.body) == 1 \
+                    and f.body[0].kind == ACTION:
+                f = f.body[0].term
+            return BodyStep(ACTION, f, None, line), False
         raise self.err(t, f"'{f}' cannot be a plan body formula")
 
     def else_part(self):
@@ -282,6 +292,8 @@ class Parser:
             nxt = self.peek(1)
             if not (nxt.kind == "op" and nxt.text in (")", ",", ".", ";", "]", "&", "|", ":-", "<-")):
                 self.next()
+                if self.peek().kind == "atom" and self.peek().text == "not":
+                    raise self.err(self.peek(), "unexpected 'not' after 'not' (write not (not F))")
                 return Log("not", self.not_expr(), None)
         return self.rel_expr()
 
@@ -379,7 +391,10 @@ class Parser:
         tail: Term = NIL
         if self.is_op("|"):
             self.next()
+            where = self.peek()
             tail = self.and_expr()
+            if type(tail) is not Var and type(tail) is not Cons and tail is not NIL:
+                raise self.err(where, f"the tail of a list must be a list or a variable, not '{tail}'")
         self.expect("]")
         out = tail
         for x in reversed(items):
@@ -411,6 +426,21 @@ class Parser:
     def term(self) -> Term:
         return self.log_expr()
 
+    def annotations(self) -> Tuple[Term, ...]:
+        """`[a, b(X)]` after a literal or a variable (sorted, duplicates merged)."""
+        self.next()
+        annots: Tuple[Term, ...] = ()
+        if not self.is_op("]"):
+            al = [self.and_expr()]
+            while self.is_op(","):
+                self.next()
+                al.append(self.and_expr())
+            if self.is_op("|"):
+                raise self.err(self.peek(), "annotation tails are not supported")
+            annots = merge_annots((), al)
+        self.expect("]")
+        return annots
+
     def literal(self) -> Term:
         neg = False
         if self.is_op("~"):
@@ -424,12 +454,17 @@ class Parser:
                 raise self.namespace_error(t)
             v = Var(f"_{next(_anon)}") if t.text == "_" else Var(t.text)
             if self.is_op("["):
-                raise self.err(self.peek(), "annotations on a variable are not supported")
+                annots = self.annotations()
+                return AnnVar(v.name, annots) if annots else v
             return v
         if t.kind not in ("atom", "ia"):
             raise self.err(t, f"expected a literal but found {self.describe(t)}")
         functor = t.text
         if t.kind == "atom" and functor in _KEYWORDS_EXPR and not self.is_op("("):
+            raise self.err(t, f"unexpected keyword '{functor}'")
+        if t.kind == "atom" and (functor in _KEYWORDS_STATEMENT or
+                                 (functor in ("true", "false") and self.is_op("("))):
+            # Jason's grammar has these words only as statements (or as the constants true/false)
             raise self.err(t, f"unexpected keyword '{functor}'")
         if self.is_op("::"):
             # only the default namespace exists here: `default::p` is `p`, any other is refused
@@ -446,19 +481,21 @@ class Parser:
                 al.append(self.term())
             self.expect(")")
             args = tuple(al)
-        annots: Tuple[Term, ...] = ()
-        if self.is_op("["):
-            self.next()
-            if not self.is_op("]"):
-                al = [self.term()]
-                while self.is_op(","):
-                    self.next()
-                    al.append(self.term())
-                if self.is_op("|"):
-                    raise self.err(self.peek(), "annotation tails are not supported")
-                annots = merge_annots((), al)
-            self.expect("]")
+        annots: Tuple[Term, ...] = self.annotations() if self.is_op("[") else ()
+        if not args and not annots and "." in functor and not neg:
+            func0 = _function_of_no_arguments(functor)
+            if func0 is not None:
+                return func0
         return Struct(functor, args, annots, neg)
+
+
+def _function_of_no_arguments(name: str):
+    """`math.pi`, `math.e`, `math.random`, `system.time`: evaluated wherever they stand, as in Jason."""
+    from .. import stdlib  # noqa: F401  (the functions register themselves)
+    from ..semantics.unifier import ARITH_FUNCS, FUNC0
+    if (name, 0) in ARITH_FUNCS:
+        return Arith(FUNC0, Struct(name))
+    return None
 
 
 def parse_program(text: str, file: str = "<text>") -> Program:
