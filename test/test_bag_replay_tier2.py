@@ -36,7 +36,12 @@ def _bus(uri: str, node: str):
     code, _, node_uri = xmlrpc.client.ServerProxy(uri).lookupNode("/pytest", node)
     if code != 1:
         return set()
-    code, _, info = xmlrpc.client.ServerProxy(node_uri).getBusInfo("/pytest")
+    try:
+        code, _, info = xmlrpc.client.ServerProxy(node_uri).getBusInfo("/pytest")
+    except OSError:
+        # a node of that name from an earlier test that died unregistered: the master still has
+        # its URI until this test's node of the same name registers
+        return set()
     return {(c[2], c[1], c[4]) for c in info if len(c) > 5 and c[5]} if code == 1 else set()
 
 
