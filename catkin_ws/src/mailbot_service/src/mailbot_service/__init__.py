@@ -1,0 +1,1 @@
+"""The mail service: a durable request queue (SQLite) and the dispatcher that hands requests to robots."""

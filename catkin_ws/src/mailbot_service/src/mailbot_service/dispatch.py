@@ -1,0 +1,387 @@
+"""The dispatcher's decisions, on plain data: which robot gets which request, and what to tell it.
+
+Every event (a request, a cancel, a robot's report or progress, the clock) goes through one method
+that first commits each state change to the store, then returns the messages to send (`Send`) for
+the node to publish. Nothing here talks to ROS, so it is tested on a real SQLite file alone.
+
+Choice (issue 15): the oldest urgent request first, else the oldest; among the idle robots whose
+battery covers the trip (robot -> sender -> receiver -> nearest dock, at `drain_per_cost` of charge
+per unit of A* cost, plus `reserve`), the one with the least A* cost. When none covers it, idle
+robots go to charge first, each at the nearest free dock (one robot per dock).
+"""
+from __future__ import annotations
+
+import heapq
+from dataclasses import dataclass, field
+from typing import Dict, Iterable, List, Optional, Sequence, Tuple
+
+from jasonpy import wire
+
+from mailbot_perception.maps import Map
+
+from .model import MAX_ATTEMPTS, TERMINAL, WITH_ROBOT, Priority, Request, ServiceError, State
+from .routes import RouteCosts
+from .store import RequestStore
+
+MISSION = "collectAndDeliverMail"
+
+
+@dataclass(frozen=True)
+class Send:
+    """One message for a robot's inbox: performative and a ground literal (jasonpy.wire text)."""
+    robot: str
+    performative: str
+    content: str
+
+
+@dataclass(frozen=True)
+class Config:
+    robot_timeout: float = 60.0     # s without any report before a robot is marked lost
+    drain_per_cost: float = 0.02    # charge ratio used per unit of A* cost
+    reserve: float = 0.15           # charge ratio left when the trip (and the way to a dock) is done
+    speed: float = 0.25             # A* cost units per second, for the estimated times
+    max_attempts: int = MAX_ATTEMPTS
+
+    def __post_init__(self) -> None:
+        for name in ("robot_timeout", "drain_per_cost", "speed"):
+            if not getattr(self, name) > 0:
+                raise ServiceError(f"{name} must be > 0, not {getattr(self, name)}")
+        if not 0 <= self.reserve < 1:
+            raise ServiceError(f"reserve must be in [0, 1), not {self.reserve}")
+        if self.max_attempts < 1:
+            raise ServiceError(f"max_attempts must be >= 1, not {self.max_attempts}")
+
+
+@dataclass
+class Robot:
+    name: str
+    last_seen: float
+    post: Optional[str] = None
+    battery: Optional[float] = None
+    lost: bool = False
+    request: Optional[int] = None          # the request it holds
+    charging_at: Optional[str] = None      # the dock the dispatcher sent it to
+    foreign: Optional[Tuple[str, str]] = None   # a mission it runs that is not the service's
+    reconciled: bool = True                # False until it said what it is doing (after a restart)
+
+    @property
+    def available(self) -> bool:
+        return (not self.lost and self.reconciled and self.request is None and self.charging_at is None
+                and self.foreign is None and self.post is not None and self.battery is not None)
+
+
+class Dispatcher:
+    def __init__(self, store: RequestStore, map_: Map, robots: Sequence[str], config: Config, now: float) -> None:
+        if not robots:
+            raise ServiceError("the fleet is empty: give at least one robot name")
+        if len(set(robots)) != len(robots):
+            raise ServiceError(f"robot names given twice: {list(robots)}")
+        for name in robots:
+            if not wire.is_atom_name(name):
+                raise ServiceError(f"robot name {name!r} is not an AgentSpeak atom (the agent's name)")
+        self.store, self.map, self.config = store, map_, config
+        self.costs = RouteCosts(map_)
+        self.robots: Dict[str, Robot] = {n: Robot(n, now) for n in robots}
+        self.open: Dict[int, Request] = {}
+        self._queue: List[Tuple[Tuple[int, float, int], int]] = []
+        for r in store.all([s for s in State if s not in TERMINAL]):
+            self._load(r, now)
+
+    def _load(self, r: Request, now: float) -> None:
+        self.open[r.id] = r
+        if r.state is State.QUEUED:
+            heapq.heappush(self._queue, (r.queue_key(), r.id))
+            return
+        robot = self.robots.get(r.robot)
+        if robot is None:   # the fleet changed while the dispatcher was down
+            why = f"robot '{r.robot}' is no longer in the fleet"
+            if r.state is State.CARRYING:
+                self._move(r, State.FAILED, f"{why}; it has the mail", now, robot=None)
+            else:
+                self._requeue(r, why, now)
+            return
+        robot.request, robot.reconciled = r.id, False
+
+    # -- requests and cancels ------------------------------------------------------------------
+    def request(self, sender: str, receiver: str, requester: str, priority: Priority, now: float
+                ) -> Tuple[Request, List[Send]]:
+        """Store a new request (ServiceError for a bad one: nothing stored), then dispatch."""
+        for role, post in (("sender", sender), ("receiver", receiver)):
+            why = self.map.not_a_post(post)
+            if why:
+                raise ServiceError(f"{role}: {why}")
+        if sender == receiver:
+            raise ServiceError(f"sender and receiver are the same post ({sender})")
+        if not requester.strip():
+            raise ServiceError("requester must not be empty")
+        r = self.store.add(sender, receiver, requester, priority, now)
+        self._load(r, now)
+        return r, self.dispatch(now)
+
+    def cancel(self, rid: int, by: str, now: float) -> Tuple[Request, List[Send]]:
+        r = self.open.get(rid)
+        if r is None:
+            done = self.store.get(rid)
+            if done is None:
+                raise ServiceError(f"no request {rid}")
+            raise ServiceError(f"request {rid} is already {done.state.value}: nothing to cancel")
+        if r.returning:
+            raise ServiceError(f"request {rid} is already cancelled: its mail is on the way back to {r.sender}")
+        if r.state is State.QUEUED:
+            return self._move(r, State.CANCELLED, f"cancelled by {by} before it was assigned", now), []
+        robot = self.robots[r.robot]
+        stop = Send(robot.name, "unachieve", str(wire.literal(MISSION, r.sender, r.receiver)))
+        if r.state is State.CARRYING:
+            r = self._move(r, State.CARRYING, f"cancelled by {by} after pick-up: {robot.name} takes the mail "
+                                              f"back to {r.sender}", now, returning=True)
+            return r, [stop, Send(robot.name, "achieve", str(wire.literal(MISSION, r.sender, r.sender)))]
+        r = self._move(r, State.CANCELLED, f"cancelled by {by} before pick-up: {robot.name} is free", now)
+        robot.request = None
+        return r, [stop] + self.dispatch(now)
+
+    # -- what the robots report ----------------------------------------------------------------
+    def _robot(self, name: str) -> Robot:
+        robot = self.robots.get(name)
+        if robot is None:
+            raise ServiceError(f"unknown robot '{name}'; the fleet is {', '.join(self.robots)}")
+        return robot
+
+    def robot_seen(self, name: str, now: float, post: Optional[str] = None, battery: Optional[float] = None
+                   ) -> List[Send]:
+        """Any sign of life; with its post point or its charge ratio when the report has them."""
+        robot = self._robot(name)
+        if post is not None:
+            why = self.map.not_a_post(post)
+            if why:
+                raise ServiceError(f"robot '{name}' reports post {why}")
+            robot.post = post
+        if battery is not None:
+            if not 0.0 <= battery <= 1.0:
+                raise ServiceError(f"robot '{name}' reports a charge ratio of {battery}, not in [0, 1]")
+            robot.battery = battery
+        robot.last_seen = now
+        if robot.lost:
+            robot.lost = False
+            if robot.request is not None:
+                robot.reconciled = False   # it holds the mail: ask what it knows before going on
+        return self.dispatch(now)
+
+    def needs_reconcile(self) -> List[str]:
+        """Robots that hold a request and have not said yet what they are doing (ask them)."""
+        return [r.name for r in self.robots.values() if not r.reconciled and not r.lost]
+
+    def reconcile(self, name: str, mission: Optional[Tuple[str, str]], have_mail: bool, now: float) -> List[Send]:
+        """What a robot reports it is doing (its mailMission, haveMail), after a restart of either side.
+
+        A robot busy with its request keeps it; one that lost it (its reasoner restarted) is sent it
+        again, with `tell haveMail` when the mail was already on board."""
+        robot = self._robot(name)
+        robot.reconciled, robot.last_seen = True, now
+        r = self.open.get(robot.request) if robot.request is not None else None
+        if r is None:
+            robot.foreign = mission
+            return self.dispatch(now)
+        sends: List[Send] = []
+        if mission == (r.sender, r.destination):
+            if have_mail and r.state is not State.CARRYING:
+                self._move(r, State.CARRYING, f"{name} reports the mail on board", now)
+        else:
+            if mission is not None:   # a mission of someone else's: stop it, ours comes first
+                sends.append(Send(name, "unachieve", str(wire.literal(MISSION, *mission))))
+            on_board = have_mail or r.state is State.CARRYING
+            state = State.CARRYING if on_board else r.state
+            r = self._move(r, state, f"re-sent to {name}, which had lost it"
+                                     + (" (the mail is on board)" if on_board else ""), now)
+            sends += self._mission_messages(name, r, on_board)
+        return sends + self.dispatch(now)
+
+    def mission_started(self, name: str, sender: str, receiver: str, now: float) -> List[Send]:
+        robot = self._robot(name)
+        robot.last_seen = now
+        r = self._held(robot)
+        if r is not None and r.state is State.ASSIGNED and (sender, receiver) == (r.sender, r.destination):
+            self._move(r, State.COLLECTING, f"{name} took the mission", now)
+        return []
+
+    def mail_collected(self, name: str, sender: str, now: float) -> List[Send]:
+        robot = self._robot(name)
+        robot.last_seen = now
+        r = self._held(robot)
+        if r is not None and r.state in (State.ASSIGNED, State.COLLECTING) and sender == r.sender:
+            eta = now + self.costs.cost(r.sender, r.destination) / self.config.speed
+            self._move(r, State.CARRYING, f"{name} collected the mail at {sender}", now,
+                       eta_pickup=now, eta_delivery=eta)
+        return []
+
+    def mail_delivered(self, name: str, post: str, now: float) -> List[Send]:
+        robot = self._robot(name)
+        robot.last_seen = now
+        if robot.foreign is not None and post == robot.foreign[1]:
+            robot.foreign = None
+            return self.dispatch(now)
+        r = self._held(robot)
+        if r is None or post != r.destination:
+            return []
+        if r.returning:
+            self._move(r, State.CANCELLED, f"{name} brought the mail back to {post}", now, eta_delivery=now)
+        else:
+            self._move(r, State.DELIVERED, f"{name} delivered the mail to {post}", now, eta_delivery=now)
+        robot.request = None
+        return self.dispatch(now)
+
+    def mission_failed(self, name: str, reason: str, now: float) -> List[Send]:
+        """The robot reports its mission failed: reassigned (the same robot if it has the mail), at most
+        max_attempts assignments in all, then the request is failed with the reason."""
+        robot = self._robot(name)
+        robot.last_seen = now
+        r = self._held(robot)
+        if r is None:
+            return []
+        if r.attempts >= self.config.max_attempts:
+            self._move(r, State.FAILED, f"{name}: {reason}; gave up after {r.attempts} attempts", now)
+            robot.request = None
+            return self.dispatch(now)
+        if r.state is State.CARRYING:
+            r = self._move(r, State.CARRYING, f"{name}: {reason}; re-sent (the mail is on board)", now,
+                           attempts=r.attempts + 1)
+            return self._mission_messages(name, r, True)
+        robot.request = None
+        self._requeue(r, f"{name}: {reason}; to be reassigned", now)
+        return self.dispatch(now)
+
+    def charged(self, name: str, now: float) -> List[Send]:
+        """The robot left its dock charged."""
+        robot = self._robot(name)
+        robot.charging_at, robot.last_seen = None, now
+        return self.dispatch(now)
+
+    def tick(self, now: float) -> List[Send]:
+        """Marks robots silent for robot_timeout lost; their requests without the mail on board are reassigned."""
+        for robot in self.robots.values():
+            if robot.lost or now - robot.last_seen <= self.config.robot_timeout:
+                continue
+            robot.lost = True
+            robot.charging_at = None
+            r = self._held(robot)
+            if r is None:
+                continue
+            why = f"{robot.name} silent for {now - robot.last_seen:.0f} s (lost)"
+            if r.state is State.CARRYING:
+                self._move(r, State.CARRYING, f"{why}; the mail is on board: waiting for it to report again", now)
+                continue
+            robot.request = None
+            if r.attempts >= self.config.max_attempts:
+                self._move(r, State.FAILED, f"{why}; gave up after {r.attempts} attempts", now)
+            else:
+                self._requeue(r, f"{why}; to be reassigned", now)
+        return self.dispatch(now)
+
+    def _held(self, robot: Robot) -> Optional[Request]:
+        return self.open.get(robot.request) if robot.request is not None else None
+
+    # -- choosing --------------------------------------------------------------------------------
+    def dispatch(self, now: float) -> List[Send]:
+        """Assign queued requests, head first, while an idle robot can take the head."""
+        sends: List[Send] = []
+        while True:
+            head = self._head()
+            idle = [r for r in self.robots.values() if r.available]
+            if head is None or not idle:
+                return sends
+            decision = self.choose(head, idle)
+            if decision is None:
+                heapq.heappop(self._queue)
+                self._move(head, State.FAILED, "no robot's full battery covers this trip "
+                                               f"({head.sender} -> {head.receiver}) with the reserve", now)
+                continue
+            robot, charge_dock = decision
+            if robot is None:
+                return sends   # nobody covers it and every dock is taken: wait
+            if charge_dock is not None:
+                robot.charging_at = charge_dock
+                sends += [Send(robot.name, "tell", str(wire.literal("dockStation", charge_dock))),
+                          Send(robot.name, "achieve", "chargeBattery")]
+                continue
+            heapq.heappop(self._queue)
+            sends += self._assign(head, robot, now)
+
+    def choose(self, r: Request, idle: Sequence[Robot]) -> Optional[Tuple[Optional[Robot], Optional[str]]]:
+        """(robot, None) to assign; (robot, dock) to send it charging first; (None, None) to wait;
+        None when no robot could ever do the trip."""
+        trip = self.costs.cost(r.sender, r.destination)
+        after = self._to_dock(r.destination)
+        full_need = self.config.drain_per_cost * (trip + after) + self.config.reserve
+        best: Optional[Tuple[float, str, Robot]] = None
+        cheapest: Optional[Tuple[float, str, Robot]] = None
+        for robot in idle:
+            cost = self.costs.cost(robot.post, r.sender) + trip
+            need = self.config.drain_per_cost * (cost + after) + self.config.reserve
+            key = (cost, robot.name, robot)
+            if robot.battery >= need and (best is None or key[:2] < best[:2]):
+                best = key
+            if cheapest is None or key[:2] < cheapest[:2]:
+                cheapest = key
+        if best is not None:
+            return best[2], None
+        if full_need > 1.0 + 1e-9:
+            return None
+        robot = cheapest[2]
+        dock = self.costs.nearest(robot.post, self._free_docks())
+        return (robot, dock) if dock is not None else (None, None)
+
+    def _to_dock(self, post: str) -> float:
+        if not self.map.docks:
+            return 0.0
+        return min(self.costs.cost(post, d) for d in self.map.docks)
+
+    def _free_docks(self) -> List[str]:
+        taken = {r.charging_at for r in self.robots.values()}
+        return [d for d in self.map.docks if d not in taken]
+
+    def _head(self) -> Optional[Request]:
+        while self._queue:
+            rid = self._queue[0][1]
+            r = self.open.get(rid)
+            if r is not None and r.state is State.QUEUED:
+                return r
+            heapq.heappop(self._queue)   # cancelled or assigned since it was pushed
+        return None
+
+    def _assign(self, r: Request, robot: Robot, now: float) -> List[Send]:
+        to_sender = self.costs.cost(robot.post, r.sender) / self.config.speed
+        pickup = now + to_sender
+        r = self._move(r, State.ASSIGNED, f"assigned to {robot.name} (at {robot.post}, battery {robot.battery:.2f}), "
+                                          f"attempt {r.attempts + 1}", now, robot=robot.name,
+                       attempts=r.attempts + 1, eta_pickup=pickup,
+                       eta_delivery=pickup + self.costs.cost(r.sender, r.destination) / self.config.speed)
+        robot.request = r.id
+        return self._mission_messages(robot.name, r, False)
+
+    def _mission_messages(self, name: str, r: Request, have_mail: bool) -> List[Send]:
+        sends = []
+        free = self._free_docks() or list(self.map.docks)
+        dock = self.costs.nearest(r.destination, free)
+        if dock is not None:
+            sends.append(Send(name, "tell", str(wire.literal("dockStation", dock))))
+        if have_mail:
+            sends.append(Send(name, "tell", "haveMail"))
+        sends.append(Send(name, "achieve", str(wire.literal(MISSION, r.sender, r.destination))))
+        return sends
+
+    # -- state changes: committed first --------------------------------------------------------
+    def _requeue(self, r: Request, reason: str, now: float) -> Request:
+        r = self._move(r, State.QUEUED, reason, now, robot=None, eta_pickup=None, eta_delivery=None)
+        heapq.heappush(self._queue, (r.queue_key(), r.id))
+        return r
+
+    def _move(self, r: Request, state: State, reason: str, now: float, **changes) -> Request:
+        new = r.moved(state, reason, now, **changes)
+        self.store.save(new)
+        if new.finished:
+            self.open.pop(new.id, None)
+        else:
+            self.open[new.id] = new
+        return new
+
+    def queued(self) -> int:
+        return sum(1 for r in self.open.values() if r.state is State.QUEUED)

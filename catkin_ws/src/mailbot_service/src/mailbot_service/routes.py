@@ -1,0 +1,32 @@
+"""Trip costs for the dispatcher, from the navigator's own A* (mailbot_perception.navigation).
+
+The cost of a route is the sum of its edges' map costs, the quantity A* minimises. Costs are
+cached per (from, to): a map is fixed while the dispatcher runs, so each pair is planned once.
+"""
+from __future__ import annotations
+
+from typing import Dict, Iterable, Optional, Tuple
+
+from mailbot_perception.maps import Map
+from mailbot_perception.navigation import plan_route
+
+
+class RouteCosts:
+    def __init__(self, map_: Map) -> None:
+        self.map = map_
+        self._cache: Dict[Tuple[str, str], float] = {}
+
+    def cost(self, start: str, goal: str) -> float:
+        """The A* route cost from start to goal (0 when they are the same post); UnknownPost for a name off the map."""
+        key = (start, goal)
+        found = self._cache.get(key)
+        if found is None:
+            route = plan_route(self.map, start, goal)
+            found = sum(self.map.edge(a, b).cost for a, b in zip(route, route[1:]))
+            self._cache[key] = self._cache[(goal, start)] = found   # edges are undirected
+        return found
+
+    def nearest(self, start: str, candidates: Iterable[str]) -> Optional[str]:
+        """The candidate post cheapest to reach from start (ties by name), None when there is none."""
+        best = min(((self.cost(start, c), c) for c in candidates), default=None)
+        return best[1] if best else None
