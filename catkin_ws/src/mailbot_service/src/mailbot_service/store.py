@@ -24,7 +24,7 @@ CREATE TABLE requests (
     sender TEXT NOT NULL, receiver TEXT NOT NULL, requester TEXT NOT NULL,
     priority TEXT NOT NULL, created REAL NOT NULL, updated REAL NOT NULL, state TEXT NOT NULL,
     robot TEXT, attempts INTEGER NOT NULL DEFAULT 0, eta_pickup REAL, eta_delivery REAL,
-    returning INTEGER NOT NULL DEFAULT 0
+    back_to_sender INTEGER NOT NULL DEFAULT 0
 );
 CREATE TABLE history (
     request_id INTEGER NOT NULL REFERENCES requests(id), seq INTEGER NOT NULL,
@@ -34,7 +34,7 @@ CREATE TABLE history (
 CREATE INDEX requests_open ON requests(state);
 """
 _COLUMNS = ("id", "sender", "receiver", "requester", "priority", "created", "updated", "state", "robot",
-            "attempts", "eta_pickup", "eta_delivery", "returning")
+            "attempts", "eta_pickup", "eta_delivery", "back_to_sender")
 
 
 class StoreError(Exception):
@@ -128,7 +128,7 @@ class RequestStore:
         with self._lock, self._transaction():
             cur = self._db.execute(
                 "UPDATE requests SET updated=?, state=?, robot=?, attempts=?, eta_pickup=?, eta_delivery=?, "
-                "returning=? WHERE id=?",
+                "back_to_sender=? WHERE id=?",
                 (request.updated, request.state.value, request.robot, request.attempts, request.eta_pickup,
                  request.eta_delivery, int(request.returning), request.id))
             if cur.rowcount != 1:

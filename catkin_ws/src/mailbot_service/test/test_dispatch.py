@@ -1,0 +1,278 @@
+"""The dispatcher's decisions on a real store file and the project's real maps (A* costs from mailbot_perception)."""
+import pytest
+
+from mailbot_perception.maps import load_map, maps_dir
+from mailbot_service.dispatch import Config, Dispatcher, Send
+from mailbot_service.model import Priority, ServiceError, State
+from mailbot_service.store import RequestStore
+
+URGENT, NORMAL = Priority.URGENT, Priority.NORMAL
+
+
+@pytest.fixture
+def analogue():
+    return load_map(maps_dir() / "analogue.yaml")
+
+
+@pytest.fixture
+def tunnels():
+    return load_map(maps_dir() / "tunnels.yaml")
+
+
+@pytest.fixture
+def db(tmp_path):
+    return tmp_path / "requests.db"
+
+
+def make(db, map_, robots=("mailbot1",), **config):
+    return Dispatcher(RequestStore(db), map_, list(robots), Config(**config), now=0.0)
+
+
+def achieves(sends, robot=None):
+    return [s.content for s in sends if s.performative == "achieve" and (robot is None or s.robot == robot)]
+
+
+def test_bad_requests_are_refused_and_nothing_is_stored(db, analogue):
+    d = make(db, analogue)
+    with pytest.raises(ServiceError, match="sender: 'lab' is not a post of map 'analogue'; valid posts: post1"):
+        d.request("lab", "post4", "u", NORMAL, 1.0)
+    with pytest.raises(ServiceError, match="same post"):
+        d.request("post4", "post4", "u", NORMAL, 1.0)
+    with pytest.raises(ServiceError, match="requester"):
+        d.request("post1", "post4", " ", NORMAL, 1.0)
+    assert d.store.all() == []
+
+
+def test_assignment_sends_dock_then_mission_to_the_robot(db, analogue):
+    d = make(db, analogue)
+    d.robot_seen("mailbot1", 1.0, post="post1", battery=0.9)
+    r, sends = d.request("post1", "post4", "alice", NORMAL, 2.0)
+    assert sends == [Send("mailbot1", "tell", "dockStation(post5)"),
+                     Send("mailbot1", "achieve", "collectAndDeliverMail(post1,post4)")]
+    stored = d.store.get(r.id)
+    assert (stored.state, stored.robot, stored.attempts) == (State.ASSIGNED, "mailbot1", 1)
+    assert stored.eta_pickup == 2.0 and stored.eta_delivery == pytest.approx(2.0 + 3 / Config().speed)
+
+
+def test_progress_moves_the_request_to_delivered_with_its_history(db, analogue):
+    d = make(db, analogue)
+    d.robot_seen("mailbot1", 1.0, post="post2", battery=0.9)
+    r, _ = d.request("post1", "post4", "alice", NORMAL, 2.0)
+    d.mission_started("mailbot1", "post1", "post4", 3.0)
+    d.mail_collected("mailbot1", "post1", 4.0)
+    assert d.store.get(r.id).state is State.CARRYING
+    d.mail_delivered("mailbot1", "post3", 5.0)   # a milestone of some other post: no change
+    assert d.store.get(r.id).state is State.CARRYING
+    d.mail_delivered("mailbot1", "post4", 6.0)
+    done = d.store.get(r.id)
+    assert [t.state for t in done.history] == [State.QUEUED, State.ASSIGNED, State.COLLECTING, State.CARRYING,
+                                               State.DELIVERED]
+    assert done.history[-1].reason == "mailbot1 delivered the mail to post4"
+    assert d.robots["mailbot1"].request is None
+
+
+def test_urgent_first_then_oldest(db, analogue):
+    d = make(db, analogue)   # the robot has not reported yet: requests queue up
+    a, _ = d.request("post1", "post2", "u", NORMAL, 1.0)
+    b, _ = d.request("post2", "post3", "u", NORMAL, 2.0)
+    c, _ = d.request("post3", "post4", "u", URGENT, 3.0)
+    order = []
+    sends = d.robot_seen("mailbot1", 4.0, post="post1", battery=1.0)
+    for _ in range(3):
+        order.append(achieves(sends)[0])
+        rid = d.robots["mailbot1"].request
+        req = d.open[rid]
+        sends = d.mail_delivered("mailbot1", req.receiver, 10.0)
+    assert order == ["collectAndDeliverMail(post3,post4)", "collectAndDeliverMail(post1,post2)",
+                     "collectAndDeliverMail(post2,post3)"]
+
+
+def test_least_cost_robot_among_those_whose_battery_covers_the_trip(db, tunnels):
+    d = make(db, tunnels, robots=("near", "far"))
+    d.robot_seen("near", 1.0, post="t01", battery=0.9)
+    d.robot_seen("far", 1.0, post="t46", battery=0.9)
+    _, sends = d.request("mailroom", "t02", "u", NORMAL, 2.0)
+    assert achieves(sends, "near") and not achieves(sends, "far")
+
+
+def test_robot_whose_battery_does_not_cover_the_trip_is_passed_over(db, tunnels):
+    d = make(db, tunnels, robots=("near", "far"), drain_per_cost=0.01, reserve=0.15)
+    # near needs 0.01 * (3.5 + 13.5 + 8 to the dock t24) + 0.15 = 0.40; far needs 0.62 and has it
+    d.robot_seen("near", 1.0, post="t01", battery=0.3)
+    d.robot_seen("far", 1.0, post="t46", battery=1.0)
+    _, sends = d.request("mailroom", "t02", "u", NORMAL, 2.0)
+    assert achieves(sends, "far") and not achieves(sends, "near")
+
+
+def test_no_robot_covers_it_so_the_cheapest_charges_first_at_the_nearest_free_dock(db, tunnels):
+    d = make(db, tunnels, robots=("a", "b"))
+    d.robot_seen("a", 1.0, post="t23", battery=0.2)
+    d.robot_seen("b", 1.0, post="t45", battery=0.2)
+    r, sends = d.request("t34", "t44", "u", NORMAL, 2.0)
+    # a (t23) is the cheaper; its nearest dock is t24; b goes to the next free one, t46
+    assert sends == [Send("a", "tell", "dockStation(t24)"), Send("a", "achieve", "chargeBattery"),
+                     Send("b", "tell", "dockStation(t46)"), Send("b", "achieve", "chargeBattery")]
+    assert d.store.get(r.id).state is State.QUEUED
+    d.robot_seen("a", 50.0, post="t24", battery=1.0)
+    sends = d.charged("a", 51.0)
+    assert achieves(sends, "a") == ["collectAndDeliverMail(t34,t44)"]
+
+
+def test_one_robot_per_dock(db, analogue):
+    d = make(db, analogue, robots=("a", "b"))
+    d.robot_seen("a", 1.0, post="post1", battery=0.1)
+    d.robot_seen("b", 1.0, post="post2", battery=0.1)
+    _, sends = d.request("post1", "post4", "u", NORMAL, 2.0)
+    # a (at the sender) is the cheaper and charges; the only dock is then taken: b waits
+    assert sends == [Send("a", "tell", "dockStation(post5)"), Send("a", "achieve", "chargeBattery")]
+    assert d.robot_seen("b", 3.0) == []
+
+
+def test_a_trip_no_full_battery_covers_is_failed_with_the_reason(db, analogue):
+    d = make(db, analogue, drain_per_cost=0.5)
+    d.robot_seen("mailbot1", 1.0, post="post1", battery=1.0)
+    r, sends = d.request("post1", "post4", "u", NORMAL, 2.0)
+    assert sends == []
+    assert d.store.get(r.id).state is State.FAILED
+    assert "no robot's full battery covers this trip" in d.store.get(r.id).history[-1].reason
+
+
+def test_failed_mission_is_reassigned_at_most_three_attempts(db, analogue):
+    d = make(db, analogue, robots=("a", "b"))
+    d.robot_seen("a", 1.0, post="post1", battery=1.0)
+    d.robot_seen("b", 1.0, post="post4", battery=1.0)
+    r, sends = d.request("post1", "post4", "u", NORMAL, 2.0)
+    robots = []
+    for attempt in range(3):
+        holder = d.store.get(r.id).robot
+        robots.append(holder)
+        d.mission_failed(holder, "goTo(post1) failed", 3.0 + attempt)
+    failed = d.store.get(r.id)
+    assert failed.state is State.FAILED and failed.attempts == 3
+    assert failed.history[-1].reason == f"{robots[-1]}: goTo(post1) failed; gave up after 3 attempts"
+    assert [t.state for t in failed.history].count(State.ASSIGNED) == 3
+    assert all(rb.request is None for rb in d.robots.values())
+
+
+def test_failure_with_the_mail_on_board_resends_to_the_same_robot(db, analogue):
+    d = make(db, analogue)
+    d.robot_seen("mailbot1", 1.0, post="post1", battery=1.0)
+    r, _ = d.request("post1", "post4", "u", NORMAL, 2.0)
+    d.mail_collected("mailbot1", "post1", 3.0)
+    sends = d.mission_failed("mailbot1", "lost the line", 4.0)
+    assert Send("mailbot1", "tell", "haveMail") in sends
+    assert achieves(sends) == ["collectAndDeliverMail(post1,post4)"]
+    assert d.store.get(r.id).state is State.CARRYING and d.store.get(r.id).attempts == 2
+
+
+def test_cancel_before_pickup_frees_the_robot_for_the_next_request(db, analogue):
+    d = make(db, analogue)
+    d.robot_seen("mailbot1", 1.0, post="post1", battery=1.0)
+    first, _ = d.request("post1", "post4", "u", NORMAL, 2.0)
+    second, _ = d.request("post2", "post3", "u", NORMAL, 3.0)
+    d.mission_started("mailbot1", "post1", "post4", 3.5)
+    cancelled, sends = d.cancel(first.id, "u", 4.0)
+    assert cancelled.state is State.CANCELLED
+    assert sends[0] == Send("mailbot1", "unachieve", "collectAndDeliverMail(post1,post4)")
+    assert achieves(sends) == ["collectAndDeliverMail(post2,post3)"]
+    assert d.store.get(second.id).robot == "mailbot1"
+
+
+def test_cancel_after_pickup_takes_the_mail_back_to_the_sender(db, analogue):
+    d = make(db, analogue)
+    d.robot_seen("mailbot1", 1.0, post="post1", battery=1.0)
+    r, _ = d.request("post1", "post4", "u", NORMAL, 2.0)
+    d.mail_collected("mailbot1", "post1", 3.0)
+    back, sends = d.cancel(r.id, "u", 4.0)
+    assert back.state is State.CARRYING and back.returning
+    assert sends == [Send("mailbot1", "unachieve", "collectAndDeliverMail(post1,post4)"),
+                     Send("mailbot1", "achieve", "collectAndDeliverMail(post1,post1)")]
+    d.mail_delivered("mailbot1", "post4", 5.0)   # the old destination: not where the mail goes now
+    assert d.store.get(r.id).state is State.CARRYING
+    d.mail_delivered("mailbot1", "post1", 6.0)
+    done = d.store.get(r.id)
+    assert done.state is State.CANCELLED and done.history[-1].reason == "mailbot1 brought the mail back to post1"
+
+
+def test_cancel_of_unknown_or_finished_request_is_refused_and_changes_nothing(db, analogue):
+    d = make(db, analogue)
+    with pytest.raises(ServiceError, match="no request 42"):
+        d.cancel(42, "u", 1.0)
+    r, _ = d.request("post1", "post4", "u", NORMAL, 1.0)
+    d.cancel(r.id, "u", 2.0)
+    before = d.store.get(r.id)
+    with pytest.raises(ServiceError, match=f"request {r.id} is already cancelled"):
+        d.cancel(r.id, "u", 3.0)
+    assert d.store.get(r.id).history == before.history
+
+
+def test_unknown_robot_and_bad_reports_are_refused(db, analogue):
+    d = make(db, analogue)
+    with pytest.raises(ServiceError, match="unknown robot 'mailbot9'; the fleet is mailbot1"):
+        d.robot_seen("mailbot9", 1.0, post="post1")
+    with pytest.raises(ServiceError, match="not a post"):
+        d.robot_seen("mailbot1", 1.0, post="nowhere")
+    with pytest.raises(ServiceError, match="charge ratio of 1.5"):
+        d.robot_seen("mailbot1", 1.0, battery=1.5)
+    assert d.robots["mailbot1"].post is None and d.robots["mailbot1"].battery is None
+    with pytest.raises(ServiceError, match="not an AgentSpeak atom"):
+        make(db, analogue, robots=("Mailbot",))
+
+
+def test_silent_robot_is_lost_and_its_request_reassigned(db, analogue):
+    d = make(db, analogue, robots=("a", "b"), robot_timeout=10.0)
+    d.robot_seen("a", 1.0, post="post1", battery=1.0)
+    d.robot_seen("b", 1.0, post="post4", battery=1.0)
+    r, _ = d.request("post1", "post4", "u", NORMAL, 2.0)
+    assert d.store.get(r.id).robot == "a"
+    d.robot_seen("b", 12.0)
+    sends = d.tick(12.0)   # a: silent since 1.0
+    assert d.robots["a"].lost
+    assert achieves(sends, "b") == ["collectAndDeliverMail(post1,post4)"]
+    got = d.store.get(r.id)
+    assert got.robot == "b" and got.attempts == 2
+    assert "a silent for 11 s (lost); to be reassigned" in [t.reason for t in got.history]
+    d.robot_seen("a", 13.0)
+    assert not d.robots["a"].lost
+
+
+def test_restart_keeps_what_a_busy_robot_holds(db, analogue):
+    d = make(db, analogue)
+    d.robot_seen("mailbot1", 1.0, post="post1", battery=1.0)
+    r, _ = d.request("post1", "post4", "u", NORMAL, 2.0)
+    queued, _ = d.request("post2", "post3", "u", NORMAL, 3.0)
+    d.store.close()
+    again = make(db, analogue)   # the dispatcher restarted: store reloaded
+    assert again.needs_reconcile() == ["mailbot1"]
+    assert again.robot_seen("mailbot1", 4.0, post="post2", battery=1.0) == []   # not before it said what it does
+    sends = again.reconcile("mailbot1", ("post1", "post4"), True, 5.0)
+    assert sends == []   # it keeps its mission; nothing sent twice
+    assert again.store.get(r.id).state is State.CARRYING
+    assert again.open[queued.id].state is State.QUEUED
+
+
+def test_restarted_robot_is_sent_its_request_again_with_what_the_dispatcher_knows(db, analogue):
+    d = make(db, analogue)
+    d.robot_seen("mailbot1", 1.0, post="post1", battery=1.0)
+    r, _ = d.request("post1", "post4", "u", NORMAL, 2.0)
+    d.mail_collected("mailbot1", "post1", 3.0)
+    sends = d.reconcile("mailbot1", None, False, 4.0)   # its reasoner restarted and lost its beliefs
+    assert sends == [Send("mailbot1", "tell", "dockStation(post5)"), Send("mailbot1", "tell", "haveMail"),
+                     Send("mailbot1", "achieve", "collectAndDeliverMail(post1,post4)")]
+    assert d.store.get(r.id).history[-1].reason == "re-sent to mailbot1, which had lost it (the mail is on board)"
+
+
+def test_every_state_change_is_in_the_file_before_the_messages_are_returned(db, analogue):
+    d = make(db, analogue)
+    d.robot_seen("mailbot1", 1.0, post="post1", battery=1.0)
+    r, sends = d.request("post1", "post4", "u", NORMAL, 2.0)
+    assert sends
+    other = RequestStore(db)   # a second connection sees only what was committed
+    assert other.get(r.id).state is State.ASSIGNED
+
+
+def test_config_is_checked():
+    with pytest.raises(ServiceError, match="robot_timeout must be > 0"):
+        Config(robot_timeout=0)
+    with pytest.raises(ServiceError, match="reserve must be in"):
+        Config(reserve=1.0)
