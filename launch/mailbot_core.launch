@@ -29,6 +29,7 @@
     <param name="agent_name" value="$(arg agent_name)"/>
     <param name="publish_cycles" value="$(arg publish_cycles)"/>
     <param name="perception_mode" value="$(arg perception)"/>
-    <rosparam param="trusted_senders">[user]</rosparam>
+    <!-- user: user_interface; dispatcher: the mail service (mailbot_service) -->
+    <rosparam param="trusted_senders">[user, dispatcher]</rosparam>
   </node>
 </launch>

@@ -12,6 +12,7 @@
   <arg name="line_flicker" default="0.0" doc="probability a line diode reads wrong, per sample"/>
   <arg name="qr_miss" default="0.0" doc="probability a frame with a code in view is unreadable"/>
   <arg name="seed" default="0"/>
+  <arg name="agent_name" default="0" doc="the reasoner's agent name (the robot's name under the mail service)"/>
   <arg name="floor_texture" default="true" doc="false: a plain floor, frames compress well (golden bags)"/>
   <arg name="publish_cycles" default="false" doc="the reasoner publishes each cycle's percepts on reasoner/cycles"/>
   <arg name="rviz" default="false"/>
@@ -26,6 +27,7 @@
     <arg name="asl" value="$(arg asl)"/>
     <arg name="perception" value="$(arg perception)"/>
     <arg name="publish_cycles" value="$(arg publish_cycles)"/>
+    <arg name="agent_name" value="$(arg agent_name)"/>
   </include>
 
   <!-- Owns the world and the clock: everything else is meaningless without it. -->

@@ -83,6 +83,7 @@ class Dispatcher:
         self.costs = RouteCosts(map_)
         self.robots: Dict[str, Robot] = {n: Robot(n, now) for n in robots}
         self.open: Dict[int, Request] = {}
+        self.changed: List[Request] = []       # committed since the caller last took them (take_changed)
         self._queue: List[Tuple[Tuple[int, float, int], int]] = []
         for r in store.all([s for s in State if s not in TERMINAL]):
             self._load(r, now)
@@ -167,8 +168,20 @@ class Dispatcher:
         return self.dispatch(now)
 
     def needs_reconcile(self) -> List[str]:
-        """Robots that hold a request and have not said yet what they are doing (ask them)."""
+        """Robots that hold a request and have not said yet what they are doing: ask them (RobotLink)."""
         return [r.name for r in self.robots.values() if not r.reconciled and not r.lost]
+
+    def robot_restarted(self, name: str, now: float) -> None:
+        """Its reasoner started again (a new process): it has lost its beliefs, so ask it before going on."""
+        robot = self._robot(name)
+        robot.last_seen = now
+        robot.foreign = None
+        if robot.request is not None:
+            robot.reconciled = False
+
+    def take_changed(self) -> List[Request]:
+        out, self.changed = self.changed, []
+        return out
 
     def reconcile(self, name: str, mission: Optional[Tuple[str, str]], have_mail: bool, now: float) -> List[Send]:
         """What a robot reports it is doing (its mailMission, haveMail), after a restart of either side.
@@ -377,6 +390,7 @@ class Dispatcher:
     def _move(self, r: Request, state: State, reason: str, now: float, **changes) -> Request:
         new = r.moved(state, reason, now, **changes)
         self.store.save(new)
+        self.changed.append(new)
         if new.finished:
             self.open.pop(new.id, None)
         else:

@@ -1,0 +1,228 @@
+"""ROS node `dispatcher`: the mail service's queue and dispatcher (mailbot_service.dispatch) on the ROS graph.
+
+Every request and state change is committed to SQLite (`~db`) before the robots are told anything.
+A database it cannot use (not SQLite, damaged, unreadable, a newer schema) stops the node with one
+fatal line naming the file and why; it never starts over with an empty queue.
+
+:ROS Parameters:
+    ~db (str, $ROS_HOME/mailbot_service/requests.db): the request store.
+    ~map (str, maps/analogue.yaml): the map (posts that may be asked for, A* trip costs, docks).
+    ~robots (list of str, [mailbot1]): the fleet; robot R's graph runs in namespace /R with agent name R.
+    ~robot_timeout (float, 60.0): s (wall time) without a message from a robot before it is marked lost.
+    ~drain_per_cost (float, 0.02): charge ratio a robot uses per unit of A* cost.
+    ~reserve (float, 0.15): charge ratio that must be left after a trip and the way to the nearest dock.
+    ~speed (float, 0.25): A* cost units per second, for the estimated times of pick-up and delivery.
+    ~max_attempts (int, 3): assignments of one request before it is failed.
+:Subscribes:
+    /R/outbox (std_msgs/String): the robot's progress broadcasts and answers to the dispatcher's askOne.
+    /R/battery/charge_ratio (std_msgs/Float32), /R/postPoint (std_msgs/String): where it is, its charge.
+:Publishes:
+    /R/inbox (std_msgs/String): ``<mN,dispatcher,achieve,R,collectAndDeliverMail(S,R)>``, ``tell
+        dockStation(D)``, ``unachieve`` (cancel), ``askOne mailMission(S,R)`` / ``haveMail`` (reconciling).
+    ~request_states (mailbot_service/RequestStates, latched): the requests that changed; the first
+        message after a start has every open request.
+:Services:
+    ~request (mailbot_service/Request), ~cancel (mailbot_service/Cancel), ~list (mailbot_service/List).
+"""
+import os
+import threading
+import time
+import warnings
+from collections import defaultdict, deque
+from pathlib import Path
+from typing import Deque, Dict, List
+
+import rosgraph
+import rospy
+from std_msgs.msg import Float32, String
+
+from jasonpy import MessageError, wire
+from mailbot_common.node_main import run_node, until_stopped
+from mailbot_perception.maps import MapError, default_map_path, load_map
+from mailbot_perception.navigation import parse_post_point
+from mailbot_service.dispatch import Config, Dispatcher, Send
+from mailbot_service.model import Priority, Request, ServiceError, parse_states
+from mailbot_service.msg import RequestState, RequestStates
+from mailbot_service.protocol import MessageIds, RobotLink, apply_outbox, inbox_text
+from mailbot_service.srv import Cancel, CancelResponse, List as ListSrv, ListResponse, Request as RequestSrv, RequestResponse
+from mailbot_service.store import RequestStore, StoreError
+
+
+STEP_S = 0.5            # the clock's period: lost robots, questions, queued messages
+WATCH_PERIOD_S = 2.0    # how often the master is asked where each reasoner is
+ASK_AGAIN_S = 10.0      # a robot that has not answered the dispatcher's questions is asked again
+
+
+def default_db() -> str:
+    home = os.environ.get("ROS_HOME", str(Path.home() / ".ros"))
+    return str(Path(home) / "mailbot_service" / "requests.db")
+
+
+def state_msg(r: Request) -> RequestState:
+    return RequestState(id=r.id, sender=r.sender, receiver=r.receiver, requester=r.requester,
+                        priority=r.priority.value, created=r.created, updated=r.updated, state=r.state.value,
+                        robot=r.robot or "", attempts=r.attempts, eta_pickup=r.eta_pickup or 0.0,
+                        eta_delivery=r.eta_delivery or 0.0, returning=r.returning,
+                        reason=r.history[-1].reason if r.history else "")
+
+
+def _string_list(value) -> List[str]:
+    if isinstance(value, str):
+        return [s.strip() for s in value.replace(",", " ").split() if s.strip()]
+    return [str(v) for v in value]
+
+
+class DispatcherNode:
+    def __init__(self) -> None:
+        config = Config(robot_timeout=float(rospy.get_param("~robot_timeout", 60.0)),
+                        drain_per_cost=float(rospy.get_param("~drain_per_cost", 0.02)),
+                        reserve=float(rospy.get_param("~reserve", 0.15)),
+                        speed=float(rospy.get_param("~speed", 0.25)),
+                        max_attempts=int(rospy.get_param("~max_attempts", 3)))
+        world = load_map(rospy.get_param("~map", str(default_map_path())))
+        self.db_path = str(rospy.get_param("~db", default_db()))
+        robots = _string_list(rospy.get_param("~robots", ["mailbot1"]))
+        self.store = RequestStore(self.db_path)
+        self.lock = threading.RLock()
+        self.core = Dispatcher(self.store, world, robots, config, time.time())
+        self.new_id = MessageIds()
+        self.links = {name: RobotLink(name) for name in robots}
+        self.outgoing: Dict[str, Deque[str]] = defaultdict(deque)
+        self.reasoner_uri: Dict[str, str] = {}
+        self.asked_at: Dict[str, float] = {}
+        self.watched_at = 0.0
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")   # synchronous: a message is on the wire when publish() returns
+            self.inboxes = {n: rospy.Publisher(f"/{n}/inbox", String, queue_size=None) for n in robots}
+        self.states_pub = rospy.Publisher("~request_states", RequestStates, queue_size=100, latch=True)
+        for n in robots:
+            rospy.Subscriber(f"/{n}/outbox", String, self._on_outbox, n, queue_size=None)
+            rospy.Subscriber(f"/{n}/battery/charge_ratio", Float32, self._on_battery, n, queue_size=1)
+            rospy.Subscriber(f"/{n}/postPoint", String, self._on_post, n, queue_size=10)
+        rospy.Service("~request", RequestSrv, self._request)
+        rospy.Service("~cancel", Cancel, self._cancel)
+        rospy.Service("~list", ListSrv, self._list)
+        self.states_pub.publish(RequestStates([state_msg(r) for r in self.core.open.values()]))
+        self.core.take_changed()
+        rospy.loginfo(f"dispatcher: {len(self.core.open)} open requests in {self.db_path}; fleet {', '.join(robots)}")
+
+    # -- events, each under the lock: the core commits, then its messages go out ---------------------
+    def _run(self, event, *args):
+        with self.lock:
+            sends = event(*args, time.time())
+            self._emit(sends)
+            return sends
+
+    def _emit(self, sends: List[Send]) -> None:
+        for s in sends:
+            self.outgoing[s.robot].append(inbox_text(s, self.new_id()))
+        self._flush()
+        changed = self.core.take_changed()
+        if changed:
+            self.states_pub.publish(RequestStates([state_msg(r) for r in changed]))
+
+    def _flush(self) -> None:
+        # only once the robot's reasoner listens: a message published to nobody is lost
+        for name, queue in self.outgoing.items():
+            pub = self.inboxes[name]
+            while queue and pub.get_num_connections() > 0:
+                text = queue.popleft()
+                pub.publish(String(text))
+                rospy.logdebug(f"dispatcher -> {name}: {text}")
+
+    def _on_outbox(self, msg: String, name: str) -> None:
+        try:
+            self._run(lambda now: apply_outbox(self.core, self.links[name], msg.data, now))
+        except (MessageError, ServiceError) as err:
+            rospy.logwarn(f"dispatcher: /{name}/outbox: {err}")
+
+    def _on_battery(self, msg: Float32, name: str) -> None:
+        try:
+            self._run(lambda now: self.core.robot_seen(name, now, battery=min(1.0, max(0.0, float(msg.data)))))
+        except ServiceError as err:
+            rospy.logwarn(f"dispatcher: /{name}/battery/charge_ratio: {err}")
+
+    def _on_post(self, msg: String, name: str) -> None:
+        try:
+            current, _ = parse_post_point(msg.data)
+            self._run(lambda now: self.core.robot_seen(name, now, post=current))
+        except (wire.WireError, ServiceError) as err:
+            rospy.logwarn(f"dispatcher: /{name}/postPoint: {err}")
+
+    # -- services ------------------------------------------------------------------------------------
+    def _request(self, req) -> RequestResponse:
+        priority = Priority.URGENT if req.urgent else Priority.NORMAL
+        try:
+            with self.lock:
+                r, sends = self.core.request(req.sender, req.receiver, req.requester or "anonymous", priority, time.time())
+                self._emit(sends)
+        except ServiceError as err:
+            return RequestResponse(ok=False, error=str(err))
+        return RequestResponse(ok=True, error="", request=state_msg(self.store.get(r.id)))
+
+    def _cancel(self, req) -> CancelResponse:
+        try:
+            with self.lock:
+                r, sends = self.core.cancel(req.id, req.requester or "anonymous", time.time())
+                self._emit(sends)
+        except ServiceError as err:
+            return CancelResponse(ok=False, error=str(err))
+        return CancelResponse(ok=True, error="", request=state_msg(r))
+
+    def _list(self, req) -> ListResponse:
+        try:
+            states = parse_states(req.states)
+        except ServiceError as err:
+            return ListResponse(ok=False, error=str(err))
+        return ListResponse(ok=True, error="", requests=[state_msg(r) for r in self.store.all(states)])
+
+    # -- the clock: lost robots, restarted reasoners, questions, queued messages ------------------------
+    def step(self) -> None:
+        with self.lock:
+            now = time.time()
+            if now - self.watched_at >= WATCH_PERIOD_S:
+                self.watched_at = now
+                self._watch_reasoners(now)
+            sends = self.core.tick(now)
+            for name in self.core.needs_reconcile():
+                link = self.links[name]
+                if not link.asking or now - self.asked_at.get(name, 0.0) > ASK_AGAIN_S:
+                    self.asked_at[name] = now
+                    for s, mid in link.questions(self.new_id):
+                        self.outgoing[name].append(inbox_text(s, mid))
+            self._emit(sends)
+
+    def _watch_reasoners(self, now: float) -> None:
+        """A reasoner that comes back at a new URI is a new process: it has forgotten its mission."""
+        master = rosgraph.Master(rospy.get_name())
+        for name in self.links:
+            try:
+                uri = master.lookupNode(f"/{name}/reasoner")
+            except (rosgraph.MasterError, OSError):
+                continue
+            old = self.reasoner_uri.get(name)
+            self.reasoner_uri[name] = uri
+            if old is not None and old != uri:
+                rospy.loginfo(f"dispatcher: {name}'s reasoner restarted ({uri}); asking it what it knows")
+                self.links[name].asked.clear()
+                self.core.robot_restarted(name, now)
+
+
+def _spin(node: DispatcherNode) -> None:
+    # wall time, not rospy.Rate: under /use_sim_time the clock may not run (no simulator yet)
+    def step() -> None:
+        node.step()
+        time.sleep(STEP_S)
+    until_stopped(step)
+    node.store.close()
+
+
+def _refusal(err: BaseException) -> str:
+    if isinstance(err, StoreError):
+        return f"cannot use the request store: {err}"
+    return str(err)
+
+
+def main() -> None:
+    run_node("dispatcher", DispatcherNode, _spin, refused=(StoreError, MapError, ServiceError, ValueError),
+             describe=_refusal)
