@@ -1,0 +1,150 @@
+"""The dispatcher node and the `mail` CLI on a real master: services, refusals, the store file, and
+one robot of the simulator (the whole sim.launch graph in namespace /mailbot1) served end to end,
+with a kill -9 of the dispatcher on the way."""
+import os
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+import pytest
+
+from mailbot_service.model import State
+from mailbot_service.store import RequestStore
+from mailbot_sim.processes import stop_process, wait_for
+from mailbot_testing.leftovers import marked_env, marked_processes
+from mailbot_testing.ros_graph import NodeLauncher, RosMaster
+
+pytestmark = pytest.mark.timeout(600)
+
+
+@pytest.fixture
+def graph(tmp_path):
+    """A master of this test's own (sim.launch sets /use_sim_time on it) and a launcher of nodes."""
+    env, mark = marked_env()
+    saved = dict(os.environ)
+    os.environ.update(env)
+    master = RosMaster(tmp_path)
+    launcher = NodeLauncher(master, tmp_path)
+    try:
+        yield launcher
+    finally:
+        launcher.stop_all()
+        master.stop()
+        for p in marked_processes(mark):   # what roslaunch started in sessions of its own
+            try:
+                os.kill(p.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+        os.environ.clear()
+        os.environ.update(saved)
+
+
+def mail(graph, *args, timeout=60):
+    return subprocess.run(["rosrun", "mailbot_service", "mail", *args], env=graph.master.env,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def start_dispatcher(graph, db, robots="[mailbot1]", **params):
+    params = dict(db=str(db), robots=robots, **params)
+    return graph.rosrun("mailbot_service", "dispatcher", **params)
+
+
+def test_requests_are_stored_listed_and_cancelled_through_the_cli(graph, tmp_path):
+    db = tmp_path / "requests.db"
+    start_dispatcher(graph, db)   # its robot never reports: requests stay queued
+    first = mail(graph, "request", "post1", "post4", "--requester", "alice")
+    assert first.returncode == 0, first.stderr
+    assert first.stdout.startswith("request 1: #1 post1 -> post4 queued")
+    urgent = mail(graph, "request", "post2", "post3", "--urgent")
+    assert urgent.returncode == 0 and "#2 post2 -> post3 [urgent] queued" in urgent.stdout
+
+    listed = mail(graph, "list")
+    assert listed.returncode == 0
+    assert [line.split()[0] for line in listed.stdout.splitlines()] == ["#1", "#2"]
+
+    cancelled = mail(graph, "cancel", "1")
+    assert cancelled.returncode == 0 and "cancelled" in cancelled.stdout
+    again = mail(graph, "cancel", "1")
+    assert again.returncode == 2 and "request 1 is already cancelled" in again.stderr
+    store = RequestStore(db)   # what the file holds, read beside the running dispatcher
+    assert [(r.id, r.state) for r in store.all()] == [(1, State.CANCELLED), (2, State.QUEUED)]
+    reason = store.get(1).history[-1].reason
+    assert reason.startswith("cancelled by ") and reason.endswith(" before it was assigned")
+
+
+def test_bad_requests_are_refused_with_the_reason_and_nothing_is_stored(graph, tmp_path):
+    db = tmp_path / "requests.db"
+    start_dispatcher(graph, db)
+    off_map = mail(graph, "request", "post1", "lab")
+    assert off_map.returncode == 2
+    assert "receiver: 'lab' is not a post of map 'analogue'; valid posts: post1, post2" in off_map.stderr
+    twice = mail(graph, "request", "post3", "post3")
+    assert twice.returncode == 2 and "same post" in twice.stderr
+    unknown = mail(graph, "cancel", "7")
+    assert unknown.returncode == 2 and "no request 7" in unknown.stderr
+    assert RequestStore(db).all() == []
+
+
+def test_a_corrupt_database_stops_the_dispatcher_naming_the_file(graph, tmp_path):
+    db = tmp_path / "requests.db"
+    db.write_bytes(b"\x00garbage that is not SQLite\n" * 64)
+    before = db.read_bytes()
+    proc = start_dispatcher(graph, db)
+    assert proc.wait(timeout=60) == 1
+    log = proc.log_path.read_text()
+    assert f"cannot use the request store: {db}: not a usable SQLite database" in log
+    assert db.read_bytes() == before
+
+
+def test_no_dispatcher_is_exit_3(graph):
+    out = mail(graph, "--timeout", "1", "list")
+    assert out.returncode == 3 and "no dispatcher answers at /dispatcher/list" in out.stderr
+
+
+FLEET_LAUNCH = """<launch>
+  <group ns="mailbot1">
+    <include file="$(find mailbot_agent)/launch/sim.launch">
+      <arg name="agent_name" value="mailbot1"/>
+      <arg name="start" value="post1"/>
+      <arg name="battery" value="0.95"/>
+      <arg name="rate_factor" value="3"/>
+      <arg name="floor_texture" value="false"/>
+    </include>
+  </group>
+</launch>
+"""
+
+
+def _state(db, rid):
+    r = RequestStore(db).get(rid)
+    return r.state if r else None
+
+
+def test_one_simulated_robot_delivers_a_request_with_a_dispatcher_killed_on_the_way(graph, tmp_path):
+    launch = tmp_path / "fleet.launch"
+    launch.write_text(FLEET_LAUNCH)
+    db = tmp_path / "requests.db"
+    graph.run("roslaunch", str(launch), name="fleet")
+    dispatcher = start_dispatcher(graph, db)
+    asked = mail(graph, "--timeout", "60", "request", "post2", "post4")
+    assert asked.returncode == 0, asked.stderr
+    # the robot takes it (it reports a post and its battery first)
+    assert wait_for(lambda: _state(db, 1) in (State.COLLECTING, State.CARRYING, State.DELIVERED), 240), \
+        (RequestStore(db).get(1), dispatcher.log_path.read_text()[-3000:])
+    os.kill(dispatcher.pid, signal.SIGKILL)   # no clean-up of any kind
+    dispatcher.wait(timeout=10)
+    start_dispatcher(graph, db)   # what respawn does
+    assert wait_for(lambda: _state(db, 1) in (State.DELIVERED, State.FAILED, State.CANCELLED), 300), \
+        RequestStore(db).get(1)
+    done = RequestStore(db).get(1)
+    assert done.state is State.DELIVERED, done.history
+    states = [t.state for t in done.history]
+    assert states.count(State.DELIVERED) == 1 and states.count(State.ASSIGNED) == 1, done.history
+    assert done.robot == "mailbot1" and done.attempts == 1
+    # the restarted dispatcher asked the robot, which kept its mission: nothing was sent twice
+    assert not [t for t in done.history if t.reason.startswith("re-sent")], done.history
+    # a second request after the restart is served by the same robot
+    second = mail(graph, "request", "post4", "post1", "--wait", timeout=400)
+    assert second.returncode == 0, second.stdout + second.stderr
+    assert "#2 post4 -> post1: delivered: mailbot1 delivered the mail to post1" in second.stdout
