@@ -247,7 +247,9 @@ def test_restart_keeps_what_a_busy_robot_holds(db, analogue):
     assert again.robot_seen("mailbot1", 4.0, post="post2", battery=1.0) == []   # not before it said what it does
     sends = again.reconcile("mailbot1", ("post1", "post4"), True, 5.0)
     assert sends == []   # it keeps its mission; nothing sent twice
-    assert again.store.get(r.id).state is State.CARRYING
+    kept = again.store.get(r.id)
+    assert kept.state is State.CARRYING and kept.history[-1].reason == "mailbot1 reports it is still on it, the mail on board"
+    assert kept.attempts == 1
     assert again.open[queued.id].state is State.QUEUED
 
 

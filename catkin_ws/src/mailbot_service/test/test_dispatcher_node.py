@@ -106,7 +106,7 @@ FLEET_LAUNCH = """<launch>
   <group ns="mailbot1">
     <include file="$(find mailbot_agent)/launch/sim.launch">
       <arg name="agent_name" value="mailbot1"/>
-      <arg name="start" value="post1"/>
+      <arg name="start" value="post4"/>
       <arg name="battery" value="0.95"/>
       <arg name="rate_factor" value="3"/>
       <arg name="floor_texture" value="false"/>
@@ -127,7 +127,7 @@ def test_one_simulated_robot_delivers_a_request_with_a_dispatcher_killed_on_the_
     db = tmp_path / "requests.db"
     graph.run("roslaunch", str(launch), name="fleet")
     dispatcher = start_dispatcher(graph, db)
-    asked = mail(graph, "--timeout", "60", "request", "post2", "post4")
+    asked = mail(graph, "--timeout", "60", "request", "post1", "post4")
     assert asked.returncode == 0, asked.stderr
     # the robot takes it (it reports a post and its battery first)
     assert wait_for(lambda: _state(db, 1) in (State.COLLECTING, State.CARRYING, State.DELIVERED), 240), \
@@ -143,7 +143,10 @@ def test_one_simulated_robot_delivers_a_request_with_a_dispatcher_killed_on_the_
     assert states.count(State.DELIVERED) == 1 and states.count(State.ASSIGNED) == 1, done.history
     assert done.robot == "mailbot1" and done.attempts == 1
     # the restarted dispatcher asked the robot, which kept its mission: nothing was sent twice
-    assert not [t for t in done.history if t.reason.startswith("re-sent")], done.history
+    reasons = [t.reason for t in done.history]
+    assert "mailbot1 reports it is still on it" in reasons or \
+        "mailbot1 reports it is still on it, the mail on board" in reasons, reasons
+    assert not [t for t in reasons if t.startswith("re-sent")], reasons
     # a second request after the restart is served by the same robot
     second = mail(graph, "request", "post4", "post1", "--wait", timeout=400)
     assert second.returncode == 0, second.stdout + second.stderr

@@ -196,8 +196,9 @@ class Dispatcher:
             return self.dispatch(now)
         sends: List[Send] = []
         if mission == (r.sender, r.destination):
-            if have_mail and r.state is not State.CARRYING:
-                self._move(r, State.CARRYING, f"{name} reports the mail on board", now)
+            state = State.CARRYING if have_mail else r.state
+            self._move(r, state, f"{name} reports it is still on it" + (", the mail on board" if have_mail else ""),
+                       now)
         else:
             if mission is not None:   # a mission of someone else's: stop it, ours comes first
                 sends.append(Send(name, "unachieve", str(wire.literal(MISSION, *mission))))
