@@ -151,15 +151,13 @@ class Dispatcher:
                    ) -> List[Send]:
         """Any sign of life; with its post point or its charge ratio when the report has them."""
         robot = self._robot(name)
-        if post is not None:
-            why = self.map.not_a_post(post)
-            if why:
-                raise ServiceError(f"robot '{name}' reports post {why}")
-            robot.post = post
-        if battery is not None:
-            if not 0.0 <= battery <= 1.0:
-                raise ServiceError(f"robot '{name}' reports a charge ratio of {battery}, not in [0, 1]")
-            robot.battery = battery
+        why = self.map.not_a_post(post) if post is not None else None
+        if why:
+            raise ServiceError(f"robot '{name}' reports post {why}")
+        if battery is not None and not 0.0 <= battery <= 1.0:
+            raise ServiceError(f"robot '{name}' reports a charge ratio of {battery}, not in [0, 1]")
+        robot.post = post if post is not None else robot.post
+        robot.battery = battery if battery is not None else robot.battery
         robot.last_seen = now
         if robot.lost:
             robot.lost = False
@@ -298,26 +296,33 @@ class Dispatcher:
         """Assign queued requests, head first, while an idle robot can take the head."""
         sends: List[Send] = []
         while True:
-            head = self._head()
-            idle = [r for r in self.robots.values() if r.available]
-            if head is None or not idle:
+            step = self.decide_once(now)
+            if step is None:
                 return sends
-            decision = self.choose(head, idle)
-            if decision is None:
-                heapq.heappop(self._queue)
-                self._move(head, State.FAILED, "no robot's full battery covers this trip "
-                                               f"({head.sender} -> {head.receiver}) with the reserve", now)
-                continue
-            robot, charge_dock = decision
-            if robot is None:
-                return sends   # nobody covers it and every dock is taken: wait
-            if charge_dock is not None:
-                robot.charging_at = charge_dock
-                sends += [Send(robot.name, "tell", str(wire.literal("dockStation", charge_dock))),
-                          Send(robot.name, "achieve", "chargeBattery")]
-                continue
+            sends += step
+
+    def decide_once(self, now: float) -> Optional[List[Send]]:
+        """One decision about the head of the queue (assign it, send a robot to charge, or fail it),
+        committed; None when there is nothing to decide (no queued request, no idle robot, no free dock)."""
+        head = self._head()
+        idle = [r for r in self.robots.values() if r.available]
+        if head is None or not idle:
+            return None
+        decision = self.choose(head, idle)
+        if decision is None:
             heapq.heappop(self._queue)
-            sends += self._assign(head, robot, now)
+            self._move(head, State.FAILED, "no robot's full battery covers this trip "
+                                           f"({head.sender} -> {head.receiver}) with the reserve", now)
+            return []
+        robot, charge_dock = decision
+        if robot is None:
+            return None   # nobody covers it and every dock is taken: wait
+        if charge_dock is not None:
+            robot.charging_at = charge_dock
+            return [Send(robot.name, "tell", str(wire.literal("dockStation", charge_dock))),
+                    Send(robot.name, "achieve", "chargeBattery")]
+        heapq.heappop(self._queue)
+        return self._assign(head, robot, now)
 
     def choose(self, r: Request, idle: Sequence[Robot]) -> Optional[Tuple[Optional[Robot], Optional[str]]]:
         """(robot, None) to assign; (robot, dock) to send it charging first; (None, None) to wait;

@@ -2,6 +2,8 @@
 
 WAL journal with synchronous=FULL: `add` and `save` return only once their transaction is on disk,
 so the dispatcher, which writes first and acts after, never acts on a change a crash could undo.
+`batch()` groups the changes of several events in one commit (one fsync): the disk's fsync rate,
+not the number of changes, then bounds the throughput.
 The schema is versioned (`PRAGMA user_version`). A file that is not this store (not SQLite, damaged,
 another program's tables, a newer schema, unreadable) is refused with `StoreError` naming the file
 and why; it is never replaced by an empty queue.
@@ -11,8 +13,9 @@ from __future__ import annotations
 import os
 import sqlite3
 import threading
+from contextlib import contextmanager
 from pathlib import Path
-from typing import Dict, Iterable, List, Optional, Sequence
+from typing import Dict, Iterable, Iterator, List, Optional, Sequence
 
 from .model import Priority, Request, State, Transition
 
@@ -50,7 +53,8 @@ class RequestStore:
 
     def __init__(self, path) -> None:
         self.path = str(path)
-        self._lock = threading.Lock()
+        self._lock = threading.RLock()
+        self._in_batch = False
         self._db = self._open()
 
     # -- opening ---------------------------------------------------------------------------------
@@ -115,7 +119,7 @@ class RequestStore:
             reason: Optional[str] = None) -> Request:
         """A new queued request, committed; its id is the store's."""
         first = Transition(now, State.QUEUED, reason or f"requested by {requester}")
-        with self._lock, self._transaction():
+        with self._write():
             cur = self._db.execute(
                 "INSERT INTO requests (sender, receiver, requester, priority, created, updated, state) "
                 "VALUES (?, ?, ?, ?, ?, ?, ?)", (sender, receiver, requester, priority.value, now, now, State.QUEUED.value))
@@ -125,7 +129,7 @@ class RequestStore:
 
     def save(self, request: Request) -> None:
         """Write the request's fields and the history entries the store does not have yet, committed."""
-        with self._lock, self._transaction():
+        with self._write():
             cur = self._db.execute(
                 "UPDATE requests SET updated=?, state=?, robot=?, attempts=?, eta_pickup=?, eta_delivery=?, "
                 "back_to_sender=? WHERE id=?",
@@ -141,19 +145,47 @@ class RequestStore:
             "INSERT INTO history (request_id, seq, at, state, reason, robot) VALUES (?, ?, ?, ?, ?, ?)",
             [(rid, first_seq + i, t.at, t.state.value, t.reason, t.robot) for i, t in enumerate(entries)])
 
-    class _Tx:
-        def __init__(self, db: sqlite3.Connection) -> None:
-            self.db = db
+    @contextmanager
+    def batch(self) -> Iterator[None]:
+        """Group commit: every add/save inside is committed together, once, at the end (none on an error).
 
-        def __enter__(self):
-            self.db.execute("BEGIN IMMEDIATE")
+        What a caller does with a change must wait for the end of the batch: that is when it is on disk."""
+        with self._lock:
+            if self._in_batch:
+                raise RuntimeError("store batches do not nest")
+            self._db.execute("BEGIN IMMEDIATE")
+            self._in_batch = True
+            try:
+                yield
+            except BaseException:
+                self._db.execute("ROLLBACK")
+                raise
+            else:
+                self._commit()
+            finally:
+                self._in_batch = False
 
-        def __exit__(self, exc_type, exc, tb):
-            self.db.execute("COMMIT" if exc_type is None else "ROLLBACK")
-            return False
+    @contextmanager
+    def _write(self) -> Iterator[None]:
+        with self._lock:
+            if self._in_batch:
+                yield
+                return
+            self._db.execute("BEGIN IMMEDIATE")
+            try:
+                yield
+            except BaseException:
+                self._db.execute("ROLLBACK")
+                raise
+            self._commit()
 
-    def _transaction(self) -> "_Tx":
-        return RequestStore._Tx(self._db)
+    def _commit(self) -> None:
+        try:
+            self._db.execute("COMMIT")
+        except sqlite3.Error:
+            if self._db.in_transaction:
+                self._db.execute("ROLLBACK")
+            raise
 
     # -- reading -----------------------------------------------------------------------------------
     def get(self, rid: int) -> Optional[Request]:

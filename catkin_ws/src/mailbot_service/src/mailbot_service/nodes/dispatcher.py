@@ -25,7 +25,6 @@ fatal line naming the file and why; it never starts over with an empty queue.
     ~request (mailbot_service/Request), ~cancel (mailbot_service/Cancel), ~list (mailbot_service/List).
 """
 import os
-import threading
 import time
 import warnings
 from collections import defaultdict, deque
@@ -40,6 +39,7 @@ from jasonpy import MessageError, wire
 from mailbot_common.node_main import run_node, until_stopped
 from mailbot_perception.maps import MapError, default_map_path, load_map
 from mailbot_perception.navigation import parse_post_point
+from mailbot_service.batching import Batcher
 from mailbot_service.dispatch import Config, Dispatcher, Send
 from mailbot_service.model import Priority, Request, ServiceError, parse_states
 from mailbot_service.msg import RequestState, RequestStates
@@ -51,6 +51,7 @@ from mailbot_service.store import RequestStore, StoreError
 STEP_S = 0.5            # the clock's period: lost robots, questions, queued messages
 WATCH_PERIOD_S = 2.0    # how often the master is asked where each reasoner is
 ASK_AGAIN_S = 10.0      # a robot that has not answered the dispatcher's questions is asked again
+SERVICE_TIMEOUT_S = 10.0
 
 
 def default_db() -> str:
@@ -83,18 +84,20 @@ class DispatcherNode:
         self.db_path = str(rospy.get_param("~db", default_db()))
         robots = _string_list(rospy.get_param("~robots", ["mailbot1"]))
         self.store = RequestStore(self.db_path)
-        self.lock = threading.RLock()
         self.core = Dispatcher(self.store, world, robots, config, time.time())
+        self.batcher = Batcher(self.store, self._deliver, self._publish_changes)
         self.new_id = MessageIds()
         self.links = {name: RobotLink(name) for name in robots}
         self.outgoing: Dict[str, Deque[str]] = defaultdict(deque)
         self.reasoner_uri: Dict[str, str] = {}
         self.asked_at: Dict[str, float] = {}
-        self.watched_at = 0.0
+        self.ticked_at = self.watched_at = 0.0
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")   # synchronous: a message is on the wire when publish() returns
             self.inboxes = {n: rospy.Publisher(f"/{n}/inbox", String, queue_size=None) for n in robots}
         self.states_pub = rospy.Publisher("~request_states", RequestStates, queue_size=100, latch=True)
+        self.states_pub.publish(RequestStates([state_msg(r) for r in self.core.open.values()]))
+        self.core.take_changed()
         for n in robots:
             rospy.Subscriber(f"/{n}/outbox", String, self._on_outbox, n, queue_size=None)
             rospy.Subscriber(f"/{n}/battery/charge_ratio", Float32, self._on_battery, n, queue_size=1)
@@ -102,21 +105,15 @@ class DispatcherNode:
         rospy.Service("~request", RequestSrv, self._request)
         rospy.Service("~cancel", Cancel, self._cancel)
         rospy.Service("~list", ListSrv, self._list)
-        self.states_pub.publish(RequestStates([state_msg(r) for r in self.core.open.values()]))
-        self.core.take_changed()
         rospy.loginfo(f"dispatcher: {len(self.core.open)} open requests in {self.db_path}; fleet {', '.join(robots)}")
 
-    # -- events, each under the lock: the core commits, then its messages go out ---------------------
-    def _run(self, event, *args):
-        with self.lock:
-            sends = event(*args, time.time())
-            self._emit(sends)
-            return sends
-
-    def _emit(self, sends: List[Send]) -> None:
+    # -- events: run one at a time by the batcher, committed, then their messages go out -------------
+    def _deliver(self, sends: List[Send]) -> None:
         for s in sends:
             self.outgoing[s.robot].append(inbox_text(s, self.new_id()))
         self._flush()
+
+    def _publish_changes(self) -> None:
         changed = self.core.take_changed()
         if changed:
             self.states_pub.publish(RequestStates([state_msg(r) for r in changed]))
@@ -130,42 +127,43 @@ class DispatcherNode:
                 pub.publish(String(text))
                 rospy.logdebug(f"dispatcher -> {name}: {text}")
 
+    def _robot_event(self, topic: str, event) -> None:
+        def run(now: float):
+            try:
+                return None, event(now)
+            except (MessageError, wire.WireError, ServiceError) as err:   # logged, not raised: nobody waits
+                rospy.logwarn(f"dispatcher: {topic}: {err}")
+                return None, []
+        self.batcher.submit(run)
+
     def _on_outbox(self, msg: String, name: str) -> None:
-        try:
-            self._run(lambda now: apply_outbox(self.core, self.links[name], msg.data, now))
-        except (MessageError, ServiceError) as err:
-            rospy.logwarn(f"dispatcher: /{name}/outbox: {err}")
+        self._robot_event(f"/{name}/outbox", lambda now: apply_outbox(self.core, self.links[name], msg.data, now))
 
     def _on_battery(self, msg: Float32, name: str) -> None:
-        try:
-            self._run(lambda now: self.core.robot_seen(name, now, battery=min(1.0, max(0.0, float(msg.data)))))
-        except ServiceError as err:
-            rospy.logwarn(f"dispatcher: /{name}/battery/charge_ratio: {err}")
+        ratio = min(1.0, max(0.0, float(msg.data)))
+        self._robot_event(f"/{name}/battery/charge_ratio", lambda now: self.core.robot_seen(name, now, battery=ratio))
 
     def _on_post(self, msg: String, name: str) -> None:
-        try:
+        def seen(now: float):
             current, _ = parse_post_point(msg.data)
-            self._run(lambda now: self.core.robot_seen(name, now, post=current))
-        except (wire.WireError, ServiceError) as err:
-            rospy.logwarn(f"dispatcher: /{name}/postPoint: {err}")
+            return self.core.robot_seen(name, now, post=current)
+        self._robot_event(f"/{name}/postPoint", seen)
 
-    # -- services ------------------------------------------------------------------------------------
+    # -- services: answered once the change is committed -----------------------------------------------
     def _request(self, req) -> RequestResponse:
         priority = Priority.URGENT if req.urgent else Priority.NORMAL
         try:
-            with self.lock:
-                r, sends = self.core.request(req.sender, req.receiver, req.requester or "anonymous", priority, time.time())
-                self._emit(sends)
-        except ServiceError as err:
+            r = self.batcher.call(lambda now: self.core.request(req.sender, req.receiver, req.requester or "anonymous",
+                                                                priority, now), SERVICE_TIMEOUT_S)
+        except (ServiceError, TimeoutError) as err:
             return RequestResponse(ok=False, error=str(err))
         return RequestResponse(ok=True, error="", request=state_msg(self.store.get(r.id)))
 
     def _cancel(self, req) -> CancelResponse:
         try:
-            with self.lock:
-                r, sends = self.core.cancel(req.id, req.requester or "anonymous", time.time())
-                self._emit(sends)
-        except ServiceError as err:
+            r = self.batcher.call(lambda now: self.core.cancel(req.id, req.requester or "anonymous", now),
+                                  SERVICE_TIMEOUT_S)
+        except (ServiceError, TimeoutError) as err:
             return CancelResponse(ok=False, error=str(err))
         return CancelResponse(ok=True, error="", request=state_msg(r))
 
@@ -178,23 +176,33 @@ class DispatcherNode:
 
     # -- the clock: lost robots, restarted reasoners, questions, queued messages ------------------------
     def step(self) -> None:
-        with self.lock:
-            now = time.time()
-            if now - self.watched_at >= WATCH_PERIOD_S:
-                self.watched_at = now
-                self._watch_reasoners(now)
-            sends = self.core.tick(now)
-            for name in self.core.needs_reconcile():
-                link = self.links[name]
-                if not link.asking or now - self.asked_at.get(name, 0.0) > ASK_AGAIN_S:
-                    self.asked_at[name] = now
-                    for s, mid in link.questions(self.new_id):
-                        self.outgoing[name].append(inbox_text(s, mid))
-            self._emit(sends)
+        self.batcher.run_once(STEP_S / 5)
+        now = time.time()
+        if now - self.ticked_at < STEP_S:
+            return
+        self.ticked_at = now
+        restarted = self._watch_reasoners(now) if now - self.watched_at >= WATCH_PERIOD_S else []
+        self.batcher.submit(lambda t: (None, self._tick(t, restarted)))
+        self._flush()
 
-    def _watch_reasoners(self, now: float) -> None:
-        """A reasoner that comes back at a new URI is a new process: it has forgotten its mission."""
+    def _tick(self, now: float, restarted: List[str]) -> List[Send]:
+        for name in restarted:
+            self.links[name].asked.clear()
+            self.core.robot_restarted(name, now)
+        sends = self.core.tick(now)
+        for name in self.core.needs_reconcile():
+            link = self.links[name]
+            if not link.asking or now - self.asked_at.get(name, 0.0) > ASK_AGAIN_S:
+                self.asked_at[name] = now
+                for s, mid in link.questions(self.new_id):
+                    self.outgoing[name].append(inbox_text(s, mid))
+        return sends
+
+    def _watch_reasoners(self, now: float) -> List[str]:
+        """Robots whose reasoner came back at a new URI: a new process, which has forgotten its mission."""
+        self.watched_at = now
         master = rosgraph.Master(rospy.get_name())
+        restarted = []
         for name in self.links:
             try:
                 uri = master.lookupNode(f"/{name}/reasoner")
@@ -204,16 +212,14 @@ class DispatcherNode:
             self.reasoner_uri[name] = uri
             if old is not None and old != uri:
                 rospy.loginfo(f"dispatcher: {name}'s reasoner restarted ({uri}); asking it what it knows")
-                self.links[name].asked.clear()
-                self.core.robot_restarted(name, now)
+                restarted.append(name)
+        return restarted
 
 
 def _spin(node: DispatcherNode) -> None:
     # wall time, not rospy.Rate: under /use_sim_time the clock may not run (no simulator yet)
-    def step() -> None:
-        node.step()
-        time.sleep(STEP_S)
-    until_stopped(step)
+    until_stopped(node.step)
+    node.batcher.wake()
     node.store.close()
 
 
