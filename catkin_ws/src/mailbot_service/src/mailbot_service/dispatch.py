@@ -117,7 +117,8 @@ class Dispatcher:
             raise ServiceError("requester must not be empty")
         r = self.store.add(sender, receiver, requester, priority, now)
         self._load(r, now)
-        return r, self.dispatch(now)
+        sends = self.dispatch(now)
+        return self.open.get(r.id) or self.store.get(r.id), sends
 
     def cancel(self, rid: int, by: str, now: float) -> Tuple[Request, List[Send]]:
         r = self.open.get(rid)
