@@ -264,6 +264,14 @@ def test_restarted_robot_is_sent_its_request_again_with_what_the_dispatcher_know
     assert d.store.get(r.id).history[-1].reason == "re-sent to mailbot1, which had lost it (the mail is on board)"
 
 
+def test_every_change_is_reported_once_for_the_request_states_topic(db, analogue):
+    d = make(db, analogue)
+    d.robot_seen("mailbot1", 1.0, post="post1", battery=1.0)
+    r, _ = d.request("post1", "post4", "u", NORMAL, 2.0)
+    assert [(c.id, c.state) for c in d.take_changed()] == [(r.id, State.QUEUED), (r.id, State.ASSIGNED)]
+    assert d.take_changed() == []
+
+
 def test_every_state_change_is_in_the_file_before_the_messages_are_returned(db, analogue):
     d = make(db, analogue)
     d.robot_seen("mailbot1", 1.0, post="post1", battery=1.0)

@@ -53,6 +53,9 @@ def start_dispatcher(graph, db, robots="[mailbot1]", **params):
 def test_requests_are_stored_listed_and_cancelled_through_the_cli(graph, tmp_path):
     db = tmp_path / "requests.db"
     start_dispatcher(graph, db)   # its robot never reports: requests stay queued
+    assert mail(graph, "list").stdout.strip() == "no requests open"
+    watch = graph.run("rosrun", "mailbot_service", "mail", "watch", name="watch")
+    assert wait_for(lambda: "watching /dispatcher/request_states" in watch.log_path.read_text(), 30)
     first = mail(graph, "request", "post1", "post4", "--requester", "alice")
     assert first.returncode == 0, first.stderr
     assert first.stdout.startswith("request 1: #1 post1 -> post4 queued")
@@ -67,6 +70,10 @@ def test_requests_are_stored_listed_and_cancelled_through_the_cli(graph, tmp_pat
     assert cancelled.returncode == 0 and "cancelled" in cancelled.stdout
     again = mail(graph, "cancel", "1")
     assert again.returncode == 2 and "request 1 is already cancelled" in again.stderr
+    watched = lambda: watch.log_path.read_text()   # noqa: E731
+    assert wait_for(lambda: "#1 post1 -> post4: cancelled: cancelled by" in watched(), 30), watched()
+    lines = [line.split("] ", 1)[1] for line in watched().splitlines() if line.startswith("[")]
+    assert lines[:2] == ["#1 post1 -> post4: queued: requested by alice", "#2 post2 -> post3: queued: requested by root"]
     store = RequestStore(db)   # what the file holds, read beside the running dispatcher
     assert [(r.id, r.state) for r in store.all()] == [(1, State.CANCELLED), (2, State.QUEUED)]
     reason = store.get(1).history[-1].reason

@@ -116,6 +116,7 @@ class Dispatcher:
         if not requester.strip():
             raise ServiceError("requester must not be empty")
         r = self.store.add(sender, receiver, requester, priority, now)
+        self.changed.append(r)
         self._load(r, now)
         sends = self.dispatch(now)
         return self.open.get(r.id) or self.store.get(r.id), sends

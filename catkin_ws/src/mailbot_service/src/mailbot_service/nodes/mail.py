@@ -138,8 +138,13 @@ def cmd_cancel(args) -> int:
 
 
 def cmd_watch(args) -> int:
-    _proxy(args, "list", ListSrv)   # a dispatcher must be there
-    Watch(args, args.ids)
+    answer = _proxy(args, "list", ListSrv)(states=[])   # a dispatcher must be there
+    watch = Watch(args, args.ids)
+    _wait(lambda: watch.sub.get_num_connections() > 0)
+    for r in answer.requests:   # where each one stands; the topic has the changes from now on
+        if (not watch.ids or r.id in watch.ids) and r.state not in FINISHED:
+            print(request_line(r), flush=True)
+    print(f"watching {watch.sub.resolved_name} (Ctrl-C ends)", flush=True)
     _wait(lambda: False)
     return 0
 
