@@ -4,14 +4,13 @@ with a kill -9 of the dispatcher on the way."""
 import os
 import signal
 import subprocess
-import time
-from pathlib import Path
+import xmlrpc.client
 
 import pytest
 
 from mailbot_service.model import State
 from mailbot_service.store import RequestStore
-from mailbot_sim.processes import stop_process, wait_for
+from mailbot_sim.processes import wait_for
 from mailbot_testing.leftovers import marked_env, marked_processes
 from mailbot_testing.ros_graph import NodeLauncher, RosMaster
 
@@ -119,8 +118,22 @@ FLEET_LAUNCH = """<launch>
       <arg name="floor_texture" value="false"/>
     </include>
   </group>
+  <include file="$(find mailbot_service)/launch/dispatcher.launch">
+    <arg name="db" value="{db}"/>
+  </include>
 </launch>
 """
+
+
+def dispatcher_pid(graph):
+    master = xmlrpc.client.ServerProxy(graph.master.uri)
+    code, _, uri = master.lookupNode("/test", "/dispatcher")
+    if code != 1:
+        return None
+    try:
+        return xmlrpc.client.ServerProxy(uri).getPid("/test")[2]
+    except OSError:   # the node is gone, the master does not know yet
+        return None
 
 
 def _state(db, rid):
@@ -130,18 +143,17 @@ def _state(db, rid):
 
 def test_one_simulated_robot_delivers_a_request_with_a_dispatcher_killed_on_the_way(graph, tmp_path):
     launch = tmp_path / "fleet.launch"
-    launch.write_text(FLEET_LAUNCH)
     db = tmp_path / "requests.db"
+    launch.write_text(FLEET_LAUNCH.format(db=db))
     graph.run("roslaunch", str(launch), name="fleet")
-    dispatcher = start_dispatcher(graph, db)
     asked = mail(graph, "--timeout", "60", "request", "post1", "post4")
     assert asked.returncode == 0, asked.stderr
     # the robot takes it (it reports a post and its battery first)
     assert wait_for(lambda: _state(db, 1) in (State.COLLECTING, State.CARRYING, State.DELIVERED), 240), \
-        (RequestStore(db).get(1), dispatcher.log_path.read_text()[-3000:])
-    os.kill(dispatcher.pid, signal.SIGKILL)   # no clean-up of any kind
-    dispatcher.wait(timeout=10)
-    start_dispatcher(graph, db)   # what respawn does
+        RequestStore(db).get(1)
+    first = dispatcher_pid(graph)
+    os.kill(first, signal.SIGKILL)   # no clean-up of any kind; roslaunch respawns it
+    assert wait_for(lambda: dispatcher_pid(graph) not in (None, first), 60)
     assert wait_for(lambda: _state(db, 1) in (State.DELIVERED, State.FAILED, State.CANCELLED), 300), \
         RequestStore(db).get(1)
     done = RequestStore(db).get(1)

@@ -1,0 +1,16 @@
+<!-- The mail service's dispatcher, respawned if it dies: it reloads its store and asks each robot
+     what it is doing, so a restart loses no request. The robots' graphs run in namespaces named
+     after them (sim.launch / robot.launch with agent_name:=ROBOT inside <group ns="ROBOT">). -->
+<launch>
+  <arg name="map" default="$(find mailbot_perception)/maps/analogue.yaml"/>
+  <arg name="robots" default="[mailbot1]" doc="the fleet, a YAML list of robot (namespace and agent) names"/>
+  <arg name="db" default="" doc="the request store (default: $ROS_HOME/mailbot_service/requests.db)"/>
+  <arg name="robot_timeout" default="60.0"/>
+
+  <node pkg="mailbot_service" type="dispatcher" name="dispatcher" respawn="true" output="screen">
+    <param name="map" value="$(arg map)"/>
+    <rosparam param="robots" subst_value="true">$(arg robots)</rosparam>
+    <param if="$(eval arg('db') != '')" name="db" value="$(arg db)"/>
+    <param name="robot_timeout" value="$(arg robot_timeout)"/>
+  </node>
+</launch>
