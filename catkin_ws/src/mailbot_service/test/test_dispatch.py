@@ -262,6 +262,8 @@ def test_restarted_robot_is_sent_its_request_again_with_what_the_dispatcher_know
     assert sends == [Send("mailbot1", "tell", "dockStation(post5)"), Send("mailbot1", "tell", "haveMail"),
                      Send("mailbot1", "achieve", "collectAndDeliverMail(post1,post4)")]
     assert d.store.get(r.id).history[-1].reason == "re-sent to mailbot1, which had lost it (the mail is on board)"
+    # once delivered, the belief the dispatcher gave it goes too (-haveMail removes only the agent's own)
+    assert d.mail_delivered("mailbot1", "post4", 5.0)[0] == Send("mailbot1", "untell", "haveMail")
 
 
 def test_every_change_is_reported_once_for_the_request_states_topic(db, analogue):

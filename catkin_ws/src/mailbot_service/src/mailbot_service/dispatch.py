@@ -63,6 +63,7 @@ class Robot:
     charging_at: Optional[str] = None      # the dock the dispatcher sent it to
     foreign: Optional[Tuple[str, str]] = None   # a mission it runs that is not the service's
     reconciled: bool = True                # False until it said what it is doing (after a restart)
+    told_have_mail: bool = False           # its agent believes haveMail[source(dispatcher)]
 
     @property
     def available(self) -> bool:
@@ -241,7 +242,11 @@ class Dispatcher:
         else:
             self._move(r, State.DELIVERED, f"{name} delivered the mail to {post}", now, eta_delivery=now)
         robot.request = None
-        return self.dispatch(now)
+        sends = []
+        if robot.told_have_mail:   # the plan's -haveMail removes only the agent's own belief
+            robot.told_have_mail = False
+            sends.append(Send(name, "untell", "haveMail"))
+        return sends + self.dispatch(now)
 
     def mission_failed(self, name: str, reason: str, now: float) -> List[Send]:
         """The robot reports its mission failed: reassigned (the same robot if it has the mail), at most
@@ -386,6 +391,7 @@ class Dispatcher:
             sends.append(Send(name, "tell", str(wire.literal("dockStation", dock))))
         if have_mail:
             sends.append(Send(name, "tell", "haveMail"))
+            self.robots[name].told_have_mail = True
         sends.append(Send(name, "achieve", str(wire.literal(MISSION, r.sender, r.destination))))
         return sends
 
