@@ -288,3 +288,16 @@ def test_config_is_checked():
         Config(robot_timeout=0)
     with pytest.raises(ServiceError, match="reserve must be in"):
         Config(reserve=1.0)
+
+
+def test_a_restart_with_a_robot_gone_from_the_fleet_requeues_its_request(db, analogue):
+    d = make(db, analogue, robots=("old",))
+    d.robot_seen("old", 1.0, post="post1", battery=1.0)
+    r, _ = d.request("post1", "post4", "u", NORMAL, 2.0)
+    d.store.close()
+    again = make(db, analogue, robots=("new",))
+    got = again.store.get(r.id)
+    assert got.state is State.QUEUED and got.robot is None
+    assert got.history[-1].reason == "robot 'old' is no longer in the fleet; to be reassigned"
+    sends = again.robot_seen("new", 3.0, post="post4", battery=1.0)
+    assert achieves(sends, "new") == ["collectAndDeliverMail(post1,post4)"]

@@ -103,6 +103,16 @@ def test_a_corrupt_database_stops_the_dispatcher_naming_the_file(graph, tmp_path
     assert db.read_bytes() == before
 
 
+def test_sigint_stops_the_dispatcher_and_its_store_keeps_every_request(graph, tmp_path):
+    db = tmp_path / "requests.db"
+    proc = start_dispatcher(graph, db)
+    assert mail(graph, "request", "post1", "post4").returncode == 0
+    proc.send_signal(signal.SIGINT)
+    assert proc.wait(timeout=20) == 0
+    assert "dispatcher: stopped by SIGINT" in proc.log_path.read_text()
+    assert [r.state for r in RequestStore(db).all()] == [State.QUEUED]
+
+
 def test_no_dispatcher_is_exit_3(graph):
     out = mail(graph, "--timeout", "1", "list")
     assert out.returncode == 3 and "no dispatcher answers at /dispatcher/list" in out.stderr

@@ -100,7 +100,7 @@ class Dispatcher:
             if r.state is State.CARRYING:
                 self._move(r, State.FAILED, f"{why}; it has the mail", now, robot=None)
             else:
-                self._requeue(r, why, now)
+                self._requeue(r, f"{why}; to be reassigned", now)
             return
         robot.request, robot.reconciled = r.id, False
 
