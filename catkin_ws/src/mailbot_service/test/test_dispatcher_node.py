@@ -92,6 +92,22 @@ def test_bad_requests_are_refused_with_the_reason_and_nothing_is_stored(graph, t
     assert RequestStore(db).all() == []
 
 
+def test_malformed_robot_messages_are_logged_and_the_dispatcher_goes_on(graph, tmp_path):
+    db = tmp_path / "requests.db"
+    proc = start_dispatcher(graph, db)
+    assert mail(graph, "list").returncode == 0   # up
+    for topic, text in (("/mailbot1/outbox", "gotMail post1"), ("/mailbot1/postPoint", "postPoint(nowhere,post1)")):
+        pub = subprocess.run(["rostopic", "pub", "-1", topic, "std_msgs/String", f"data: '{text}'"],
+                             env=graph.master.env, capture_output=True, text=True, timeout=60)
+        assert pub.returncode == 0, pub.stderr
+    log = proc.log_path
+    assert wait_for(lambda: "/mailbot1/outbox: message must start with '<'" in log.read_text(), 30), log.read_text()
+    assert wait_for(lambda: "/mailbot1/postPoint: robot 'mailbot1' reports post 'nowhere' is not a post"
+                    in log.read_text(), 30), log.read_text()
+    assert proc.poll() is None
+    assert mail(graph, "request", "post1", "post4").returncode == 0
+
+
 def test_a_corrupt_database_stops_the_dispatcher_naming_the_file(graph, tmp_path):
     db = tmp_path / "requests.db"
     db.write_bytes(b"\x00garbage that is not SQLite\n" * 64)

@@ -12,14 +12,14 @@ robots go to charge first, each at the nearest free dock (one robot per dock).
 from __future__ import annotations
 
 import heapq
-from dataclasses import dataclass, field
-from typing import Dict, Iterable, List, Optional, Sequence, Tuple
+from dataclasses import dataclass
+from typing import Dict, List, Optional, Sequence, Tuple
 
 from jasonpy import wire
 
 from mailbot_perception.maps import Map
 
-from .model import MAX_ATTEMPTS, TERMINAL, WITH_ROBOT, Priority, Request, ServiceError, State
+from .model import MAX_ATTEMPTS, TERMINAL, Priority, Request, ServiceError, State
 from .routes import RouteCosts
 from .store import RequestStore
 
