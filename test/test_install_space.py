@@ -19,7 +19,7 @@ from mailbot_sim.processes import free_port, master_is_up, stop_process, wait_fo
 REPO = Path(__file__).resolve().parents[1]
 VENV = Path(os.environ.get("VIRTUAL_ENV", sys.prefix))   # the project's venv: the PyPI packages, nothing of the tree
 PACKAGES = ["jasonpy", "mailbot_perception", "mailbot_agent", "mailbot_actions", "create_driver", "mailbot_sim",
-            "mailbot_report"]
+            "mailbot_report", "mailbot_service"]
 SIM_NODES = {"/mailbot_sim": "mailbot_sim", "/create_driver": "create_driver", "/sensor_node": "mailbot_perception",
              "/navigator": "mailbot_perception", "/map_markers": "mailbot_perception",
              "/battery_translator": "mailbot_perception", "/action_translator": "mailbot_actions",
