@@ -301,3 +301,14 @@ def test_a_restart_with_a_robot_gone_from_the_fleet_requeues_its_request(db, ana
     assert got.history[-1].reason == "robot 'old' is no longer in the fleet; to be reassigned"
     sends = again.robot_seen("new", 3.0, post="post4", battery=1.0)
     assert achieves(sends, "new") == ["collectAndDeliverMail(post1,post4)"]
+
+
+def test_a_restart_on_a_map_without_a_requested_post_fails_that_request_only(db, analogue, tunnels):
+    d = make(db, tunnels)
+    lost, _ = d.request("t00", "lab", "u", NORMAL, 1.0)
+    d.store.close()
+    again = make(db, analogue)
+    got = again.store.get(lost.id)
+    assert got.state is State.FAILED and got.history[-1].reason == "post t00 is not on map 'analogue' any more"
+    r, _ = again.request("post1", "post4", "u", NORMAL, 2.0)
+    assert again.robot_seen("mailbot1", 3.0, post="post1", battery=1.0)   # the queue goes on

@@ -91,6 +91,10 @@ class Dispatcher:
 
     def _load(self, r: Request, now: float) -> None:
         self.open[r.id] = r
+        gone = [p for p in (r.sender, r.receiver) if p not in self.map.posts]
+        if gone:   # the map changed while the dispatcher was down
+            self._move(r, State.FAILED, f"post {gone[0]} is not on map '{self.map.name}' any more", now)
+            return
         if r.state is State.QUEUED:
             heapq.heappush(self._queue, (r.queue_key(), r.id))
             return
