@@ -312,3 +312,42 @@ def test_a_restart_on_a_map_without_a_requested_post_fails_that_request_only(db,
     assert got.state is State.FAILED and got.history[-1].reason == "post t00 is not on map 'analogue' any more"
     r, _ = again.request("post1", "post4", "u", NORMAL, 2.0)
     assert again.robot_seen("mailbot1", 3.0, post="post1", battery=1.0)   # the queue goes on
+
+
+def _carrying_then_restart(db, analogue):
+    d = make(db, analogue)
+    d.reasoner_seen("mailbot1", "http://localhost:4001/", 0.5)
+    d.robot_seen("mailbot1", 1.0, post="post1", battery=1.0)
+    r, _ = d.request("post1", "post4", "u", NORMAL, 2.0)
+    d.mail_collected("mailbot1", "post1", 3.0)
+    d.store.close()
+    return r, make(db, analogue)   # the dispatcher died here and came back
+
+
+def test_a_mission_the_same_reasoner_finished_while_the_dispatcher_was_down_is_delivered_once(db, analogue):
+    r, again = _carrying_then_restart(db, analogue)
+    again.reasoner_seen("mailbot1", "http://localhost:4001/", 4.0)   # the same process as before
+    sends = again.reconcile("mailbot1", None, False, 5.0)
+    assert achieves(sends) == []   # not sent again: that would deliver it twice
+    done = again.store.get(r.id)
+    assert done.state is State.DELIVERED and "finished it while the dispatcher was away" in done.history[-1].reason
+
+
+def test_a_new_reasoner_that_lost_the_mission_is_sent_it_again(db, analogue):
+    r, again = _carrying_then_restart(db, analogue)
+    again.reasoner_seen("mailbot1", "http://localhost:4999/", 4.0)   # a new process
+    sends = again.reconcile("mailbot1", None, False, 5.0)
+    assert Send("mailbot1", "tell", "haveMail") in sends
+    assert achieves(sends) == ["collectAndDeliverMail(post1,post4)"]
+    assert again.store.get(r.id).state is State.CARRYING
+
+
+def test_a_reasoner_restart_seen_while_running_makes_the_dispatcher_ask(db, analogue):
+    d = make(db, analogue)
+    d.reasoner_seen("mailbot1", "http://localhost:4001/", 0.5)
+    d.robot_seen("mailbot1", 1.0, post="post1", battery=1.0)
+    d.request("post1", "post4", "u", NORMAL, 2.0)
+    assert d.needs_reconcile() == []
+    d.reasoner_seen("mailbot1", "http://localhost:4002/", 3.0)
+    assert d.needs_reconcile() == ["mailbot1"]
+    assert d.store.reasoners() == {"mailbot1": "http://localhost:4002/"}

@@ -64,6 +64,9 @@ class Robot:
     foreign: Optional[Tuple[str, str]] = None   # a mission it runs that is not the service's
     reconciled: bool = True                # False until it said what it is doing (after a restart)
     told_have_mail: bool = False           # its agent believes haveMail[source(dispatcher)]
+    # True when its reasoner is the process the store last saw (the same URI): it has not forgotten
+    # anything, so a mission it no longer has is one it finished; None while not known.
+    same_reasoner: Optional[bool] = None
 
     @property
     def available(self) -> bool:
@@ -86,6 +89,7 @@ class Dispatcher:
         self.open: Dict[int, Request] = {}
         self.changed: List[Request] = []       # committed since the caller last took them (take_changed)
         self._queue: List[Tuple[Tuple[int, float, int], int]] = []
+        self._reasoners = store.reasoners()
         for r in store.all([s for s in State if s not in TERMINAL]):
             self._load(r, now)
 
@@ -176,6 +180,20 @@ class Dispatcher:
         """Robots that hold a request and have not said yet what they are doing: ask them (RobotLink)."""
         return [r.name for r in self.robots.values() if not r.reconciled and not r.lost]
 
+    def reasoner_seen(self, name: str, uri: str, now: float) -> None:
+        """Where the robot's reasoner answers now; a new place is a new process (see robot_restarted)."""
+        robot = self._robot(name)
+        old = self._reasoners.get(name)
+        if old == uri:
+            if robot.same_reasoner is None:
+                robot.same_reasoner = True
+            return
+        self.store.set_reasoner(name, uri, now)
+        self._reasoners[name] = uri
+        robot.same_reasoner = False
+        if old is not None:
+            self.robot_restarted(name, now)
+
     def robot_restarted(self, name: str, now: float) -> None:
         """Its reasoner started again (a new process): it has lost its beliefs, so ask it before going on."""
         robot = self._robot(name)
@@ -200,7 +218,16 @@ class Dispatcher:
             robot.foreign = mission
             return self.dispatch(now)
         sends: List[Send] = []
-        if mission == (r.sender, r.destination):
+        finished = (mission is None and not have_mail and robot.same_reasoner
+                    and r.state in (State.COLLECTING, State.CARRYING))
+        if finished:
+            # the same reasoner, which took the mission, no longer has it: only its completion removes
+            # mailMission (a failure or a battery stop leaves it), so it was done while nobody listened
+            end = State.CANCELLED if r.returning else State.DELIVERED
+            self._move(r, end, f"{name} finished it while the dispatcher was away (the same reasoner no "
+                                f"longer has the mission)", now)
+            robot.request = None
+        elif mission == (r.sender, r.destination):
             state = State.CARRYING if have_mail else r.state
             self._move(r, state, f"{name} reports it is still on it" + (", the mail on board" if have_mail else ""),
                        now)

@@ -35,6 +35,9 @@ CREATE TABLE history (
     PRIMARY KEY (request_id, seq)
 );
 CREATE INDEX requests_open ON requests(state);
+CREATE TABLE robots (
+    name TEXT PRIMARY KEY, reasoner TEXT NOT NULL, seen REAL NOT NULL
+);
 """
 _COLUMNS = ("id", "sender", "receiver", "requester", "priority", "created", "updated", "state", "robot",
             "attempts", "eta_pickup", "eta_delivery", "back_to_sender")
@@ -98,7 +101,7 @@ class RequestStore:
             db.executescript(f"BEGIN IMMEDIATE;{_SCHEMA}PRAGMA user_version={SCHEMA_VERSION};COMMIT;")
         else:
             mode = db.execute("PRAGMA journal_mode=WAL").fetchone()[0]
-            missing = {"requests", "history"} - tables
+            missing = {"requests", "history", "robots"} - tables
             if missing:
                 raise StoreError(self.path, f"schema version {version} but table(s) {', '.join(sorted(missing))} missing")
             columns = [r[1] for r in db.execute("PRAGMA table_info(requests)")]
@@ -186,6 +189,17 @@ class RequestStore:
             if self._db.in_transaction:
                 self._db.execute("ROLLBACK")
             raise
+
+    def set_reasoner(self, robot: str, uri: str, now: float) -> None:
+        """Where the robot's reasoner process answers (its XML-RPC URI), committed."""
+        with self._write():
+            self._db.execute("INSERT INTO robots (name, reasoner, seen) VALUES (?, ?, ?) "
+                             "ON CONFLICT(name) DO UPDATE SET reasoner=excluded.reasoner, seen=excluded.seen",
+                             (robot, uri, now))
+
+    def reasoners(self) -> Dict[str, str]:
+        with self._lock:
+            return dict(self._db.execute("SELECT name, reasoner FROM robots").fetchall())
 
     # -- reading -----------------------------------------------------------------------------------
     def get(self, rid: int) -> Optional[Request]:

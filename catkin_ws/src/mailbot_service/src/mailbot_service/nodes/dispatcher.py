@@ -89,9 +89,11 @@ class DispatcherNode:
         self.new_id = MessageIds()
         self.links = {name: RobotLink(name) for name in robots}
         self.outgoing: Dict[str, Deque[str]] = defaultdict(deque)
-        self.reasoner_uri: Dict[str, str] = {}
         self.asked_at: Dict[str, float] = {}
-        self.ticked_at = self.watched_at = 0.0
+        self.ticked_at = 0.0
+        # before any question: whether each reasoner is still the process the store saw tells a
+        # mission it finished while the dispatcher was down from one it forgot
+        self._reasoners_seen(self._lookup_reasoners(time.time()), time.time())
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")   # synchronous: a message is on the wire when publish() returns
             self.inboxes = {n: rospy.Publisher(f"/{n}/inbox", String, queue_size=None) for n in robots}
@@ -181,14 +183,12 @@ class DispatcherNode:
         if now - self.ticked_at < STEP_S:
             return
         self.ticked_at = now
-        restarted = self._watch_reasoners(now) if now - self.watched_at >= WATCH_PERIOD_S else []
-        self.batcher.submit(lambda t: (None, self._tick(t, restarted)))
+        reasoners = self._lookup_reasoners(now) if now - self.watched_at >= WATCH_PERIOD_S else {}
+        self.batcher.submit(lambda t: (None, self._tick(t, reasoners)))
         self._flush()
 
-    def _tick(self, now: float, restarted: List[str]) -> List[Send]:
-        for name in restarted:
-            self.links[name].asked.clear()
-            self.core.robot_restarted(name, now)
+    def _tick(self, now: float, reasoners: Dict[str, str]) -> List[Send]:
+        self._reasoners_seen(reasoners, now)
         sends = self.core.tick(now)
         for name in self.core.needs_reconcile():
             link = self.links[name]
@@ -198,22 +198,26 @@ class DispatcherNode:
                     self.outgoing[name].append(inbox_text(s, mid))
         return sends
 
-    def _watch_reasoners(self, now: float) -> List[str]:
-        """Robots whose reasoner came back at a new URI: a new process, which has forgotten its mission."""
+    def _lookup_reasoners(self, now: float) -> Dict[str, str]:
+        """Where each robot's reasoner answers (XML-RPC URI), for those the master knows."""
         self.watched_at = now
         master = rosgraph.Master(rospy.get_name())
-        restarted = []
+        found = {}
         for name in self.links:
             try:
-                uri = master.lookupNode(f"/{name}/reasoner")
+                found[name] = master.lookupNode(f"/{name}/reasoner")
             except (rosgraph.MasterError, OSError):
                 continue
-            old = self.reasoner_uri.get(name)
-            self.reasoner_uri[name] = uri
-            if old is not None and old != uri:
+        return found
+
+    def _reasoners_seen(self, reasoners: Dict[str, str], now: float) -> None:
+        # a reasoner at a new URI is a new process, which has forgotten its mission: the core asks it
+        for name, uri in reasoners.items():
+            before = self.core.robots[name].reconciled
+            self.core.reasoner_seen(name, uri, now)
+            if before and not self.core.robots[name].reconciled:
                 rospy.loginfo(f"dispatcher: {name}'s reasoner restarted ({uri}); asking it what it knows")
-                restarted.append(name)
-        return restarted
+                self.links[name].asked.clear()
 
 
 def _spin(node: DispatcherNode) -> None:
