@@ -196,3 +196,28 @@ def test_one_simulated_robot_delivers_a_request_with_a_dispatcher_killed_on_the_
     second = mail(graph, "request", "post4", "post1", "--wait", timeout=400)
     assert second.returncode == 0, second.stdout + second.stderr
     assert "#2 post4 -> post1: delivered: mailbot1 delivered the mail to post1" in second.stdout
+
+
+ROBOT_ONLY_LAUNCH = FLEET_LAUNCH.split("  <include file=\"$(find mailbot_service)")[0] + "</launch>\n"
+
+
+def test_a_delivery_made_while_the_dispatcher_was_dead_is_recorded_once_not_sent_again(graph, tmp_path):
+    launch = tmp_path / "robot.launch"
+    launch.write_text(ROBOT_ONLY_LAUNCH)
+    db = tmp_path / "requests.db"
+    graph.run("roslaunch", str(launch), name="robot")
+    outbox = graph.run("rostopic", "echo", "/mailbot1/outbox", name="outbox")
+    dispatcher = start_dispatcher(graph, db)
+    assert mail(graph, "--timeout", "60", "request", "post1", "post4").returncode == 0
+    assert wait_for(lambda: _state(db, 1) in (State.COLLECTING, State.CARRYING), 240), RequestStore(db).get(1)
+    os.kill(dispatcher.pid, signal.SIGKILL)
+    dispatcher.wait(timeout=10)
+    # the robot goes on alone and finishes; nobody records it
+    assert wait_for(lambda: "mailUpdate(missionComplete,post1,post4)" in outbox.log_path.read_text(), 300)
+    assert _state(db, 1) in (State.COLLECTING, State.CARRYING)
+    start_dispatcher(graph, db)
+    assert wait_for(lambda: _state(db, 1) is State.DELIVERED, 60), RequestStore(db).get(1)
+    done = RequestStore(db).get(1)
+    assert "mailbot1 finished it while the dispatcher was away" in done.history[-1].reason
+    text = outbox.log_path.read_text()
+    assert text.count("collectAndDeliverMail(receivedMission,post1,post4)") == 1   # not sent again
