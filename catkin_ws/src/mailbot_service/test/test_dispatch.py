@@ -351,3 +351,14 @@ def test_a_reasoner_restart_seen_while_running_makes_the_dispatcher_ask(db, anal
     d.reasoner_seen("mailbot1", "http://localhost:4002/", 3.0)
     assert d.needs_reconcile() == ["mailbot1"]
     assert d.store.reasoners() == {"mailbot1": "http://localhost:4002/"}
+
+
+def test_route_costs_are_the_navigators_a_star_costs(tunnels):
+    from mailbot_perception.navigation import plan_route
+    from mailbot_service.routes import RouteCosts
+    costs = RouteCosts(tunnels)
+    assert costs.warm() == 39 * 38 // 2
+    route = plan_route(tunnels, "mailroom", "lab")
+    assert costs.cost("mailroom", "lab") == sum(tunnels.edge(a, b).cost for a, b in zip(route, route[1:]))
+    assert costs.cost("lab", "mailroom") == costs.cost("mailroom", "lab") and costs.cost("t00", "t00") == 0
+    assert costs.nearest("t23", tunnels.docks) == "t24"

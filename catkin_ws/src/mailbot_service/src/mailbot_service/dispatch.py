@@ -85,6 +85,7 @@ class Dispatcher:
                 raise ServiceError(f"robot name {name!r} is not an AgentSpeak atom (the agent's name)")
         self.store, self.map, self.config = store, map_, config
         self.costs = RouteCosts(map_)
+        self.costs.warm()
         self.robots: Dict[str, Robot] = {n: Robot(n, now) for n in robots}
         self.open: Dict[int, Request] = {}
         self.changed: List[Request] = []       # committed since the caller last took them (take_changed)

@@ -26,6 +26,17 @@ class RouteCosts:
             self._cache[key] = self._cache[(goal, start)] = found   # edges are undirected
         return found
 
+    def warm(self, max_posts: int = 200) -> int:
+        """Plan every pair now (tunnels: 741 routes in well under a second), so that no decision waits
+        for A*; maps larger than max_posts stay lazy. How many pairs were planned."""
+        names = sorted(self.map.posts)
+        if len(names) > max_posts:
+            return 0
+        for i, a in enumerate(names):
+            for b in names[i + 1:]:
+                self.cost(a, b)
+        return len(names) * (len(names) - 1) // 2
+
     def nearest(self, start: str, candidates: Iterable[str]) -> Optional[str]:
         """The candidate post cheapest to reach from start (ties by name), None when there is none."""
         best = min(((self.cost(start, c), c) for c in candidates), default=None)
