@@ -35,7 +35,6 @@ import rosgraph
 import rospy
 from std_msgs.msg import Float32, String
 
-from jasonpy import MessageError, wire
 from mailbot_common.node_main import run_node, until_stopped
 from mailbot_perception.maps import MapError, default_map_path, load_map
 from mailbot_perception.navigation import parse_post_point
@@ -133,7 +132,7 @@ class DispatcherNode:
         def run(now: float):
             try:
                 return None, event(now)
-            except (MessageError, wire.WireError, ServiceError) as err:   # logged, not raised: nobody waits
+            except ValueError as err:   # MessageError, WireError, ServiceError: logged, as nobody waits for it
                 rospy.logwarn(f"dispatcher: {topic}: {err}")
                 return None, []
         self.batcher.submit(run)
@@ -190,6 +189,12 @@ class DispatcherNode:
     def _tick(self, now: float, reasoners: Dict[str, str]) -> List[Send]:
         self._reasoners_seen(reasoners, now)
         sends = self.core.tick(now)
+        for name, robot in self.core.robots.items():
+            if robot.lost and self.outgoing[name]:
+                # its request went to another robot: an old mission delivered when it is back would
+                # have the mail collected twice
+                rospy.logwarn(f"dispatcher: {name} is lost; dropping {len(self.outgoing[name])} unsent messages")
+                self.outgoing[name].clear()
         for name in self.core.needs_reconcile():
             link = self.links[name]
             if not link.asking or now - self.asked_at.get(name, 0.0) > ASK_AGAIN_S:
