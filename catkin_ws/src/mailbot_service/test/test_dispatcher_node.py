@@ -129,6 +129,14 @@ def test_sigint_stops_the_dispatcher_and_its_store_keeps_every_request(graph, tm
     assert [r.state for r in RequestStore(db).all()] == [State.QUEUED]
 
 
+@pytest.mark.parametrize("robots, why", [("[]", "the fleet is empty"),
+                                         ("[Mailbot1]", "robot name 'Mailbot1' is not an AgentSpeak atom")])
+def test_a_bad_fleet_stops_the_dispatcher_with_the_reason(graph, tmp_path, robots, why):
+    proc = start_dispatcher(graph, tmp_path / "requests.db", robots=robots)
+    assert proc.wait(timeout=60) == 1
+    assert why in proc.log_path.read_text()
+
+
 def test_no_dispatcher_is_exit_3(graph):
     out = mail(graph, "--timeout", "1", "list")
     assert out.returncode == 3 and "no dispatcher answers at /dispatcher/list" in out.stderr
