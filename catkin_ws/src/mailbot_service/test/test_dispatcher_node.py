@@ -229,3 +229,19 @@ def test_a_delivery_made_while_the_dispatcher_was_dead_is_recorded_once_not_sent
     assert "mailbot1 finished it while the dispatcher was away" in done.history[-1].reason
     text = outbox.log_path.read_text()
     assert text.count("collectAndDeliverMail(receivedMission,post1,post4)") == 1   # not sent again
+
+
+def test_a_cancel_after_pickup_brings_the_mail_back_to_the_sender(graph, tmp_path):
+    launch = tmp_path / "robot.launch"
+    launch.write_text(ROBOT_ONLY_LAUNCH)
+    db = tmp_path / "requests.db"
+    graph.run("roslaunch", str(launch), name="robot")
+    start_dispatcher(graph, db)
+    assert mail(graph, "--timeout", "60", "request", "post1", "post4").returncode == 0
+    assert wait_for(lambda: _state(db, 1) is State.CARRYING, 300), RequestStore(db).get(1)
+    cancelled = mail(graph, "cancel", "1")
+    assert cancelled.returncode == 0 and "(back to sender)" in cancelled.stdout, cancelled.stdout
+    assert wait_for(lambda: _state(db, 1) is State.CANCELLED, 300), RequestStore(db).get(1)
+    done = RequestStore(db).get(1)
+    assert done.history[-1].reason == "mailbot1 brought the mail back to post1"
+    assert [t.state for t in done.history].count(State.DELIVERED) == 0
