@@ -245,3 +245,19 @@ def test_a_cancel_after_pickup_brings_the_mail_back_to_the_sender(graph, tmp_pat
     done = RequestStore(db).get(1)
     assert done.history[-1].reason == "mailbot1 brought the mail back to post1"
     assert [t.state for t in done.history].count(State.DELIVERED) == 0
+
+
+def test_a_cancel_before_pickup_frees_the_robot_for_the_next_request(graph, tmp_path):
+    launch = tmp_path / "robot.launch"
+    launch.write_text(ROBOT_ONLY_LAUNCH)
+    db = tmp_path / "requests.db"
+    graph.run("roslaunch", str(launch), name="robot")
+    start_dispatcher(graph, db)
+    assert mail(graph, "--timeout", "60", "request", "post1", "post4").returncode == 0
+    assert mail(graph, "request", "post3", "post5").returncode == 0   # queued behind it
+    assert wait_for(lambda: _state(db, 1) is State.COLLECTING, 300), RequestStore(db).get(1)
+    assert mail(graph, "cancel", "1").returncode == 0
+    assert _state(db, 1) is State.CANCELLED
+    assert wait_for(lambda: _state(db, 2) in (State.DELIVERED, State.FAILED), 300), RequestStore(db).get(2)
+    second = RequestStore(db).get(2)
+    assert second.state is State.DELIVERED and second.robot == "mailbot1", second.history
