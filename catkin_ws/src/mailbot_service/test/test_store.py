@@ -168,3 +168,12 @@ def test_kill_9_mid_writes_loses_nothing_committed(db):
     # whatever the kill interrupted is either all there or not there at all
     for r in stored.values():
         assert len(r.history) == (2 if r.state is State.ASSIGNED else 1)
+
+
+def test_a_path_that_cannot_be_opened_is_refused_with_why(tmp_path):
+    blocker = tmp_path / "not_a_dir"
+    blocker.write_text("a file where the store's folder should be")
+    with pytest.raises(StoreError) as err:
+        RequestStore(blocker / "requests.db")
+    assert str(blocker / "requests.db") in str(err.value) and "cannot open" in str(err.value)
+    assert blocker.read_text() == "a file where the store's folder should be"
