@@ -12,11 +12,11 @@
   <arg name="line_flicker" default="0.0" doc="probability a line diode reads wrong, per sample"/>
   <arg name="qr_miss" default="0.0" doc="probability a frame with a code in view is unreadable"/>
   <arg name="seed" default="0"/>
-  <arg name="agent_name" default="0" doc="the reasoner's agent name (the robot's name under the mail service)"/>
   <arg name="floor_texture" default="true" doc="false: a plain floor, frames compress well (golden bags)"/>
   <arg name="publish_cycles" default="false" doc="the reasoner publishes each cycle's percepts on reasoner/cycles"/>
   <arg name="rviz" default="false"/>
   <arg name="perception" default="latched" doc="latched (each sensor's newest message) or savi (the paper's semantics)"/>
+  <arg name="agent_name" default="0" doc="the reasoner's agent name (the robot's name under the mail service)"/>
   <!-- Where the sim puts the stable link to its pty, one per master so two sims can share a machine. -->
   <arg name="link_dir" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/sim-' + optenv('ROS_MASTER_URI', 'http://localhost:11311').rstrip('/').rsplit(':', 1)[-1])"/>
 
