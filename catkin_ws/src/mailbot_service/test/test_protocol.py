@@ -94,3 +94,30 @@ def test_request_and_change_lines(d):
     assert request_line(r).startswith(f"#{r.id} post1 -> post4 [urgent] assigned mailbot1 (attempt 1) pick-up ~")
     line = change_line(r, r.history[-1].reason, 0.0)
     assert line.endswith(f"#{r.id} post1 -> post4: assigned: assigned to mailbot1 (at post1, battery 1.00), attempt 1")
+
+
+def test_a_cliff_stop_reassigns_the_request_and_benches_the_robot_until_it_is_set_down(tmp_path):
+    world = load_map(maps_dir() / "analogue.yaml")
+    d = Dispatcher(RequestStore(tmp_path / "r.db"), world, ["a", "b"], Config(), 0.0)
+    d.robot_seen("a", 1.0, post="post1", battery=1.0)
+    r, _ = d.request("post1", "post4", "u", Priority.NORMAL, 2.0)
+    d.robot_seen("b", 2.5, post="post4", battery=1.0)
+    assert d.store.get(r.id).robot == "a"
+    sends = apply_outbox(d, RobotLink("a"), "<mid9,a,tell,BROADCAST,mailUpdate(cliff,left)>", 3.0)
+    assert [s.robot for s in sends if s.performative == "achieve"] == ["b"]
+    got = d.store.get(r.id)
+    assert got.robot == "b" and "a: stopped at a cliff edge (left); to be reassigned" in [t.reason for t in got.history]
+    second, sends = d.request("post2", "post3", "u", Priority.NORMAL, 4.0)
+    assert sends == [] and not d.robots["a"].available   # a waits for a person
+    sends = apply_outbox(d, RobotLink("a"), "<mid10,a,tell,BROADCAST,mailUpdate(setDown)>", 5.0)
+    assert [s.content for s in sends if s.performative == "achieve"] == ["collectAndDeliverMail(post2,post3)"]
+
+
+def test_a_cliff_stop_with_the_mail_on_board_keeps_the_request_with_the_robot(d):
+    r, _ = d.request("post1", "post4", "u", Priority.NORMAL, 2.0)
+    d.mail_collected("mailbot1", "post1", 3.0)
+    assert apply_outbox(d, RobotLink("mailbot1"), "<mid9,mailbot1,tell,BROADCAST,mailUpdate(cliff,right)>", 4.0) == []
+    got = d.store.get(r.id)
+    assert got.state is State.CARRYING and got.history[-1].reason.endswith("waiting for a person")
+    sends = apply_outbox(d, RobotLink("mailbot1"), "<mid10,mailbot1,tell,BROADCAST,mailUpdate(setDown)>", 5.0)
+    assert sends == [] and d.needs_reconcile() == ["mailbot1"]   # asked what it still knows, then re-sent

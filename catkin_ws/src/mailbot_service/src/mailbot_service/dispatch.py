@@ -67,11 +67,14 @@ class Robot:
     # True when its reasoner is the process the store last saw (the same URI): it has not forgotten
     # anything, so a mission it no longer has is one it finished; None while not known.
     same_reasoner: Optional[bool] = None
+    needs_person: Optional[str] = None     # why it stopped for good (a cliff edge): no missions until it is back
+
 
     @property
     def available(self) -> bool:
         return (not self.lost and self.reconciled and self.request is None and self.charging_at is None
-                and self.foreign is None and self.post is not None and self.battery is not None)
+                and self.foreign is None and self.needs_person is None and self.post is not None
+                and self.battery is not None)
 
 
 class Dispatcher:
@@ -199,7 +202,7 @@ class Dispatcher:
         """Its reasoner started again (a new process): it has lost its beliefs, so ask it before going on."""
         robot = self._robot(name)
         robot.last_seen = now
-        robot.foreign = None
+        robot.foreign = robot.needs_person = None
         if robot.request is not None:
             robot.reconciled = False
 
@@ -280,13 +283,22 @@ class Dispatcher:
             sends.append(Send(name, "untell", "haveMail"))
         return sends + self.dispatch(now)
 
-    def mission_failed(self, name: str, reason: str, now: float) -> List[Send]:
+    def mission_failed(self, name: str, reason: str, now: float, needs_person: bool = False) -> List[Send]:
         """The robot reports its mission failed: reassigned (the same robot if it has the mail), at most
-        max_attempts assignments in all, then the request is failed with the reason."""
+        max_attempts assignments in all, then the request is failed with the reason.
+
+        `needs_person`: the robot stopped for good (it abandoned its mission at a cliff edge): it gets
+        nothing more until a person sets it down or restarts it; its request goes to another robot,
+        or waits with it when the mail is on board."""
         robot = self._robot(name)
         robot.last_seen = now
+        if needs_person:
+            robot.needs_person = reason
         r = self._held(robot)
         if r is None:
+            return []
+        if needs_person and r.state is State.CARRYING:
+            self._move(r, State.CARRYING, f"{name}: {reason}; the mail is on board: waiting for a person", now)
             return []
         if r.attempts >= self.config.max_attempts:
             self._move(r, State.FAILED, f"{name}: {reason}; gave up after {r.attempts} attempts", now)
@@ -298,6 +310,16 @@ class Dispatcher:
             return self._mission_messages(name, r, True)
         robot.request = None
         self._requeue(r, f"{name}: {reason}; to be reassigned", now)
+        return self.dispatch(now)
+
+    def back_in_service(self, name: str, now: float) -> List[Send]:
+        """A person set the robot down again: it may take missions; one it holds is asked about first."""
+        robot = self._robot(name)
+        robot.last_seen = now
+        if robot.needs_person is not None:
+            robot.needs_person = None
+            if robot.request is not None:
+                robot.reconciled = False
         return self.dispatch(now)
 
     def charged(self, name: str, now: float) -> List[Send]:

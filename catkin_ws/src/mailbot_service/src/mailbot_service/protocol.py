@@ -103,6 +103,11 @@ def apply_outbox(d: Dispatcher, link: RobotLink, text: str, now: float) -> List[
             return d.charged(link.name, now)
         if p.what in ("failed", "missionFailed"):
             return d.mission_failed(link.name, f"reported {msg.content}", now)
+        if p.what == "cliff":   # asl/mailbot.asl's Safety plans: the mission is abandoned at an edge
+            return d.mission_failed(link.name, f"stopped at a cliff edge ({', '.join(p.args) or 'sensor'})", now,
+                                    needs_person=True)
+        if p.what == "setDown":
+            return d.back_in_service(link.name, now)
     return d.robot_seen(link.name, now)
 
 
