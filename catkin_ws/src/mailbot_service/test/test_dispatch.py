@@ -286,7 +286,7 @@ def test_every_state_change_is_in_the_file_before_the_messages_are_returned(db, 
 def test_config_is_checked():
     with pytest.raises(ServiceError, match="robot_timeout must be > 0"):
         Config(robot_timeout=0)
-    with pytest.raises(ServiceError, match="reserve must be in"):
+    with pytest.raises(ServiceError, match="reserve and full must be"):
         Config(reserve=1.0)
 
 
@@ -362,3 +362,13 @@ def test_route_costs_are_the_navigators_a_star_costs(tunnels):
     assert costs.cost("mailroom", "lab") == sum(tunnels.edge(a, b).cost for a, b in zip(route, route[1:]))
     assert costs.cost("lab", "mailroom") == costs.cost("mailroom", "lab") and costs.cost("t00", "t00") == 0
     assert costs.nearest("t23", tunnels.docks) == "t24"
+
+
+def test_a_trip_that_needs_more_than_a_full_charge_fails_instead_of_sending_a_full_robot_to_charge(db, analogue):
+    # need = 0.169 * (3 + 2 to the dock) + 0.15 = 0.995 with the robot at the sender: more than a
+    # charge ends at (0.99), though less than 1
+    d = make(db, analogue, drain_per_cost=0.169, reserve=0.15)
+    d.robot_seen("mailbot1", 1.0, post="post1", battery=0.992)
+    r, sends = d.request("post1", "post4", "u", NORMAL, 2.0)
+    assert sends == [] and d.store.get(r.id).state is State.FAILED
+    assert d.robots["mailbot1"].charging_at is None

@@ -41,13 +41,17 @@ class Config:
     reserve: float = 0.15           # charge ratio left when the trip (and the way to a dock) is done
     speed: float = 0.25             # A* cost units per second, for the estimated times
     max_attempts: int = MAX_ATTEMPTS
+    # where a charge ends: the battery translator's battery(full) threshold. A trip that needs more
+    # can never be done; a robot above it that does not cover a trip must not be sent to charge
+    # (mailbot.asl's chargeBattery has no plan for a full battery away from the dock).
+    full: float = 0.99
 
     def __post_init__(self) -> None:
         for name in ("robot_timeout", "drain_per_cost", "speed"):
             if not getattr(self, name) > 0:
                 raise ServiceError(f"{name} must be > 0, not {getattr(self, name)}")
-        if not 0 <= self.reserve < 1:
-            raise ServiceError(f"reserve must be in [0, 1), not {self.reserve}")
+        if not 0 <= self.reserve < self.full <= 1:
+            raise ServiceError(f"reserve and full must be 0 <= reserve < full <= 1, not {self.reserve} and {self.full}")
         if self.max_attempts < 1:
             raise ServiceError(f"max_attempts must be >= 1, not {self.max_attempts}")
 
@@ -403,7 +407,7 @@ class Dispatcher:
                 cheapest = key
         if best is not None:
             return best[2], None
-        if full_need > 1.0 + 1e-9:
+        if full_need > self.config.full:
             return None
         robot = cheapest[2]
         dock = self.costs.nearest(robot.post, self._free_docks())
