@@ -121,3 +121,12 @@ def test_a_cliff_stop_with_the_mail_on_board_keeps_the_request_with_the_robot(d)
     assert got.state is State.CARRYING and got.history[-1].reason.endswith("waiting for a person")
     sends = apply_outbox(d, RobotLink("mailbot1"), "<mid10,mailbot1,tell,BROADCAST,mailUpdate(setDown)>", 5.0)
     assert sends == [] and d.needs_reconcile() == ["mailbot1"]   # asked what it still knows, then re-sent
+
+
+def test_a_robot_charging_on_its_own_takes_no_request_and_holds_its_dock_until_it_undocks(d):
+    link = RobotLink("mailbot1")
+    apply_outbox(d, link, "<mid1,mailbot1,tell,BROADCAST,batteryLow(idle,post5)>", 2.0)
+    r, sends = d.request("post1", "post4", "u", Priority.NORMAL, 3.0)
+    assert sends == [] and d.robots["mailbot1"].charging_at == "post5"
+    sends = apply_outbox(d, link, "<mid2,mailbot1,tell,BROADCAST,mailUpdate(undocked)>", 4.0)
+    assert [s.content for s in sends if s.performative == "achieve"] == ["collectAndDeliverMail(post1,post4)"]

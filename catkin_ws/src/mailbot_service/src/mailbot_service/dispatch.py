@@ -326,6 +326,14 @@ class Dispatcher:
                 robot.reconciled = False
         return self.dispatch(now)
 
+    def charging(self, name: str, dock: str, now: float) -> List[Send]:
+        """The robot went to charge by itself (its battery ran low): that dock is taken until it undocks."""
+        robot = self._robot(name)
+        robot.last_seen = now
+        if dock in self.map.docks:
+            robot.charging_at = dock
+        return []
+
     def charged(self, name: str, now: float) -> List[Send]:
         """The robot left its dock charged."""
         robot = self._robot(name)
