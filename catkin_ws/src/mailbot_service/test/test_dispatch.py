@@ -372,3 +372,13 @@ def test_a_trip_that_needs_more_than_a_full_charge_fails_instead_of_sending_a_fu
     r, sends = d.request("post1", "post4", "u", NORMAL, 2.0)
     assert sends == [] and d.store.get(r.id).state is State.FAILED
     assert d.robots["mailbot1"].charging_at is None
+
+
+def test_with_reasoners_tracked_no_mission_goes_to_a_robot_whose_reasoner_is_not_recorded(db, analogue):
+    d = make(db, analogue, track_reasoners=True)
+    d.robot_seen("mailbot1", 1.0, post="post1", battery=1.0)
+    r, sends = d.request("post1", "post4", "u", NORMAL, 2.0)
+    assert sends == [] and d.store.get(r.id).state is State.QUEUED
+    sends = d.reasoner_seen("mailbot1", "http://localhost:4001/", 3.0) or d.dispatch(3.0)
+    assert d.store.reasoners() == {"mailbot1": "http://localhost:4001/"}   # committed before the mission
+    assert achieves(sends) == ["collectAndDeliverMail(post1,post4)"]

@@ -45,6 +45,9 @@ class Config:
     # can never be done; a robot above it that does not cover a trip must not be sent to charge
     # (mailbot.asl's chargeBattery has no plan for a full battery away from the dock).
     full: float = 0.99
+    # Give missions only to robots whose reasoner process (URI) is in the store: after a restart of
+    # the dispatcher, that is what tells a mission the robot finished from one it forgot (the node).
+    track_reasoners: bool = False
 
     def __post_init__(self) -> None:
         for name in ("robot_timeout", "drain_per_cost", "speed"):
@@ -378,7 +381,8 @@ class Dispatcher:
         """One decision about the head of the queue (assign it, send a robot to charge, or fail it),
         committed; None when there is nothing to decide (no queued request, no idle robot, no free dock)."""
         head = self._head()
-        idle = [r for r in self.robots.values() if r.available]
+        idle = [r for r in self.robots.values()
+                if r.available and (r.same_reasoner is not None or not self.config.track_reasoners)]
         if head is None or not idle:
             return None
         decision = self.choose(head, idle)

@@ -78,7 +78,7 @@ class DispatcherNode:
                         drain_per_cost=float(rospy.get_param("~drain_per_cost", 0.02)),
                         reserve=float(rospy.get_param("~reserve", 0.15)),
                         speed=float(rospy.get_param("~speed", 0.25)),
-                        max_attempts=int(rospy.get_param("~max_attempts", 3)))
+                        max_attempts=int(rospy.get_param("~max_attempts", 3)), track_reasoners=True)
         world = load_map(rospy.get_param("~map", str(default_map_path())))
         self.db_path = str(rospy.get_param("~db", default_db()))
         robots = _string_list(rospy.get_param("~robots", ["mailbot1"]))
@@ -219,7 +219,12 @@ class DispatcherNode:
         # a reasoner at a new URI is a new process, which has forgotten its mission: the core asks it
         for name, uri in reasoners.items():
             before = self.core.robots[name].reconciled
+            known = self.core.robots[name].same_reasoner
             self.core.reasoner_seen(name, uri, now)
+            if known is None:
+                same = self.core.robots[name].same_reasoner
+                rospy.loginfo(f"dispatcher: {name}'s reasoner is at {uri}"
+                              + (" (the same process as before)" if same else ""))
             if before and not self.core.robots[name].reconciled:
                 rospy.loginfo(f"dispatcher: {name}'s reasoner restarted ({uri}); asking it what it knows")
                 self.links[name].asked.clear()
