@@ -46,6 +46,7 @@
     <param name="publish_cycles" value="$(arg publish_cycles)"/>
     <param name="perception_mode" value="$(arg perception)"/>
     <param name="action_feedback" value="$(arg action_feedback)"/>
-    <rosparam param="trusted_senders">[user]</rosparam>
+    <!-- user: user_interface; dispatcher: the mail service (mailbot_service) -->
+    <rosparam param="trusted_senders">[user, dispatcher]</rosparam>
   </node>
 </launch>
