@@ -2,9 +2,12 @@
 import os
 import signal
 import sqlite3
+import shutil
 import subprocess
 import sys
+import tempfile
 import textwrap
+from pathlib import Path
 
 import pytest
 
@@ -113,15 +116,33 @@ def test_newer_schema_is_refused(db):
         RequestStore(db)
 
 
-@pytest.mark.skipif(os.geteuid() == 0, reason="root reads any file")
-def test_unreadable_file_is_refused(db):
+_OPEN = textwrap.dedent("""
+    import sys
+    from mailbot_service.store import RequestStore, StoreError
+    try:
+        RequestStore(sys.argv[1])
+    except StoreError as err:
+        sys.exit(f"refused: {err}")
+""")
+
+
+def test_unreadable_file_is_refused():
+    # root reads any file: as root the dispatcher's open is tried by an unprivileged user instead
+    where = Path(tempfile.mkdtemp())
+    where.chmod(0o755)
+    db = where / "requests.db"
     RequestStore(db).close()
     db.chmod(0)
     try:
-        with pytest.raises(StoreError, match="permission denied"):
-            RequestStore(db)
+        if os.geteuid() == 0:
+            res = subprocess.run([sys.executable, "-c", _OPEN, str(db)], user="nobody", capture_output=True,
+                                 text=True, timeout=60)
+            assert res.returncode == 1 and "refused:" in res.stderr and "permission denied" in res.stderr, res.stderr
+        else:
+            with pytest.raises(StoreError, match="permission denied"):
+                RequestStore(db)
     finally:
-        db.chmod(0o600)
+        shutil.rmtree(where)
 
 
 def test_directory_is_refused(tmp_path):
