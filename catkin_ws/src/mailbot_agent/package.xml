@@ -22,6 +22,6 @@
   <exec_depend>mailbot_sim</exec_depend>
   <exec_depend>rviz</exec_depend>
   <exec_depend>roslaunch</exec_depend>
-  <exec_depend>rosbag</exec_depend>  <!-- mind --bag: a mind rebuilt from a recorded bag -->
+  <exec_depend>rosbag</exec_depend>  <!-- the mind tool rebuilds a mind from a recorded bag -->
   <test_depend>python3-pytest</test_depend>
 </package>
