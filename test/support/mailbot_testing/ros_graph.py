@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import os
 import subprocess
+import xmlrpc.client
 from pathlib import Path
 from typing import List, Optional
 
@@ -51,6 +52,14 @@ class NodeLauncher:
         self.master = master
         self.log_dir = log_dir
         self.procs: List[subprocess.Popen] = []
+        # the master is the session's: what the nodes of one test leave on its parameter server
+        # (a rosrun's private `_param:=`, a launch file's params) must not reach the next test's
+        # node of the same name
+        self._params_before = set(self._param_names())
+
+    def _param_names(self) -> List[str]:
+        code, _, names = xmlrpc.client.ServerProxy(self.master.uri).getParamNames("/pytest")
+        return names if code == 1 else []
 
     def run(self, *cmd: str, name: Optional[str] = None, env: Optional[dict] = None,
             stdin=None) -> subprocess.Popen:
@@ -76,3 +85,6 @@ class NodeLauncher:
     def stop_all(self) -> None:
         for proc in reversed(self.procs):
             stop_process(proc)
+        master = xmlrpc.client.ServerProxy(self.master.uri)
+        for name in set(self._param_names()) - self._params_before:
+            master.deleteParam("/pytest", name)   # gone already: an error code, not an exception
