@@ -45,6 +45,16 @@ class BatteryModel:
     temperature_c: int = 24
 
 
+def scaled_battery(drain_factor: float = 1.0, charge_factor: float = 1.0,
+                   capacity_mah: Optional[float] = None) -> BatteryModel:
+    """The default battery with its draw and charge currents scaled (a quicker battery story)."""
+    base = BatteryModel()
+    return BatteryModel(capacity_mah=base.capacity_mah if capacity_mah is None else capacity_mah,
+                        idle_draw_ma=base.idle_draw_ma * drain_factor,
+                        motion_draw_ma_per_m_s=base.motion_draw_ma_per_m_s * drain_factor,
+                        charge_ma=base.charge_ma * charge_factor, trickle_ma=base.trickle_ma * charge_factor)
+
+
 @dataclass(frozen=True)
 class ReceivedCommand:
     stamp: float     # time.monotonic() when parsed
@@ -342,6 +352,22 @@ class VirtualCreate:
                 self._send_frame()
 
     def _read_commands(self) -> None:
+        self._receive()
+        pos = 0
+        while pos < len(self._rx):
+            try:
+                length = oi.command_length(bytes(self._rx[pos:pos + 3]))
+            except oi.OIError:
+                pos += 1                       # the real OI ignores bytes that are no opcode
+                continue
+            if length is None or pos + length > len(self._rx):
+                break
+            self.execute(bytes(self._rx[pos:pos + length]))
+            pos += length
+        del self._rx[:pos]
+
+    def _receive(self) -> None:
+        """Append what has arrived on the line to _rx."""
         if self._master is None:
             return
         while True:
@@ -356,18 +382,6 @@ class VirtualCreate:
             if not chunk:
                 break
             self._rx += chunk
-        pos = 0
-        while pos < len(self._rx):
-            try:
-                length = oi.command_length(bytes(self._rx[pos:pos + 3]))
-            except oi.OIError:
-                pos += 1                       # the real OI ignores bytes that are no opcode
-                continue
-            if length is None or pos + length > len(self._rx):
-                break
-            self.execute(bytes(self._rx[pos:pos + length]))
-            pos += length
-        del self._rx[:pos]
 
     def execute(self, cmd: bytes) -> None:
         """Act on one whole OI command as if it had come over the line."""
@@ -515,6 +529,98 @@ class VirtualCreate:
 
     def wait_until(self, predicate: Callable[["VirtualCreate"], bool], timeout: float = 5.0) -> bool:
         return wait_for(lambda: predicate(self), timeout, period=0.005)
+
+
+class LoopbackCreate(VirtualCreate):
+    """The virtual Create 2 with its serial line in memory instead of on a pty, for one thread.
+
+    For lockstep runs in one process: bytes written on a pty reach the other end when the kernel's
+    tty layer gets round to it, so what a read finds depends on scheduling; here a write is readable
+    at once and a run is the same every time. `serial()` opens the host's end (what the driver's
+    `open_port` returns); `pull_link` makes that end fail as a pulled cable does, until it is
+    opened again after `restore_link`. Not thread-safe: the caller steps, services and polls in turn.
+    """
+
+    def __init__(self, **kwargs) -> None:
+        self._to_robot = bytearray()
+        self._to_host = bytearray()
+        self._up = False
+        self._generation = 0
+        super().__init__(link_dir=_LOOPBACK_DIR, **kwargs)
+        self.port = "loopback"
+
+    def _open_link(self) -> None:
+        self._up = True
+        self._generation += 1
+        self._to_robot.clear()
+        self._to_host.clear()
+
+    def _close_link(self) -> None:
+        self._up = False
+        self._to_robot.clear()
+        self._to_host.clear()
+
+    @property
+    def link_up(self) -> bool:
+        return self._up
+
+    @property
+    def tty_name(self) -> Optional[str]:
+        return None
+
+    def _receive(self) -> None:
+        if self._up and self._to_robot:
+            self._rx += self._to_robot
+            self._to_robot.clear()
+
+    def _write(self, data: bytes) -> bool:
+        if not self._up:
+            return False
+        self._to_host += data
+        return True
+
+    def serial(self) -> "_LoopbackEnd":
+        """The host's end of the line; OSError while the cable is pulled."""
+        if not self._up:
+            raise OSError(errno.ENOENT, "no such device (the loopback cable is pulled)", self.port)
+        return _LoopbackEnd(self, self._generation)
+
+
+_LOOPBACK_DIR = "/nonexistent/loopback"   # never created: LoopbackCreate has no pty to link
+
+
+class _LoopbackEnd:
+    """A pyserial-like end of a LoopbackCreate's line (read never blocks)."""
+
+    def __init__(self, robot: LoopbackCreate, generation: int) -> None:
+        self._robot = robot
+        self._generation = generation
+        self._closed = False
+
+    def _check(self) -> None:
+        r = self._robot
+        if self._closed or not r._up or r._generation != self._generation:
+            raise OSError(errno.EIO, "input/output error (the loopback cable was pulled)")
+
+    @property
+    def in_waiting(self) -> int:
+        self._check()
+        return len(self._robot._to_host)
+
+    def read(self, size: int = 1) -> bytes:
+        self._check()
+        buf = self._robot._to_host
+        data = bytes(buf[:size])
+        del buf[:size]
+        return data
+
+    def write(self, data: bytes) -> int:
+        self._check()
+        self._robot._to_robot += data
+        return len(data)
+
+    def close(self) -> None:
+        self._closed = True
 
 
 def _clip16(value: int) -> int:

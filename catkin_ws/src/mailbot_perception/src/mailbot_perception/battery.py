@@ -33,3 +33,8 @@ def battery_literals(ratio: float, thresholds: BatteryThresholds = BatteryThresh
     else:
         states = ("ok",)
     return tuple(str(wire.literal("battery", s)) for s in states)
+
+
+def battery_message(ratio: float, thresholds: BatteryThresholds = BatteryThresholds()) -> str:
+    """The perceptions message for one charge reading, e.g. ``battery(ok) battery(full)``; BadCharge."""
+    return wire.line(battery_literals(ratio, thresholds))

@@ -120,6 +120,16 @@ class Navigator:
             raise UnknownPost(f"destination '{name}' is not a post of map '{self.map.name}'")
         self.destination = name
 
+    def on_destination(self, text: str) -> str:
+        """A `setDestination` message; WireError / UnknownPost (the old destination kept) if it is no post."""
+        name = parse_destination(text)
+        self.set_destination(name)
+        return name
+
+    def on_post_point(self, text: str) -> Direction:
+        """The answer to a `postPoint` message; WireError / UnknownPost for one that names no post."""
+        return self.direction(*parse_post_point(text))
+
     def direction(self, current: str, previous: str = UNKNOWN) -> Direction:
         if self.destination is None:
             return NO_DESTINATION

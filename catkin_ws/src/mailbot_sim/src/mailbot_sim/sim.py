@@ -44,6 +44,8 @@ class SimConfig:
     axle: float = AXLE_M
     seed: int = 0
     floor_texture: bool = True       # False: a plain floor (frames compress well: small bags)
+    wheel_slip: float = 0.0          # std of each wheel's ground speed over its encoder speed (0.05: 5 %)
+    slip_period: float = 0.25        # sim seconds one draw of the slip lasts (floor patches, not jitter)
 
 
 @dataclass
@@ -75,6 +77,10 @@ class Simulation:
         self._dock_spot: Optional[Tuple[float, float]] = (start.x, start.y) if robot.docked else None
         self.frames_with_code = 0
         self.frames_missed = 0
+        # its own stream, so that turning slip on leaves the flicker and missed frames as they were
+        self._slip_rng = random.Random(config.seed * 7919 + 1)
+        self._slip = (1.0, 1.0)
+        self._next_slip = 0.0
 
     # ---------------------------------------------------------------- time
 
@@ -97,12 +103,21 @@ class Simulation:
 
     def _physics(self, h: float) -> bool:
         left, right = self.robot.wheel_speeds
-        self.robot.step(h)
+        self.robot.step(h)   # the encoders count the commanded turning; slip moves the body otherwise
+        if self.config.wheel_slip > 0.0:
+            left, right = self._slipped(left, right)
         if left or right:
             before = self.pose
             self.pose = integrate(self.pose, left, right, h, self.config.axle)
             self.distance += math.hypot(self.pose.x - before.x, self.pose.y - before.y)
         return self._docking(h)
+
+    def _slipped(self, left: float, right: float) -> Tuple[float, float]:
+        if self.time + 1e-9 >= self._next_slip:
+            sigma = self.config.wheel_slip
+            self._slip = (1.0 + self._slip_rng.gauss(0.0, sigma), 1.0 + self._slip_rng.gauss(0.0, sigma))
+            self._next_slip = next_tick(self._next_slip, self.config.slip_period, self.time)
+        return left * self._slip[0], right * self._slip[1]
 
     def _docking(self, h: float) -> bool:
         """Seek Dock near the dock post docks after dock_time; driving off the spot undocks."""

@@ -1,6 +1,7 @@
 """ROS node: agent actions -> cmd_vel, dock, undock and setDestination (paper section 5.6).
 
-The line state for turn-until-centred is taken from ``line(X)`` on ``perceptions`` (so it works with
+Its clock is ROS time (simulated under /use_sim_time), as the lockstep trial runner's, so drive and
+turn durations are simulated seconds on the simulator. The line state for turn-until-centred is taken from ``line(X)`` on ``perceptions`` (so it works with
 either line sensor backend), not from the simulator's raw topic.
 
 :ROS Parameters:
@@ -23,7 +24,6 @@ either line sensor backend), not from the simulator's raw topic.
     setDestination (std_msgs/String): the post name.
 """
 import threading
-import time
 
 import rospy
 from geometry_msgs.msg import Twist
@@ -61,12 +61,12 @@ class ActionTranslatorNode:
 
     def on_action(self, msg: String) -> None:
         with self.lock:
-            self.send(self.translator.on_action(msg.data, time.monotonic()))
+            self.send(self.translator.on_action(msg.data, rospy.get_time()))
 
     def on_perceptions(self, msg: String) -> None:
         with self.lock:
             try:
-                commands = self.translator.on_perceptions(msg.data, time.monotonic())
+                commands = self.translator.on_perceptions(msg.data, rospy.get_time())
             except WireError as exc:
                 rospy.logwarn_throttle(10.0, f"perceptions: {exc}; message ignored")
                 return
@@ -74,7 +74,7 @@ class ActionTranslatorNode:
 
     def on_tick(self, _event) -> None:
         with self.lock:
-            self.send(self.translator.tick(time.monotonic()))
+            self.send(self.translator.tick(rospy.get_time()))
 
     def send(self, commands) -> None:
         for c in commands:

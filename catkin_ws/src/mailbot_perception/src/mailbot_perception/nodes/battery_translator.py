@@ -9,11 +9,10 @@
     perceptions (std_msgs/String): one message per charge reading, e.g. ``battery(ok) battery(full)``.
 """
 import rospy
-from jasonpy import wire
 from std_msgs.msg import Float32, String
 
 from mailbot_common.node_main import run_node
-from mailbot_perception.battery import BadCharge, BatteryThresholds, battery_literals
+from mailbot_perception.battery import BadCharge, BatteryThresholds, battery_message
 
 
 class BatteryTranslator:
@@ -25,11 +24,11 @@ class BatteryTranslator:
 
     def on_charge(self, msg: Float32) -> None:
         try:
-            literals = battery_literals(msg.data, self.thresholds)
+            text = battery_message(msg.data, self.thresholds)
         except BadCharge as exc:
             rospy.logwarn_throttle(10.0, f"battery/charge_ratio: {exc}; no perception made")
             return
-        self.pub.publish(String(wire.line(literals)))
+        self.pub.publish(String(text))
 
 
 def main() -> None:

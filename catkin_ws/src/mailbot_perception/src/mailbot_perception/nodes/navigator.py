@@ -18,7 +18,7 @@ from std_msgs.msg import String
 from jasonpy.wire import WireError
 from mailbot_common.node_main import run_node
 from mailbot_perception.maps import MapError, default_map_path, load_map
-from mailbot_perception.navigation import Navigator, UnknownPost, parse_destination, parse_post_point
+from mailbot_perception.navigation import Navigator, UnknownPost
 
 
 class NavigatorNode:
@@ -33,8 +33,7 @@ class NavigatorNode:
     def on_destination(self, msg: String) -> None:
         with self.lock:
             try:
-                name = parse_destination(msg.data)
-                self.nav.set_destination(name)
+                name = self.nav.on_destination(msg.data)
             except (WireError, UnknownPost) as exc:
                 rospy.logwarn(f"setDestination: {exc}; keeping {self.nav.destination or 'no destination'}")
                 return
@@ -42,9 +41,8 @@ class NavigatorNode:
 
     def on_post_point(self, msg: String) -> None:
         try:
-            current, previous = parse_post_point(msg.data)
             with self.lock:
-                answer = self.nav.direction(current, previous)
+                answer = self.nav.on_post_point(msg.data)
             text = answer.literal
         except (WireError, UnknownPost) as exc:
             rospy.logwarn(f"postPoint: {exc}; no direction")

@@ -27,36 +27,35 @@ frame is decoded per tick: the newest one, and only if it is new (a repeated fra
 """
 import threading
 import time
-from typing import Optional, Tuple
 
 import rospy
-from jasonpy import wire
 from sensor_msgs.msg import Image
 from std_msgs.msg import String, UInt8MultiArray
 
 from mailbot_common.node_main import run_node, until_stopped
-from mailbot_perception.line_sensor import BadReading, GpioLineSensor, GpioUnavailable, line_literal, parse_reading
+from mailbot_perception.line_sensor import GpioLineSensor, GpioUnavailable, line_literal
 from mailbot_perception.maps import MapError, default_map_path, load_map
-from mailbot_perception.post_tracker import PostTracker
-from mailbot_perception.qr_camera import (Backoff, BadFrame, LogOnce, QrDecoder, V4l2Camera, frame_from_image,
-                                          to_grey)
+from mailbot_perception.qr_camera import Backoff, QrDecoder, V4l2Camera, frame_from_image
+from mailbot_perception.sensor_core import SensorCore, grey_checked
+
+_LOG = {"debug": rospy.logdebug, "info": rospy.loginfo, "warn": rospy.logwarn, "error": rospy.logerr,
+        "warn_throttle": lambda msg: rospy.logwarn_throttle(5.0, msg)}
 
 
 class SensorNode:
     def __init__(self) -> None:
         self.map = load_map(rospy.get_param("~map", str(default_map_path())))
-        self.tracker = PostTracker(self.map)
         self.rate = float(rospy.get_param("~rate", 10.0))
-        self.line_timeout = float(rospy.get_param("~line_timeout", 0.5))
-        self.frame_timeout = float(rospy.get_param("~frame_timeout", 0.5))
         w, h = int(rospy.get_param("~width", 0)), int(rospy.get_param("~height", 0))
         self.expected_size = (w, h) if w and h else None
-        self.once = LogOnce()
+        camera = rospy.get_param("~camera", "topic")
+        decoder = QrDecoder(int(rospy.get_param("~detect_width", 400))) if camera != "none" else None
+        # ROS time (simulated under /use_sim_time), so that timeouts mean what they do in lockstep
+        self.core = SensorCore(self.map, decoder, float(rospy.get_param("~line_timeout", 0.5)),
+                               float(rospy.get_param("~frame_timeout", 0.5)),
+                               log=lambda level, msg: _LOG[level](msg))
         self.lock = threading.Lock()
-        self.raw: Optional[Tuple[Tuple[int, int, int], float]] = None
-        self.image: Optional[Tuple[Image, float]] = None
-        self.decoded_key: Optional[float] = None
-        self.decoded_text: Optional[str] = None
+        self.v4l2_stamp = None
 
         self.perceptions = rospy.Publisher("perceptions", String, queue_size=10)
         self.post_point = rospy.Publisher("postPoint", String, queue_size=10)
@@ -71,8 +70,6 @@ class SensorNode:
         else:
             raise ValueError(f"~line_backend must be 'topic' or 'gpio', not {backend!r}")
 
-        camera = rospy.get_param("~camera", "topic")
-        self.decoder = QrDecoder(int(rospy.get_param("~detect_width", 400))) if camera != "none" else None
         self.v4l2 = None
         if camera == "topic":
             rospy.Subscriber("camera/image_raw", Image, self.on_image, queue_size=1, buff_size=2 ** 22)
@@ -85,89 +82,37 @@ class SensorNode:
 
     # -- callbacks: only store, the tick does the work --------------------------------------------
     def on_raw(self, msg: UInt8MultiArray) -> None:
-        try:
-            reading = parse_reading(msg.data)
-        except BadReading as exc:
-            if self.once.first(f"raw:{len(msg.data)}:{bytes(msg.data)[:3]!r}"):
-                rospy.logwarn(f"line_sensor/raw: {exc}; skipped (logged once)")
-            return
         with self.lock:
-            self.raw = (reading, time.monotonic())
+            self.core.on_raw(msg.data, rospy.get_time())
 
     def on_image(self, msg: Image) -> None:
+        size = self.expected_size
         with self.lock:
-            self.image = (msg, time.monotonic())
+            self.core.on_frame(lambda: frame_from_image(msg.encoding, msg.width, msg.height, msg.step,
+                                                        msg.data, size), rospy.get_time())
 
     # -- the tick ---------------------------------------------------------------------------------
-    def line_now(self) -> Optional[str]:
-        if self.gpio is not None:
-            return line_literal(self.gpio.read())
-        with self.lock:
-            raw = self.raw
-        if raw is None:
-            return None
-        reading, stamp = raw
-        if time.monotonic() - stamp > self.line_timeout:
-            rospy.logwarn_throttle(5.0, f"line_sensor/raw: no reading for over {self.line_timeout:g} s")
-            return None
-        return line_literal(reading)
-
-    def code_now(self) -> Optional[str]:
-        if self.decoder is None:
-            return None
-        if self.v4l2 is not None:
-            got = self.v4l2.latest()
-        else:
-            with self.lock:
-                got = self.image
-        if got is None or time.monotonic() - got[1] > self.frame_timeout:
-            return None
-        if got[1] != self.decoded_key:  # the arrival time identifies the frame
-            self.decoded_key = got[1]
-            self.decoded_text = self._decode(got[0])
-        return self.decoded_text
-
-    def _decode(self, frame) -> Optional[str]:
-        try:
-            if isinstance(frame, Image):
-                grey = frame_from_image(frame.encoding, frame.width, frame.height, frame.step, frame.data,
-                                        self.expected_size)
-            else:
-                grey = to_grey(frame)
-                size = (grey.shape[1], grey.shape[0])
-                if self.expected_size and size != self.expected_size:
-                    raise BadFrame(f"size:{size}", f"camera frame is {size[0]}x{size[1]}, expected "
-                                                   f"{self.expected_size[0]}x{self.expected_size[1]}")
-        except BadFrame as exc:
-            if self.once.first(exc.kind):
-                rospy.logwarn(f"camera: {exc}; such frames are skipped (logged once)")
-            return None
-        decoded = self.decoder.decode(grey)
-        rospy.logdebug(f"qr decode {decoded.ms:.1f} ms: {decoded.text!r}")
-        return decoded.text
-
     def tick(self) -> None:
-        literals = []
-        line = self.line_now()
-        if line:
-            literals.append(line)
-        code = self.code_now()
-        if code is not None:
-            point = self.tracker.see(code)
-            if point is None:
-                if self.once.first(f"qr:{code}"):
-                    rospy.loginfo(f"QR code {code!r} marks no post of map '{self.map.name}'; ignored")
-            else:
-                try:
-                    text = point.literal
-                except wire.WireError as exc:   # a map whose post names the agent cannot read
-                    if self.once.first(f"post:{point}"):
-                        rospy.logerr(f"postPoint not sent: {exc} (logged once)")
-                else:
-                    literals.append(text)
-                    self.post_point.publish(String(text))
-        if literals:
-            self.perceptions.publish(String(wire.line(literals)))
+        with self.lock:
+            now = rospy.get_time()
+            self._grab_v4l2(now)
+            line = line_literal(self.gpio.read()) if self.gpio is not None else None
+            out = self.core.tick(now, line)
+        if out.post_point is not None:
+            self.post_point.publish(String(out.post_point))
+        if out.perceptions is not None:
+            self.perceptions.publish(String(out.perceptions))
+
+    def _grab_v4l2(self, now: float) -> None:
+        """The grabber's newest frame into the core, once (its grab time identifies it)."""
+        got = self.v4l2.latest() if self.v4l2 is not None else None
+        if got is None or got[1] == self.v4l2_stamp:
+            return
+        self.v4l2_stamp = got[1]
+        frame, size = got[0], self.expected_size
+        # the grabber stamps with the monotonic clock: its age is added to ROS time's now
+        age = max(0.0, time.monotonic() - got[1])
+        self.core.on_frame(lambda: grey_checked(frame, size), now - age)
 
     def spin(self) -> None:
         rate = rospy.Rate(self.rate)

@@ -55,7 +55,7 @@ from sensor_msgs.msg import Image
 from std_msgs.msg import UInt8MultiArray
 
 from create_driver.odometry import Pose2D
-from create_driver.virtual_create import BatteryModel, VirtualCreate
+from create_driver.virtual_create import BatteryModel, VirtualCreate, scaled_battery
 from mailbot_common.node_main import run_node, until_stopped
 from mailbot_perception.maps import MapError, default_map_path, load_map
 
@@ -140,13 +140,8 @@ class SimNode:
 
     @staticmethod
     def _battery_model() -> BatteryModel:
-        base = BatteryModel()
-        drain = float(rospy.get_param("~drain_factor", 1.0))
-        charge = float(rospy.get_param("~charge_factor", 1.0))
-        return BatteryModel(capacity_mah=float(rospy.get_param("~capacity_mah", base.capacity_mah)),
-                            idle_draw_ma=base.idle_draw_ma * drain,
-                            motion_draw_ma_per_m_s=base.motion_draw_ma_per_m_s * drain,
-                            charge_ma=base.charge_ma * charge, trickle_ma=base.trickle_ma * charge)
+        return scaled_battery(float(rospy.get_param("~drain_factor", 1.0)), float(rospy.get_param("~charge_factor", 1.0)),
+                              float(rospy.get_param("~capacity_mah", BatteryModel().capacity_mah)))
 
     def run(self) -> None:
         self._next_wall = time.monotonic()
