@@ -2,7 +2,9 @@
 
 Frames come as raw `sensor_msgs/Image` fields (`frame_from_image`, plain numpy, no cv_bridge needed)
 or from a V4L2 device (`V4l2Camera`, a grabber thread that reopens a vanished device with backoff).
-Decoding is OpenCV's QRCodeDetector, which needs the PyPI opencv build (Debian's cv2 has no QUIRC).
+Decoding is zxing-cpp's (`ZxingQrDecoder`, the default: about 0.2 ms a 320x240 frame here) or OpenCV's
+QRCodeDetector (`QrDecoder`, about 9 ms; it needs the PyPI opencv build, Debian's cv2 has no QUIRC);
+both read every frame the simulated camera renders (bench/bench_qr_decoders.py measures them).
 """
 from __future__ import annotations
 
@@ -102,6 +104,37 @@ class QrDecoder:
         text = self._detector.decode(grey, (points * scale).astype(np.float32))[0]
         # a code was found but not read from the scaled corners: worth the full-size search
         return text or self._detector.detectAndDecode(grey)[0]
+
+
+class ZxingQrDecoder:
+    """zxing-cpp's reader, QR codes only: finds and reads a code in one pass, at any frame size.
+
+    Not rotated or inverted tries (those are for 1D codes and light-on-dark prints, which the posts'
+    sheets are not); its downscaled tries stay on, so large frames are read as well as small ones.
+    """
+
+    def __init__(self) -> None:
+        import zxingcpp
+        self._read = zxingcpp.read_barcodes
+        self._format = zxingcpp.BarcodeFormat.QRCode
+
+    def decode(self, grey: np.ndarray) -> Decoded:
+        start = time.perf_counter()
+        found = self._read(grey, formats=self._format, try_rotate=False, try_invert=False)
+        text = next((b.text for b in found if b.valid and b.text), None)
+        return Decoded(text, (time.perf_counter() - start) * 1000.0)
+
+
+DECODERS = ("zxing", "opencv")
+
+
+def make_decoder(name: str = "zxing", detect_width: int = 400):
+    """A decoder by name (the sensor node's ~decoder); ValueError for an unknown one."""
+    if name == "zxing":
+        return ZxingQrDecoder()
+    if name == "opencv":
+        return QrDecoder(detect_width)
+    raise ValueError(f"QR decoder must be one of {', '.join(DECODERS)}, not {name!r}")
 
 
 def device_arg(device: Union[str, int]) -> Union[str, int]:

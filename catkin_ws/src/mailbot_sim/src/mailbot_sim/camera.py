@@ -88,8 +88,25 @@ def code_sheet(text: str, module_px: int = 10, border_modules: int = 2, dark: in
 
 def draw_sheet(frame: np.ndarray, sheet: np.ndarray, sheet_to_frame: np.ndarray) -> np.ndarray:
     """Draws `sheet` into `frame` in place through a homography (sheet pixel -> frame pixel); the
-    frame shows through everywhere else. Returns the frame."""
-    cv2.warpPerspective(sheet, sheet_to_frame, (frame.shape[1], frame.shape[0]), dst=frame,
+    frame shows through everywhere else. Returns the frame.
+
+    Only the sheet's bounding box is warped (a quarter of the frame or less, and most of the
+    render's cost), when the whole sheet lies in front of the camera.
+    """
+    n_rows, n_cols = sheet.shape[:2]
+    corners = np.array([[0, 0, 1], [n_cols, 0, 1], [n_cols, n_rows, 1], [0, n_rows, 1]], dtype=float) @ sheet_to_frame.T
+    height, width = frame.shape[:2]
+    if (corners[:, 2] > 1e-9).all():
+        uv = corners[:, :2] / corners[:, 2:3]
+        x0, y0 = (max(0, int(np.floor(v)) - 1) for v in uv.min(axis=0))
+        x1, y1 = min(width, int(np.ceil(uv[:, 0].max())) + 2), min(height, int(np.ceil(uv[:, 1].max())) + 2)
+        if x0 >= x1 or y0 >= y1:
+            return frame
+        shift = np.array([[1.0, 0.0, -x0], [0.0, 1.0, -y0], [0.0, 0.0, 1.0]])
+        cv2.warpPerspective(sheet, shift @ sheet_to_frame, (x1 - x0, y1 - y0), dst=frame[y0:y1, x0:x1],
+                            flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_TRANSPARENT)
+        return frame
+    cv2.warpPerspective(sheet, sheet_to_frame, (width, height), dst=frame,
                         flags=cv2.INTER_LINEAR, borderMode=cv2.BORDER_TRANSPARENT)
     return frame
 

@@ -41,7 +41,7 @@ from mailbot_common.share import share_dir
 from mailbot_perception.battery import BadCharge, BatteryThresholds, battery_message
 from mailbot_perception.maps import Map, default_map_path, load_map
 from mailbot_perception.navigation import Navigator, UnknownPost
-from mailbot_perception.qr_camera import QrDecoder
+from mailbot_perception.qr_camera import make_decoder
 from mailbot_perception.sensor_core import SensorCore
 from mailbot_report.mission_log import MissionLog
 
@@ -87,6 +87,7 @@ class TrialSpec:
     wheel_slip: float = 0.0
     seed: int = 0
     faults: Faults = Faults()
+    decoder: str = "zxing"            # the sensor node's ~decoder
     perception: str = "latched"       # the launch files' default; "savi" is the paper's semantics
     latch_max_age: float = 0.25
     request_at: float = 1.0           # sim s when the first mission is sent (the nodes are up)
@@ -157,7 +158,7 @@ class Lockstep:
         # sim.launch's driver parameters: backing off the dock and turning round leaves it on the tape
         self.driver = CreateDriver(self.robot.serial, DriverConfig(undock_turn_rad=3.14159), clock=clock,
                                    log=self._logger("create_driver"))
-        self.sensor = SensorCore(self.map, decoder if decoder is not None else QrDecoder(),
+        self.sensor = SensorCore(self.map, decoder if decoder is not None else make_decoder(spec.decoder),
                                  log=self._leveled("sensor_node"))
         self.thresholds = BatteryThresholds()
         self.navigator = Navigator(self.map)

@@ -14,7 +14,8 @@ frame is decoded per tick: the newest one, and only if it is new (a repeated fra
     ~camera (str, "topic"): "topic" (camera/image_raw), "v4l2" (~device) or "none".
     ~device (str, "0"): V4L2 device number or path (anything cv2.VideoCapture opens).
     ~width, ~height (int, 0): expected frame size; 0 accepts any size.
-    ~detect_width (int, 400): wider frames are searched for the code at this width (then read at full
+    ~decoder (str, "zxing"): the QR decoder, "zxing" (zxing-cpp) or "opencv" (QRCodeDetector).
+    ~detect_width (int, 400): with the opencv decoder, wider frames are searched for the code at this width (then read at full
         size), which is what keeps a 640x480 frame cheap; 0 searches at full size.
     ~frame_timeout (float, 0.5): s after which a frame is too old to say a code is in view.
     ~reopen_min, ~reopen_max (float, 0.5, 8.0): backoff between attempts to reopen a lost device.
@@ -35,7 +36,7 @@ from std_msgs.msg import String, UInt8MultiArray
 from mailbot_common.node_main import run_node, until_stopped
 from mailbot_perception.line_sensor import GpioLineSensor, GpioUnavailable, line_literal
 from mailbot_perception.maps import MapError, default_map_path, load_map
-from mailbot_perception.qr_camera import Backoff, QrDecoder, V4l2Camera, frame_from_image
+from mailbot_perception.qr_camera import Backoff, V4l2Camera, frame_from_image, make_decoder
 from mailbot_perception.sensor_core import SensorCore, grey_checked
 
 _LOG = {"debug": rospy.logdebug, "info": rospy.loginfo, "warn": rospy.logwarn, "error": rospy.logerr,
@@ -49,7 +50,8 @@ class SensorNode:
         w, h = int(rospy.get_param("~width", 0)), int(rospy.get_param("~height", 0))
         self.expected_size = (w, h) if w and h else None
         camera = rospy.get_param("~camera", "topic")
-        decoder = QrDecoder(int(rospy.get_param("~detect_width", 400))) if camera != "none" else None
+        decoder = (make_decoder(str(rospy.get_param("~decoder", "zxing")), int(rospy.get_param("~detect_width", 400)))
+                   if camera != "none" else None)
         # ROS time (simulated under /use_sim_time), so that timeouts mean what they do in lockstep
         self.core = SensorCore(self.map, decoder, float(rospy.get_param("~line_timeout", 0.5)),
                                float(rospy.get_param("~frame_timeout", 0.5)),
