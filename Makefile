@@ -5,7 +5,7 @@ ENV := source ./env.bash
 WS := catkin_ws
 BUILD_LOG := .ros_home/catkin_make.log
 
-.PHONY: all setup build test demo bench report bags clean
+.PHONY: all setup build test demo bench report bags trials clean
 
 all: test
 
@@ -32,6 +32,13 @@ bench: build
 report: build
 	@test -n "$(BAG)" || { echo "usage: make report BAG=run.bag [OUT=dir] [MAP=maps/analogue.yaml]"; exit 2; }
 	@$(ENV); python3 -m mailbot_report.report "$(BAG)" $(if $(OUT),-o "$(OUT)",) $(if $(MAP),--map "$(MAP)",)
+
+# Seeded lockstep trials, the full matrix of issue 13 (both maps, every condition; about an hour on
+# two cores): make trials [MISSIONS=200] [JOBS=n] [OUT=dir] [TRIALS_ARGS="--seed 1 ..."]
+MISSIONS ?= 200
+trials: build
+	@$(ENV); python3 scripts/trials.py --missions $(MISSIONS) --grid-missions $$(( $(MISSIONS) / 4 )) \
+	  --fault-missions $$(( $(MISSIONS) / 4 )) $(if $(JOBS),--jobs $(JOBS),) $(if $(OUT),--out "$(OUT)",) $(TRIALS_ARGS)
 
 # Regenerate the golden bags of the replay tests (test/bags/*.bag) from simulator missions: make bags [BAGS="name ..."]
 bags: build
