@@ -15,15 +15,15 @@ sys.path.insert(0, str(REPO))
 
 from mailbot_testing.ros_graph import RosMaster  # noqa: E402  (the project's one master helper)
 from mailbot_sim.processes import stop_process, wait_for  # noqa: E402
-from mailbot_perception.qr_camera import QrDecoder  # noqa: E402
+from mailbot_perception.qr_camera import make_decoder  # noqa: E402
 from mailbot_testing.qr_scene import draw_qr_frame  # noqa: E402
 
 from _report import Scorecard  # noqa: E402
 
 
-def bench_decode(width: int, height: int, rounds: int = 5):
+def bench_decode(width: int, height: int, rounds: int = 5, name: str = "zxing"):
     """(median ms, p95 ms) per frame over codes at several angles and bare floor, all decoded right."""
-    decoder = QrDecoder()
+    decoder = make_decoder(name)
     frames = []
     for i, angle in enumerate((-40, -20, 0, 15, 35)):
         text = f"post{i + 1}"
@@ -109,12 +109,14 @@ def _measure(master, raw, cam, images, camera: bool, seconds: float) -> float:
 
 def main() -> int:
     card = Scorecard()
-    for w, h, target in ((640, 480, 30), (320, 240, 15)):
-        med, p95 = bench_decode(w, h)
-        card.at_most(f"qr_decode_ms_per_frame_{w}x{h}", med, target, detail=f"median; p95 {p95:.1f}",
-                     target_fmt="{:g}")
+    for w, h, target in ((640, 480, 3), (320, 240, 1)):
+        med, p95 = bench_decode(w, h)   # the sensor node's decoder (zxing-cpp)
+        card.at_most(f"qr_decode_ms_per_frame_{w}x{h}", med, target, detail=f"zxing-cpp, median; p95 {p95:.2f}",
+                     fmt="{:.2f}", target_fmt="{:g}")
+        med, p95 = bench_decode(w, h, name="opencv")
+        card.info(f"qr_decode_ms_per_frame_{w}x{h}_opencv", f"{med:.1f}", f"QRCodeDetector, median; p95 {p95:.1f}")
     with_camera, line_only = bench_sensor_node_cpu([True, False])
-    card.at_most("sensor_node_cpu_percent_at_10hz_320x240", with_camera, 15, target_fmt="{:g}")
+    card.at_most("sensor_node_cpu_percent_at_10hz_320x240", with_camera, 5, target_fmt="{:g}")
     card.at_most("sensor_node_cpu_percent_at_10hz_line_only", line_only, 5, target_fmt="{:g}")
     return card.exit_code()
 
