@@ -10,6 +10,9 @@
 // instead of doing nothing (Listing 3 alone silently ignores the event).
 // Written `&` where the paper typesets "and" (Jason has no "and").
 
+// Added: cycles the line has been lost since it was last centred (followPath's creep plan).
+tapeEnd(0).
+
 // ---- Listing 2. Collect and deliver mail plans
 +!collectAndDeliverMail(SENDER,RECEIVER)
 	:	(not charging)
@@ -128,6 +131,15 @@
 		!followPath;
 		!goTo(LOCATION,1).
 
+// Added: between post points with no direction perceived (a battery low or a new mission mid-edge,
+// backing off the dock), the line leads to the next post point, where the navigator answers: follow
+// it at once rather than count the watchdog up to 21 first.
++!goTo(LOCATION,_)
+	:	(not direction(_,_)) & (not postPoint(_,_)) & line(_)
+	<-	.broadcast(tell, goTo(betweenPosts,LOCATION));
+		!followPath;
+		!goTo(LOCATION,1).
+
 +!goTo(LOCATION,WATCHDOG)
 	:	(WATCHDOG > 20)
 	<-	.broadcast(tell, goTo(watchdogOverflow,LOCATION,WATCHDOG));
@@ -144,6 +156,17 @@
 	:	line(center) &
 		(not postPoint(_,_))
 	<-	.broadcast(tell, followPath(center));
+		-+tapeEnd(0);
+		drive(forward);
+		!followPath.
+
+// Added: the tape ends under the sensor bar (12 cm ahead of the wheels) some centimetres before the
+// code of the post there is all in view (a corner, a T, a dead end): a line lost after it was
+// centred is driven on for up to 12 cycles before the spiral search begins.
++!followPath
+	:	line(lost) & tapeEnd(N) & (N < 12) & (not postPoint(_,_))
+	<-	.broadcast(tell, followPath(creep,N));
+		-+tapeEnd(N+1);
 		drive(forward);
 		!followPath.
 

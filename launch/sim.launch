@@ -46,8 +46,10 @@
   <node pkg="create_driver" type="create_driver" name="create_driver" respawn="true">
     <!-- The sim's stable pty link; the driver retries until it exists. -->
     <param name="dev" value="$(arg link_dir)/create2"/>
-    <!-- Backing off the dock and turning round leaves the robot on the tape, facing back down it. -->
-    <param name="undock_turn" value="3.14159"/>
+    <!-- Undocking only backs off the dock, onto the tape: the agent turns round at the dock post with
+         the line sensor's feedback (goTo's behind plan), where the driver's odometry turn ended off
+         the line and started a search. -->
+    <param name="undock_turn" value="0.0"/>
   </node>
   <node pkg="mailbot_perception" type="sensor_node" name="sensor_node" respawn="true">
     <param name="map" value="$(arg map)"/>

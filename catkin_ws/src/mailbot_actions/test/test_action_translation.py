@@ -89,7 +89,11 @@ def test_turn_keeps_turning_until_the_line_leaves_and_comes_back_to_centre():
     # Centred: it drives on along the found line to leave the post, still ignoring turn requests.
     assert t.on_line("center", 1.2) == [Velocity(S.forward, 0.0)]
     assert t.turning and t.on_action("turn(left)", 1.5) == []
-    assert t.on_line("left", 1.6) == []            # the exit is a fixed drive, not steered
+    # the exit follows the line it found: a turn that stopped short of its heading is corrected
+    assert t.on_line("left", 1.6) == [Velocity(S.correct_linear, S.correct_angular)]
+    assert t.tick(1.7) == [Velocity(S.correct_linear, S.correct_angular)]
+    assert t.on_line("lost", 1.75) == []            # nothing to follow: the last command holds
+    assert t.on_line("center", 1.8) == [Velocity(S.forward, 0.0)]
     assert t.tick(1.9) == [Velocity(S.forward, 0.0)]
     assert t.tick(1.96) == [STOP]
     assert not t.turning and t.tick(2.0) == []

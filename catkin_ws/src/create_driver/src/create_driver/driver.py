@@ -131,6 +131,8 @@ class _Undock:
     start_y: float = 0.0
     start_theta: float = 0.0
     origin_set: bool = False
+    turned: float = 0.0              # rad turned so far, summed frame by frame (a wrapped
+                                     # difference from the start never reaches pi: it jumps to -pi)
 
 
 class CreateDriver:
@@ -261,13 +263,17 @@ class CreateDriver:
             return
         if u.phase == "back":
             if math.hypot(pose.x - u.start_x, pose.y - u.start_y) >= self.config.undock_backoff_m:
+                if self.config.undock_turn_rad <= 0.0:
+                    self._finish_undock()
+                    return
                 u.phase = "turn"
                 u.start_theta = pose.theta
                 wheel = self.config.undock_turn_speed * self.config.axle_m / 2.0 * 1000.0
                 self._send(oi.drive_direct(wheel, -wheel))
         elif u.phase == "turn":
-            turned = abs(math.atan2(math.sin(pose.theta - u.start_theta), math.cos(pose.theta - u.start_theta)))
-            if turned >= self.config.undock_turn_rad:
+            u.turned += abs(math.atan2(math.sin(pose.theta - u.start_theta), math.cos(pose.theta - u.start_theta)))
+            u.start_theta = pose.theta
+            if u.turned >= self.config.undock_turn_rad:
                 self._finish_undock()
 
     def _finish_undock(self) -> None:

@@ -9,7 +9,8 @@ spent searching (not with the number of calls: the agent asks several times a se
 `spiral_pitch` between loops so that the sensor bar sweeps every strip of floor once, curving toward
 the side the line was last
 seen. `turn(D)` turns in place until the line sensor has seen the line leave the centre and come
-back to it (or `turn_timeout` passes), then drives on along the line it found for `turn_exit_time`
+back to it (or `turn_timeout` passes), then drives on along the line it found (following it, with
+drive(left|right)'s corrections) for `turn_exit_time`
 so that it has left the post when the turn is over (the paper's turn was repeated forward-creeping
 drives, which left the post by themselves; turning in place does not, and a robot that finishes
 its turn still on the post is told to turn again, as the navigator only knows where it came from);
@@ -136,8 +137,10 @@ class Translator:
         if state in ("center", "left", "right", "across"):
             self.search_started = None  # the line is found: the next search starts tight again
         turn = self._turn
-        if turn is None or turn.exit_until is not None:
+        if turn is None:
             return []
+        if turn.exit_until is not None:
+            return self._exit_along(turn, state)
         if state != "center":
             turn.seen_off_centre = True
             return []
@@ -148,6 +151,19 @@ class Translator:
         turn.exit_until = now + self.speeds.turn_exit_time
         turn.velocity = Velocity(self.speeds.forward, 0.0)
         return [turn.velocity]
+
+    def _exit_along(self, turn: _Turn, state: str) -> List[Command]:
+        """Leaving the post, the line is followed as drive(left|right|forward) would: the turn ends
+        when the centre diode first meets the new line, and unless the robot stood exactly on the
+        post that is some degrees short of the line's heading, which a straight exit turns into a
+        drift off the line (then a search)."""
+        s = self.speeds
+        velocity = {"center": Velocity(s.forward, 0.0), "left": Velocity(s.correct_linear, s.correct_angular),
+                    "right": Velocity(s.correct_linear, -s.correct_angular)}.get(state)
+        if velocity is None or velocity == turn.velocity:
+            return []   # across or lost: hold the last command, the exit is short
+        turn.velocity = velocity
+        return [velocity]
 
     def on_perceptions(self, text: str, now: float) -> List[Command]:
         """A `perceptions` message: each `line(X)` in it is `on_line(X)`; WireError for a malformed one."""

@@ -155,8 +155,8 @@ class Lockstep:
         self.sim = Simulation(self.map, self.robot, start, self.config)
         self.faults = FaultInjector(spec.faults, spec.seed)
         clock = lambda: self.now  # noqa: E731
-        # sim.launch's driver parameters: backing off the dock and turning round leaves it on the tape
-        self.driver = CreateDriver(self.robot.serial, DriverConfig(undock_turn_rad=3.14159), clock=clock,
+        # sim.launch's driver parameters: undocking backs off the dock onto the tape, the agent turns
+        self.driver = CreateDriver(self.robot.serial, DriverConfig(undock_turn_rad=0.0), clock=clock,
                                    log=self._logger("create_driver"))
         self.sensor = SensorCore(self.map, decoder if decoder is not None else make_decoder(spec.decoder),
                                  log=self._leveled("sensor_node"))
