@@ -162,9 +162,9 @@ tapeEnd(0).
 
 // Added: the tape ends under the sensor bar (12 cm ahead of the wheels) some centimetres before the
 // code of the post there is all in view (a corner, a T, a dead end): a line lost after it was
-// centred is driven on for up to 12 cycles before the spiral search begins.
+// centred is driven on for 3 more plans (about 12 cm) before the spiral search begins.
 +!followPath
-	:	line(lost) & tapeEnd(N) & (N < 12) & (not postPoint(_,_))
+	:	line(lost) & tapeEnd(N) & (N < 3) & (not postPoint(_,_))
 	<-	.broadcast(tell, followPath(creep,N));
 		-+tapeEnd(N+1);
 		drive(forward);

@@ -104,8 +104,21 @@ def test_turn_without_exit_drive_stops_at_the_centre():
     t = Translator(Speeds(turn_exit_time=0.0))
     t.on_line("lost", 0.0)
     t.on_action("turn(right)", 0.0)
-    assert t.on_line("center", 0.3) == [STOP]
+    assert t.on_line("center", 1.1) == [STOP]
     assert not t.turning
+
+
+def test_a_wobble_at_the_start_of_a_turn_does_not_end_it():
+    # the line slips off the centre diode and back within the first degrees (a crossing tape, the
+    # robot a centimetre off the line): not the line the turn is looking for
+    t, _ = make()
+    t.on_line("center", 0.0)
+    t.on_action("turn(right)", 0.0)
+    assert t.on_line("left", 0.1) == [] and t.on_line("center", 0.2) == []
+    assert t.turning and t.tick(0.5) == [Velocity(0.0, -S.turn_angular)]
+    minimum = S.turn_min_angle / S.turn_angular
+    assert t.on_line("center", minimum - 0.05) == []
+    assert t.on_line("center", minimum + 0.05) == [Velocity(S.forward, 0.0)]
 
 
 def test_turn_from_off_the_line_stops_at_the_first_centre():
@@ -113,7 +126,7 @@ def test_turn_from_off_the_line_stops_at_the_first_centre():
     t.on_line("lost", 0.0)
     t.on_action("turn(right)", 0.0)
     assert t.tick(0.1) == [Velocity(0.0, -S.turn_angular)]
-    assert t.on_line("center", 0.3) == [Velocity(S.forward, 0.0)]
+    assert t.on_line("center", 1.1) == [Velocity(S.forward, 0.0)]
 
 
 def test_conflicting_actions_during_a_turn_are_ignored_and_listed_in_the_log():
@@ -126,8 +139,8 @@ def test_conflicting_actions_during_a_turn_are_ignored_and_listed_in_the_log():
     assert t.on_action("station(dock)", 0.3) == []
     assert t.on_action("setDestination(post4)", 0.35) == [SetDestination("post4")]  # no conflict
     assert t.tick(0.4) == [Velocity(0.0, S.turn_angular)]
-    t.on_line("center", 0.5)
-    t.tick(0.5 + S.turn_exit_time + 0.01)
+    t.on_line("center", 1.1)
+    t.tick(1.1 + S.turn_exit_time + 0.01)
     summary = logs[-1][1]
     assert "drive(stop) x2" in summary and "drive(forward) x1" in summary and "station(dock) x1" in summary
 
@@ -199,4 +212,18 @@ def test_perceptions_drive_the_turn_as_line_states_do():
     t.on_line("center", 0.0)
     t.on_action("turn(left)", 0.0)
     assert t.on_perceptions("line(left) battery(ok)", 0.1) == []
-    assert t.on_perceptions("battery(ok) line(center)", 0.2) == [Velocity(S.forward, 0.0)]
+    assert t.on_perceptions("battery(ok) line(center)", 1.2) == [Velocity(S.forward, 0.0)]
+
+
+def test_drive_forward_keeps_to_the_line_while_it_lasts():
+    # leaving a post straight on, the agent drives forward blind while the code is in view: the
+    # translator steers back to the line meanwhile, as drive(left|right) would
+    t, _ = make()
+    t.on_line("right", 0.0)
+    assert t.on_action("drive(forward)", 0.0) == [Velocity(S.correct_linear, -S.correct_angular)]
+    assert t.on_line("center", 0.1) == [Velocity(S.forward, 0.0)]
+    assert t.on_line("lost", 0.2) == []                       # nothing to follow: straight on
+    assert t.tick(0.3) == [Velocity(S.forward, 0.0)]
+    assert t.on_line("left", 0.6) == []                       # the drive is over (drive_time)
+    t.on_action("drive(left)", 0.7)
+    assert t.on_line("right", 0.8) == []                      # only drive(forward) is steered

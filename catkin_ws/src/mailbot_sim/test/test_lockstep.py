@@ -170,3 +170,23 @@ def test_wheel_slip_moves_the_body_away_from_what_the_encoders_count():
 def test_an_unknown_perception_mode_is_refused():
     with pytest.raises(ValueError, match="perception must be"):
         Lockstep(TrialSpec(perception="psychic"))
+
+
+def test_the_driver_undock_turn_of_pi_ends_turned_round_not_at_its_timeout():
+    from create_driver.driver import DriverConfig
+    now = [0.0]
+    robot = LoopbackCreate(auto_dock_s=None, docked=True)
+    driver = CreateDriver(robot.serial, DriverConfig(undock_turn_rad=3.14159), clock=lambda: now[0])
+    for step in range(1200):
+        now[0] = round(now[0] + 0.01, 9)
+        robot.step(0.01)
+        robot.service(now[0])
+        driver.poll()
+        if step == 20:
+            driver.undock()
+        if step > 20 and not driver.status().undocking:
+            break
+    assert not driver.status().undocking
+    assert now[0] < 0.2 + 9.0                               # well before the 10 s undock timeout
+    turned = abs(math.atan2(math.sin(robot.pose.theta), math.cos(robot.pose.theta)))
+    assert turned == pytest.approx(math.pi, abs=0.1)

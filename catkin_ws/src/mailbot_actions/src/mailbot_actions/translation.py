@@ -1,7 +1,9 @@
 """The action translator's rule (paper section 5.6): agent action literals -> robot commands.
 
 `drive(D)` drives for a short while (`drive_time`) with the speeds for D, then stops unless another
-drive came. A `drive(stop)` that comes while a drive is still under way is ignored: the drive
+drive came; `drive(forward)` keeps to the line meanwhile (drive(left|right)'s correction while the
+line is off-centre), so that leaving a post straight on, where the agent drives forward blind while
+the post's code is in view, does not carry a heading error from the crossing off the line. A `drive(stop)` that comes while a drive is still under way is ignored: the drive
 completes its short distance first, as the paper's translator let actions complete. Without this,
 the agent's `drive(forward)` to leave a post is cancelled by the `drive(stop)` its path-following
 plan sends while the post's QR code is still in view, and the robot never leaves. `drive(spiral)` drives an Archimedean spiral about where the search began, widening with the time
@@ -9,7 +11,8 @@ spent searching (not with the number of calls: the agent asks several times a se
 `spiral_pitch` between loops so that the sensor bar sweeps every strip of floor once, curving toward
 the side the line was last
 seen. `turn(D)` turns in place until the line sensor has seen the line leave the centre and come
-back to it (or `turn_timeout` passes), then drives on along the line it found (following it, with
+back to it, after at least `turn_min_angle` (or `turn_timeout` passes), then drives on along the
+line it found (following it, with
 drive(left|right)'s corrections) for `turn_exit_time`
 so that it has left the post when the turn is over (the paper's turn was repeated forward-creeping
 drives, which left the post by themselves; turning in place does not, and a robot that finishes
@@ -84,6 +87,7 @@ class Speeds:
     drive_time: float = 0.5       # s one drive action lasts (the paper's "short distance")
     turn_timeout: float = 8.0     # s before a turn that never finds the line gives up
     turn_exit_time: float = 0.75  # s driven forward along the found line to leave the post
+    turn_min_angle: float = 0.6   # rad turned before the centred line counts as the new one
 
 
 Log = Callable[[str, str], None]  # (level: debug/info/warn/error, message)
@@ -111,6 +115,7 @@ class Translator:
         self.last_side: str = "left"           # where the line was last seen off-centre
         self.search_started: Optional[float] = None   # when the current spiral search began
         self._drive: Optional[Velocity] = None
+        self._along_line = False               # the drive under way is drive(forward): it keeps to the line
         self._drive_until = 0.0
         self._turn: Optional[_Turn] = None
 
@@ -138,7 +143,7 @@ class Translator:
             self.search_started = None  # the line is found: the next search starts tight again
         turn = self._turn
         if turn is None:
-            return []
+            return self._keep_to_line(state, now)
         if turn.exit_until is not None:
             return self._exit_along(turn, state)
         if state != "center":
@@ -146,20 +151,38 @@ class Translator:
             return []
         if not turn.seen_off_centre:
             return []  # still on the line it started from
+        if (now - turn.started) * self.speeds.turn_angular < self.speeds.turn_min_angle:
+            # a wobble at the start (a crossing tape, the robot a centimetre off the line) takes the
+            # line off the centre diode and back well before the bar has swept to another line
+            return []
         if self.speeds.turn_exit_time <= 0:
             return self._end_turn(now, "line centred")
         turn.exit_until = now + self.speeds.turn_exit_time
         turn.velocity = Velocity(self.speeds.forward, 0.0)
         return [turn.velocity]
 
+    def _along(self, state: Optional[str]) -> Optional[Velocity]:
+        """Forward along the line: drive(left|right)'s correction while it is off-centre, else
+        straight on (None: nothing to follow, across or lost)."""
+        s = self.speeds
+        return {"center": Velocity(s.forward, 0.0), "left": Velocity(s.correct_linear, s.correct_angular),
+                "right": Velocity(s.correct_linear, -s.correct_angular)}.get(state)
+
+    def _keep_to_line(self, state: str, now: float) -> List[Command]:
+        if not self._along_line or self._drive is None or now >= self._drive_until:
+            return []
+        velocity = self._along(state)
+        if velocity is None or velocity == self._drive:
+            return []
+        self._drive = velocity
+        return [velocity]
+
     def _exit_along(self, turn: _Turn, state: str) -> List[Command]:
         """Leaving the post, the line is followed as drive(left|right|forward) would: the turn ends
         when the centre diode first meets the new line, and unless the robot stood exactly on the
         post that is some degrees short of the line's heading, which a straight exit turns into a
         drift off the line (then a search)."""
-        s = self.speeds
-        velocity = {"center": Velocity(s.forward, 0.0), "left": Velocity(s.correct_linear, s.correct_angular),
-                    "right": Velocity(s.correct_linear, -s.correct_angular)}.get(state)
+        velocity = self._along(state)
         if velocity is None or velocity == turn.velocity:
             return []   # across or lost: hold the last command, the exit is short
         turn.velocity = velocity
@@ -219,14 +242,17 @@ class Translator:
                 return []
             self._drive = None
             return [STOP]
+        self._along_line = how == "forward"
         if how == "spiral":
             side = 1.0 if self.last_side == "left" else -1.0
             if self.search_started is None:
                 self.search_started = now
             velocity = Velocity(s.spiral_linear, side * self.spiral_rate(now - self.search_started))
+        elif how == "forward":
+            velocity = self._along(self.line) or Velocity(s.forward, 0.0)
+            self.search_started = None
         else:
-            velocity = {"forward": Velocity(s.forward, 0.0),
-                        "left": Velocity(s.correct_linear, s.correct_angular),
+            velocity = {"left": Velocity(s.correct_linear, s.correct_angular),
                         "right": Velocity(s.correct_linear, -s.correct_angular)}.get(how)
             if velocity is None:
                 raise WireError(f"{lit}: drive direction must be forward, left, right, stop or spiral")

@@ -15,6 +15,7 @@ either line sensor backend), not from the simulator's raw topic.
     ~drive_time (float, 0.5): s one drive action lasts before the robot is stopped.
     ~turn_timeout (float, 8.0): s before a turn that never finds the line centred gives up.
     ~turn_exit_time (float, 0.75): s driven on along the found line after a turn, to leave the post.
+    ~turn_min_angle (float, 0.6): rad a turn turns before a centred line counts as the one it sought.
 :Subscribes:
     actions (std_msgs/String): one literal, e.g. ``drive(forward)``, ``turn(left)``, ``station(dock)``,
         ``setDestination(post4)``.
@@ -44,7 +45,8 @@ def speeds_from_params() -> Speeds:
                   spiral_linear=p("spiral_linear", d.spiral_linear), spiral_angular=p("spiral_angular", d.spiral_angular),
                   spiral_pitch=p("spiral_pitch", d.spiral_pitch), drive_time=p("drive_time", d.drive_time),
                   turn_timeout=p("turn_timeout", d.turn_timeout),
-                  turn_exit_time=p("turn_exit_time", d.turn_exit_time))
+                  turn_exit_time=p("turn_exit_time", d.turn_exit_time),
+                  turn_min_angle=p("turn_min_angle", d.turn_min_angle))
 
 
 class ActionTranslatorNode:
