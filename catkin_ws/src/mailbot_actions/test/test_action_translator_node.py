@@ -131,7 +131,9 @@ def test_drive_forward_is_repeated_for_drive_time_then_stopped(translator, wait)
 
 
 def test_turn_runs_until_the_line_is_centred_again_ignoring_drive_actions(translator, wait):
-    t = translator(turn_timeout=60.0)       # a slow machine must not time the turn out
+    # a slow machine must not time the turn out; a centred line counts at any angle here (the
+    # minimum angle before it does is the core's, tested without a master)
+    t = translator(turn_timeout=60.0, turn_min_angle=0.0)
     t.perceive("line(center) battery(ok)")
     t.act("turn(left)")
     assert wait(lambda: t.twists().count((0.0, 0.6)) >= 3, 15), t.twists()   # turning, repeated
