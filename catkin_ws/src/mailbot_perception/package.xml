@@ -18,7 +18,8 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <!-- QR decoding needs an OpenCV with QUIRC: the venv's opencv-python-headless (requirements.txt);
-       Debian's python3-opencv imports but cannot decode. A* is the PyPI `astar` package (no rosdep key). -->
+       Debian's python3-opencv imports but cannot decode. The default decoder is the PyPI `zxing-cpp`
+       (requirements.txt, no rosdep key), as A* is the PyPI `astar` package. -->
   <exec_depend>python3-opencv</exec_depend>
   <!-- the map schema is pydantic 2 from requirements.txt (PyPI): Debian 12's python3-pydantic is 1.10.
        Post names are checked with jasonpy's reader (the jasonpy exec_depend of the wire format). -->

@@ -19,6 +19,8 @@
   <!-- the mission runner follows the agent's progress and summarises the run -->
   <exec_depend>mailbot_agent</exec_depend>
   <exec_depend>mailbot_report</exec_depend>
+  <exec_depend>mailbot_actions</exec_depend>  <!-- the lockstep runner wires the action translator core -->
+  <exec_depend>jasonpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <!-- cv2 with QR decoding and segno come from requirements.txt (PyPI), not Debian (P10) -->
