@@ -114,13 +114,13 @@ class ZxingQrDecoder:
     """
 
     def __init__(self) -> None:
-        import zxingcpp
-        self._read = zxingcpp.read_barcodes
-        self._format = zxingcpp.BarcodeFormat.QRCode
+        import zxingcpp  # noqa: F401 (fails here, at start-up, when it is missing)
 
     def decode(self, grey: np.ndarray) -> Decoded:
+        import zxingcpp
         start = time.perf_counter()
-        found = self._read(grey, formats=self._format, try_rotate=False, try_invert=False)
+        found = zxingcpp.read_barcodes(grey, formats=zxingcpp.BarcodeFormat.QRCode, try_rotate=False,
+                                       try_invert=False)
         text = next((b.text for b in found if b.valid and b.text), None)
         return Decoded(text, (time.perf_counter() - start) * 1000.0)
 

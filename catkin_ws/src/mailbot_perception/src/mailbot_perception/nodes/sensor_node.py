@@ -121,6 +121,9 @@ class SensorNode:
         try:
             until_stopped(self.tick, rate)
         finally:
+            # zxing-cpp's objects still alive when the interpreter finalises make nanobind print
+            # leak reports after the node's last log line
+            self.core.decoder = None
             if self.v4l2 is not None:
                 self.v4l2.stop()
             if self.gpio is not None:
