@@ -89,7 +89,11 @@ def test_turn_keeps_turning_until_the_line_leaves_and_comes_back_to_centre():
     # Centred: it drives on along the found line to leave the post, still ignoring turn requests.
     assert t.on_line("center", 1.2) == [Velocity(S.forward, 0.0)]
     assert t.turning and t.on_action("turn(left)", 1.5) == []
-    assert t.on_line("left", 1.6) == []            # the exit is a fixed drive, not steered
+    # the exit follows the line it found: a turn that stopped short of its heading is corrected
+    assert t.on_line("left", 1.6) == [Velocity(S.correct_linear, S.correct_angular)]
+    assert t.tick(1.7) == [Velocity(S.correct_linear, S.correct_angular)]
+    assert t.on_line("lost", 1.75) == []            # nothing to follow: the last command holds
+    assert t.on_line("center", 1.8) == [Velocity(S.forward, 0.0)]
     assert t.tick(1.9) == [Velocity(S.forward, 0.0)]
     assert t.tick(1.96) == [STOP]
     assert not t.turning and t.tick(2.0) == []
@@ -100,8 +104,21 @@ def test_turn_without_exit_drive_stops_at_the_centre():
     t = Translator(Speeds(turn_exit_time=0.0))
     t.on_line("lost", 0.0)
     t.on_action("turn(right)", 0.0)
-    assert t.on_line("center", 0.3) == [STOP]
+    assert t.on_line("center", 1.1) == [STOP]
     assert not t.turning
+
+
+def test_a_wobble_at_the_start_of_a_turn_does_not_end_it():
+    # the line slips off the centre diode and back within the first degrees (a crossing tape, the
+    # robot a centimetre off the line): not the line the turn is looking for
+    t, _ = make()
+    t.on_line("center", 0.0)
+    t.on_action("turn(right)", 0.0)
+    assert t.on_line("left", 0.1) == [] and t.on_line("center", 0.2) == []
+    assert t.turning and t.tick(0.5) == [Velocity(0.0, -S.turn_angular)]
+    minimum = S.turn_min_angle / S.turn_angular
+    assert t.on_line("center", minimum - 0.05) == []
+    assert t.on_line("center", minimum + 0.05) == [Velocity(S.forward, 0.0)]
 
 
 def test_turn_from_off_the_line_stops_at_the_first_centre():
@@ -109,7 +126,7 @@ def test_turn_from_off_the_line_stops_at_the_first_centre():
     t.on_line("lost", 0.0)
     t.on_action("turn(right)", 0.0)
     assert t.tick(0.1) == [Velocity(0.0, -S.turn_angular)]
-    assert t.on_line("center", 0.3) == [Velocity(S.forward, 0.0)]
+    assert t.on_line("center", 1.1) == [Velocity(S.forward, 0.0)]
 
 
 def test_conflicting_actions_during_a_turn_are_ignored_and_listed_in_the_log():
@@ -122,8 +139,8 @@ def test_conflicting_actions_during_a_turn_are_ignored_and_listed_in_the_log():
     assert t.on_action("station(dock)", 0.3) == []
     assert t.on_action("setDestination(post4)", 0.35) == [SetDestination("post4")]  # no conflict
     assert t.tick(0.4) == [Velocity(0.0, S.turn_angular)]
-    t.on_line("center", 0.5)
-    t.tick(0.5 + S.turn_exit_time + 0.01)
+    t.on_line("center", 1.1)
+    t.tick(1.1 + S.turn_exit_time + 0.01)
     summary = logs[-1][1]
     assert "drive(stop) x2" in summary and "drive(forward) x1" in summary and "station(dock) x1" in summary
 
@@ -195,7 +212,7 @@ def test_perceptions_drive_the_turn_as_line_states_do():
     t.on_line("center", 0.0)
     t.on_action("turn(left)", 0.0)
     assert t.on_perceptions("line(left) battery(ok)", 0.1) == []
-    assert t.on_perceptions("battery(ok) line(center)", 0.2) == [Velocity(S.forward, 0.0)]
+    assert t.on_perceptions("battery(ok) line(center)", 1.2) == [Velocity(S.forward, 0.0)]
 
 
 # -- action feedback: every request answered once ---------------------------------------------------
@@ -332,3 +349,18 @@ def test_a_turn_request_still_on_the_post_at_its_timeout_fails():
     t.tick(S.turn_timeout + 0.1)
     got = t.take_answers()
     assert [(a.request, a.ok, a.timed_out) for a in got] == [(1, False, True)] and "still on the post" in got[0].reason
+
+
+
+def test_drive_forward_keeps_to_the_line_while_it_lasts():
+    # leaving a post straight on, the agent drives forward blind while the code is in view: the
+    # translator steers back to the line meanwhile, as drive(left|right) would
+    t, _ = make()
+    t.on_line("right", 0.0)
+    assert t.on_action("drive(forward)", 0.0) == [Velocity(S.correct_linear, -S.correct_angular)]
+    assert t.on_line("center", 0.1) == [Velocity(S.forward, 0.0)]
+    assert t.on_line("lost", 0.2) == []                       # nothing to follow: straight on
+    assert t.tick(0.3) == [Velocity(S.forward, 0.0)]
+    assert t.on_line("left", 0.6) == []                       # the drive is over (drive_time)
+    t.on_action("drive(left)", 0.7)
+    assert t.on_line("right", 0.8) == []                      # only drive(forward) is steered

@@ -1,6 +1,7 @@
 """ROS node: agent actions -> cmd_vel, dock, undock and setDestination (paper section 5.6).
 
-The line state for turn-until-centred is taken from ``line(X)`` on ``perceptions`` (so it works with
+Its clock is ROS time (simulated under /use_sim_time), as the lockstep trial runner's, so drive and
+turn durations are simulated seconds on the simulator. The line state for turn-until-centred is taken from ``line(X)`` on ``perceptions`` (so it works with
 either line sensor backend), not from the simulator's raw topic.
 
 :ROS Parameters:
@@ -14,6 +15,7 @@ either line sensor backend), not from the simulator's raw topic.
     ~drive_time (float, 0.5): s one drive action lasts before the robot is stopped.
     ~turn_timeout (float, 8.0): s before a turn that never finds the line centred gives up.
     ~turn_exit_time (float, 0.75): s driven on along the found line after a turn, to leave the post.
+    ~turn_min_angle (float, 0.6): rad a turn turns before a centred line counts as the one it sought.
     ~action_feedback (bool, false): take the actions from action_requests and answer each on
         action_status (the reasoner's ~action_feedback), instead of reading actions.
     ~station_timeout (float, 30.0): s before a station(dock|undock) request fails when the Create
@@ -31,7 +33,6 @@ either line sensor backend), not from the simulator's raw topic.
         (see mailbot_actions.translation for when each action succeeds or fails).
 """
 import threading
-import time
 
 import rospy
 from geometry_msgs.msg import Twist
@@ -58,6 +59,7 @@ def speeds_from_params() -> Speeds:
                   spiral_pitch=p("spiral_pitch", d.spiral_pitch), drive_time=p("drive_time", d.drive_time),
                   turn_timeout=p("turn_timeout", d.turn_timeout),
                   turn_exit_time=p("turn_exit_time", d.turn_exit_time),
+                  turn_min_angle=p("turn_min_angle", d.turn_min_angle),
                   station_timeout=p("station_timeout", d.station_timeout))
 
 
@@ -87,20 +89,20 @@ class ActionTranslatorNode:
 
     def on_action(self, msg: String) -> None:
         with self.lock:
-            self.send(self.translator.on_action(msg.data, time.monotonic()))
+            self.send(self.translator.on_action(msg.data, rospy.get_time()))
 
     def on_request(self, msg) -> None:
         with self.lock:
-            self.send(self.translator.on_action(msg.action, time.monotonic(), request=msg.id))
+            self.send(self.translator.on_action(msg.action, rospy.get_time(), request=msg.id))
 
     def on_charging(self, msg) -> None:
         with self.lock:
-            self.send(self.translator.on_charging(msg.state in self.charging_states, time.monotonic()))
+            self.send(self.translator.on_charging(msg.state in self.charging_states, rospy.get_time()))
 
     def on_perceptions(self, msg: String) -> None:
         with self.lock:
             try:
-                commands = self.translator.on_perceptions(msg.data, time.monotonic())
+                commands = self.translator.on_perceptions(msg.data, rospy.get_time())
             except WireError as exc:
                 rospy.logwarn_throttle(10.0, f"perceptions: {exc}; message ignored")
                 return
@@ -108,7 +110,7 @@ class ActionTranslatorNode:
 
     def on_tick(self, _event) -> None:
         with self.lock:
-            self.send(self.translator.tick(time.monotonic()))
+            self.send(self.translator.tick(rospy.get_time()))
 
     def send(self, commands) -> None:
         self._commands(commands)
