@@ -343,7 +343,7 @@ def test_a_turn_request_still_on_the_post_at_its_timeout_fails():
     t, _ = make()
     t.on_perceptions("line(right) postPoint(post2,post1)", 0.0)
     t.on_action("turn(left)", 0.0, request=1)
-    t.on_perceptions("line(center) postPoint(post2,post1)", 0.5)
+    t.on_perceptions("line(center) postPoint(post2,post1)", 1.5)   # past turn_min_angle: the centred line counts
     t.tick(S.turn_timeout - 0.1)
     assert answers(t) == []
     t.tick(S.turn_timeout + 0.1)
