@@ -78,7 +78,7 @@ def test_action_not_in_the_manifest_by_name_and_by_value(tmp_path):
 def test_percept_value_that_no_node_produces(tmp_path):
     path = _seed(tmp_path, "line(center) &", "line(centre) &")
     (f,) = _only(_lint(path), "unknown-percept")
-    assert (f.line, f.column) == _where(path, "centre")
+    assert (f.line, f.column) == _where(path, "line(centre)", len("line("))
     assert "argument 1 of line/1 is one of center, left, right, across, lost (sensor_node)" in f.message
 
 
@@ -114,8 +114,8 @@ def test_plan_that_an_earlier_one_always_preempts(tmp_path):
     early = "+!followPath\n\t<-\t.broadcast(tell, followPath(default));\n\t\t!followPath.\n\n"
     path = _seed(tmp_path, "// ---- Listing 5. Path following plans\n", "// ---- Listing 5.\n" + early)
     found = _only(_lint(path), "unreachable-plan")
-    # the seven Listing 5 plans after it (two of them the Safety additions), and the original default at the end
-    assert len(found) == 8
+    # every other +!followPath plan of the program comes after it
+    assert len(found) == MAILBOT.read_text().count("\n+!followPath\n")
     assert found[0].message.startswith(f"this plan for +!followPath is never chosen: the plan at line "
                                        f"{_where(path, early)[0]}")
 

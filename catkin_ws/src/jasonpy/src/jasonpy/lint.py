@@ -31,7 +31,7 @@ from typing import Dict, Iterable, Iterator, List, Optional, Set, Tuple
 
 from .manifest import Entry, Manifest
 from .semantics.priorities import label_priority
-from .semantics.unifier import rename_vars, unify
+from .semantics.unifier import rename_vars, unify, var_occurrences
 from .syntax.lexer import Token, line_col, tokenize
 from .syntax.parser import parse_program
 from .syntax.plans import (ACHIEVE, ACHIEVE_NF, ACTION, ADD_BEL, ADD_BEL_BEGIN, ADD_BEL_END, ADD_BEL_NF,
@@ -88,25 +88,6 @@ def literals_read(f: Optional[Term]) -> Iterator[Struct]:
         yield from literals_read(f.b)
     elif t is Struct and not f.functor.startswith(".") and f.functor not in ("true", "false"):
         yield f
-
-
-def term_vars(t: Term, out: List[str]) -> None:
-    """Names of the variables of `t`, once per occurrence (annotations included)."""
-    tt = type(t)
-    if tt is Var:
-        out.append(t.name)
-    elif tt is Struct:
-        for a in t.args:
-            term_vars(a, out)
-        for a in t.annots:
-            term_vars(a, out)
-    elif tt is Cons:
-        term_vars(t.head, out)
-        term_vars(t.tail, out)
-    elif isinstance(t, OpNode):
-        term_vars(t.a, out)
-        if t.b is not None:
-            term_vars(t.b, out)
 
 
 def _key(lit: Struct) -> Key:
@@ -428,12 +409,12 @@ class Linter:
     def check_singletons(self) -> None:
         for p in self.plans:
             names: List[str] = []
-            term_vars(p.trigger.lit, names)
+            names += var_occurrences(p.trigger.lit)
             if p.context is not None:
-                term_vars(p.context, names)
+                names += var_occurrences(p.context)
             for s in steps(p.body):
                 if s.term is not None:
-                    term_vars(s.term, names)
+                    names += var_occurrences(s.term)
             for name in sorted(set(names), key=names.index):
                 if names.count(name) == 1 and not name.startswith("_"):
                     line, col, file = self.at(p, name)

@@ -314,28 +314,27 @@ def rename_vars(t: Term, mapping: Dict[str, Var]) -> Term:
     return t
 
 
-def term_vars(t: Term, out: list) -> list:
+def var_occurrences(t: Term) -> Iterator[str]:
+    """Names of the variables of `t`, once per occurrence, annotations included (lint's singletons)."""
     tt = type(t)
     if tt is Var:
-        if t.name not in out:
-            out.append(t.name)
+        yield t.name
     elif tt is Struct:
         for a in t.args:
-            term_vars(a, out)
+            yield from var_occurrences(a)
         for a in t.annots:
-            term_vars(a, out)
+            yield from var_occurrences(a)
     elif tt is Cons:
-        term_vars(t.head, out)
-        term_vars(t.tail, out)
+        yield from var_occurrences(t.head)
+        yield from var_occurrences(t.tail)
     elif tt is AnnVar:
-        term_vars(Var(t.name), out)
+        yield t.name
         for a in t.annots:
-            term_vars(a, out)
+            yield from var_occurrences(a)
     elif tt in (Arith, Rel, Log):
-        term_vars(t.a, out)
+        yield from var_occurrences(t.a)
         if t.b is not None:
-            term_vars(t.b, out)
-    return out
+            yield from var_occurrences(t.b)
 
 
 def rel_holds(op: str, a: Term, b: Term) -> bool:
