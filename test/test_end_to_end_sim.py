@@ -61,7 +61,9 @@ def test_make_demo_runs_figure_6_and_its_summary_says_delivered(tmp_path):
     # the bag's reasoningPerformance says, for every cycle, what it took and how long that had waited
     kv = summary
     assert kv["cycles_without_perception_fields"] == "0" and int(kv["cycles"]) > 100
-    assert float(kv["perception_messages_per_cycle_mean"]) >= 1.0    # a cycle waits for a new message
+    # a cycle waits for a new message, but for the keep-up cycles (events still queued: no perception)
+    assert int(kv["perception_messages_per_cycle_p50"]) >= 1
+    assert 0.0 < float(kv["perception_messages_per_cycle_mean"]) <= int(kv["perception_messages_per_cycle_max"])
     assert 0.0 <= float(kv["oldest_perception_age_ms_p50"]) <= float(kv["oldest_perception_age_ms_max"])
 
 
