@@ -20,6 +20,9 @@ destination(DOCK) :- charging & dockStation(DOCK).
 destination(RECEIVER) :- (not charging) & mailMission(_,RECEIVER) & haveMail.
 destination(SENDER) :- (not charging) & mailMission(SENDER,_) & (not haveMail).
 
+// Added: cycles the line has been lost since it was last centred (followPath's creep plan).
+tapeEnd(0).
+
 // ---- Listing 2. Collect and deliver mail plans
 @collectAndDeliverMail_receivedMission[priority(302)]
 +!collectAndDeliverMail(SENDER,RECEIVER)
@@ -108,14 +111,14 @@ destination(SENDER) :- (not charging) & mailMission(SENDER,_) & (not haveMail).
 		.broadcast(tell, mailUpdate(undocked)).
 
 // ---- Listing 4. Navigation plans
-@goTo_setDestination[priority(208)]
+@goTo_setDestination[priority(209)]
 +!goTo(LOCATION,_)
 	:	direction(unknown,_)
 	<-	.broadcast(tell, goTo(setDestination,LOCATION));
 		setDestination(LOCATION);
 		!goTo(LOCATION,1).
 
-@goTo_changeDestination[priority(207)]
+@goTo_changeDestination[priority(208)]
 +!goTo(LOCATION,_)
 	:	direction(OLD,_) &
 		(not (OLD = LOCATION))
@@ -123,13 +126,13 @@ destination(SENDER) :- (not charging) & mailMission(SENDER,_) & (not haveMail).
 		setDestination(LOCATION);
 		!goTo(LOCATION,1).
 
-@goTo_arrived[priority(206)]
+@goTo_arrived[priority(207)]
 +!goTo(LOCATION,_)
 	:	direction(LOCATION,arrived)
 	<-	.broadcast(tell, goTo(arrived,LOCATION));
 		drive(stop).
 
-@goTo_behind[priority(205)]
+@goTo_behind[priority(206)]
 +!goTo(LOCATION,_)
 	:	direction(LOCATION,behind)
 	<-	.broadcast(tell, goTo(behind,LOCATION));
@@ -137,7 +140,7 @@ destination(SENDER) :- (not charging) & mailMission(SENDER,_) & (not haveMail).
 		!followPath;
 		!goTo(LOCATION,1).
 
-@goTo_forward[priority(204)]
+@goTo_forward[priority(205)]
 +!goTo(LOCATION,_)
 	:	direction(LOCATION,forward)
 	<-	.broadcast(tell, goTo(forward,LOCATION));
@@ -145,12 +148,22 @@ destination(SENDER) :- (not charging) & mailMission(SENDER,_) & (not haveMail).
 		!followPath;
 		!goTo(LOCATION,1).
 
-@goTo_turn[priority(203)]
+@goTo_turn[priority(204)]
 +!goTo(LOCATION,_)
 	:	direction(LOCATION,DIRECTION) &
 		((DIRECTION = left) | (DIRECTION = right))
 	<-	.broadcast(tell, goTo(turn,LOCATION,DIRECTION));
 		turn(DIRECTION);
+		!followPath;
+		!goTo(LOCATION,1).
+
+// Added: between post points with no direction perceived (a battery low or a new mission mid-edge,
+// backing off the dock), the line leads to the next post point, where the navigator answers: follow
+// it at once rather than count the watchdog up to 21 first.
+@goTo_betweenPosts[priority(203)]
++!goTo(LOCATION,_)
+	:	(not direction(_,_)) & (not postPoint(_,_)) & line(_)
+	<-	.broadcast(tell, goTo(betweenPosts,LOCATION));
 		!followPath;
 		!goTo(LOCATION,1).
 
@@ -163,7 +176,7 @@ destination(SENDER) :- (not charging) & mailMission(SENDER,_) & (not haveMail).
 
 // ---- Listing 5. Path following plans
 // (the first two: nothing is followed while lifted or blocked)
-@followPath_lifted[priority(108)]
+@followPath_lifted[priority(109)]
 +!followPath
 	:	liftedUp
 	<-	.broadcast(tell, followPath(lifted));
@@ -171,7 +184,7 @@ destination(SENDER) :- (not charging) & mailMission(SENDER,_) & (not haveMail).
 		.wait(500);
 		!followPath.
 
-@followPath_blocked[priority(107)]
+@followPath_blocked[priority(108)]
 +!followPath
 	:	obstacle(front)
 	<-	.broadcast(tell, followPath(blocked));
@@ -179,17 +192,29 @@ destination(SENDER) :- (not charging) & mailMission(SENDER,_) & (not haveMail).
 		!waitForWay(0);
 		!followPath.
 
-@followPath_atPostPoint[priority(106)]
+@followPath_atPostPoint[priority(107)]
 +!followPath
 	:	postPoint(A,B)
 	<-	.broadcast(tell, followPath(atPostPoint,A,B));
 		drive(stop).
 
-@followPath_center[priority(105)]
+@followPath_center[priority(106)]
 +!followPath
 	:	line(center) &
 		(not postPoint(_,_))
 	<-	.broadcast(tell, followPath(center));
+		-+tapeEnd(0);
+		drive(forward);
+		!followPath.
+
+// Added: the tape ends under the sensor bar (12 cm ahead of the wheels) some centimetres before the
+// code of the post there is all in view (a corner, a T, a dead end): a line lost after it was
+// centred is driven on for 3 more plans (about 12 cm) before the spiral search begins.
+@followPath_creep[priority(105)]
++!followPath
+	:	line(lost) & tapeEnd(N) & (N < 3) & (not postPoint(_,_))
+	<-	.broadcast(tell, followPath(creep,N));
+		-+tapeEnd(N+1);
 		drive(forward);
 		!followPath.
 
