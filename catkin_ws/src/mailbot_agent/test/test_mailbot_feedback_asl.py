@@ -52,7 +52,7 @@ def test_a_failed_turn_is_tried_once_more_then_the_navigation_goes_on():
 def test_a_turn_that_succeeds_is_not_repeated():
     robot = Robot("direction(post2,left) line(center) battery(ok)", lambda a: (SUCCEEDED, ""))
     robot.agent.arch.inbox.put("<m1,user,achieve,0,goTo(post2,1)>")
-    robot.run(12)
+    robot.run(16)   # followPath(center) takes 4 steps a drive: broadcast, tapeEnd, drive, subgoal
     acts = robot.actions()
     assert acts[0] == "turn(left)" and acts[1:4] == ["drive(forward)"] * 3
     assert not robot.said("turnFailed")
