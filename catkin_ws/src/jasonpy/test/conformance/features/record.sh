@@ -1,9 +1,13 @@
 #!/bin/bash
-# record.sh NAME... : Jason's trace of each NAME.asl here, with the oracle built by
-# /work/shared/tools/jason-oracle/build.sh (ORACLE=its output folder, default /tmp/jason-oracle)
+# record.sh NAME... : Jason's trace of each NAME.asl here, with the oracle that the guide's
+# tools/jason-oracle/build.sh builds (ORACLE=its output folder, default build.sh's own, ~/.cache/jason-oracle)
 set -euo pipefail
 cd "$(dirname "$0")"
-oracle=${ORACLE:-/tmp/jason-oracle}/jason_debug
+oracle=${ORACLE:-$HOME/.cache/jason-oracle}/jason_debug
+if [ ! -x "$oracle" ]; then
+  echo "record.sh: no Jason oracle at $oracle: build it with tools/jason-oracle/build.sh JASON_GIT_DIR OUT, then ORACLE=OUT" >&2
+  exit 2
+fi
 for n in "$@"; do
   n=$(basename "${n%.asl}")
   [ -f "$n.percepts" ] || yes '' | head -"${CYCLES:-40}" > "$n.percepts"
