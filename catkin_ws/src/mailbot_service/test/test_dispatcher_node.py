@@ -209,11 +209,16 @@ def test_one_simulated_robot_delivers_a_request_with_a_dispatcher_killed_on_the_
 ROBOT_ONLY_LAUNCH = FLEET_LAUNCH.split("  <include file=\"$(find mailbot_service)")[0] + "</launch>\n"
 
 
-def test_a_delivery_made_while_the_dispatcher_was_dead_is_recorded_once_not_sent_again(graph, tmp_path):
+def start_robot(graph, tmp_path):
+    """mailbot1 on the simulator, with no dispatcher (the test starts its own); its store's path."""
     launch = tmp_path / "robot.launch"
     launch.write_text(ROBOT_ONLY_LAUNCH)
-    db = tmp_path / "requests.db"
     graph.run("roslaunch", str(launch), name="robot")
+    return tmp_path / "requests.db"
+
+
+def test_a_delivery_made_while_the_dispatcher_was_dead_is_recorded_once_not_sent_again(graph, tmp_path):
+    db = start_robot(graph, tmp_path)
     outbox = graph.run("rostopic", "echo", "/mailbot1/outbox", name="outbox")
     dispatcher = start_dispatcher(graph, db)
     assert mail(graph, "--timeout", "60", "request", "post1", "post4").returncode == 0
@@ -232,10 +237,7 @@ def test_a_delivery_made_while_the_dispatcher_was_dead_is_recorded_once_not_sent
 
 
 def test_a_cancel_after_pickup_brings_the_mail_back_to_the_sender(graph, tmp_path):
-    launch = tmp_path / "robot.launch"
-    launch.write_text(ROBOT_ONLY_LAUNCH)
-    db = tmp_path / "requests.db"
-    graph.run("roslaunch", str(launch), name="robot")
+    db = start_robot(graph, tmp_path)
     start_dispatcher(graph, db)
     assert mail(graph, "--timeout", "60", "request", "post1", "post4").returncode == 0
     assert wait_for(lambda: _state(db, 1) is State.CARRYING, 300), RequestStore(db).get(1)
@@ -248,10 +250,7 @@ def test_a_cancel_after_pickup_brings_the_mail_back_to_the_sender(graph, tmp_pat
 
 
 def test_a_cancel_before_pickup_frees_the_robot_for_the_next_request(graph, tmp_path):
-    launch = tmp_path / "robot.launch"
-    launch.write_text(ROBOT_ONLY_LAUNCH)
-    db = tmp_path / "requests.db"
-    graph.run("roslaunch", str(launch), name="robot")
+    db = start_robot(graph, tmp_path)
     start_dispatcher(graph, db)
     assert mail(graph, "--timeout", "60", "request", "post1", "post4").returncode == 0
     assert mail(graph, "request", "post3", "post5").returncode == 0   # queued behind it
