@@ -88,3 +88,17 @@ class NodeLauncher:
         master = xmlrpc.client.ServerProxy(self.master.uri)
         for name in set(self._param_names()) - self._params_before:
             master.deleteParam("/pytest", name)   # gone already: an error code, not an exception
+
+
+def messages_received(rospy, node, topic):
+    """How many messages `node` has read off its connections of `topic` (its getBusStats).
+
+    rospy counts a message just before it runs the subscriber's callback, on the same thread: a
+    count that has grown is the event "the node got it", with no clock in it.
+    """
+    import rosgraph
+    import xmlrpc.client
+    uri = rosgraph.Master(rospy.get_name()).lookupNode(node)
+    code, _, (_, subscriptions, _) = xmlrpc.client.ServerProxy(uri).getBusStats(rospy.get_name())
+    assert code == 1
+    return sum(n for name, conns in subscriptions if name == topic for _, _, n, _, _ in conns)

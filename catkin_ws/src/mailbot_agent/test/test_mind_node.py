@@ -14,6 +14,7 @@ from std_msgs.msg import String
 
 from jasonpy import ScriptedArchitecture
 from mailbot_agent.mind import MindTrack
+from mailbot_testing.ros_graph import messages_received
 
 REPO = Path(__file__).resolve().parents[4]
 CONF = REPO / "catkin_ws" / "src" / "jasonpy" / "test" / "conformance"
@@ -25,6 +26,7 @@ class Feeder:
 
     def __init__(self, rospy, ns):
         self.ns = ns
+        self.rospy = rospy
         self.cycles = 0
         self.minds = []
         self.lock = threading.Lock()
@@ -53,8 +55,13 @@ class Feeder:
     def feed(self, wait, first, last):
         """Lines first..last (1-based), each after the previous one's cycle; the mail goes in first."""
         for k in range(first, last + 1):
-            for m in self.mail.get(k, ()):
-                self.inbox.publish(String(m))
+            if self.mail.get(k):
+                before = messages_received(self.rospy, f"{self.ns}/reasoner", f"{self.ns}/inbox")
+                for m in self.mail[k]:
+                    self.inbox.publish(String(m))
+                # inbox and perceptions are separate connections: the mail must be in before cycle k
+                assert wait(lambda: messages_received(self.rospy, f"{self.ns}/reasoner", f"{self.ns}/inbox")
+                            >= before + len(self.mail[k]), 15)
             self.perceptions.publish(String(self.lines[k - 1]))
             assert wait(lambda: self.cycles >= k, 15), f"no cycle {k}"
 

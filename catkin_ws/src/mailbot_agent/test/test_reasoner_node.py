@@ -5,13 +5,13 @@ import signal
 import threading
 import time
 import warnings
-import xmlrpc.client
 from pathlib import Path
 
 import pytest
 from std_msgs.msg import String
 
 from jasonpy import ScriptedArchitecture
+from mailbot_testing.ros_graph import messages_received
 
 REPO = Path(__file__).resolve().parents[4]
 MAILBOT_ASL = REPO / "asl" / "mailbot.asl"
@@ -54,19 +54,6 @@ class Graph:
             s.unregister()
         self.perceptions.unregister()
         self.inbox.unregister()
-
-
-def messages_received(rospy, node, topic):
-    """How many messages `node` has read off its connections of `topic` (its getBusStats).
-
-    rospy counts a message just before it runs the subscriber's callback, on the same thread: a
-    count that has grown is the event "the node got it", with no clock in it.
-    """
-    import rosgraph
-    uri = rosgraph.Master(rospy.get_name()).lookupNode(node)
-    code, _, (_, subscriptions, _) = xmlrpc.client.ServerProxy(uri).getBusStats(rospy.get_name())
-    assert code == 1
-    return sum(n for name, conns in subscriptions if name == topic for _, _, n, _, _ in conns)
 
 
 @pytest.fixture

@@ -392,3 +392,83 @@ def test_performance_message_is_json_with_the_perception_fields(tmp_path):
     # a cycle_while_busy cycle took no perception: nothing waited, and it says so (null, not 0)
     busy = json.loads(performance_message(loop.step(timeout=1)))
     assert busy["perceptions"] == 0 and busy["oldest_age_ms"] is None
+
+
+# -- cycles run in the perception's own thread (offer) ----------------------------------------------
+
+def test_offer_runs_the_due_cycle_in_the_calling_thread(tmp_path):
+    loop, q, actions, _, _ = make(tmp_path, "+go(N) <- act(N).\n")
+    where = []
+    loop.arch.publish_action = lambda a: (actions.append(a), where.append(threading.current_thread()))
+    q.put("go(1)")
+    report = loop.offer()
+    assert actions == ["act(1)"] and where == [threading.current_thread()]
+    assert report is not None and report.messages == 1 and len(q) == 0
+    assert loop.offer() is None            # nothing queued: no cycle
+    assert loop.agent.cycle == 1
+
+
+def test_offer_leaves_the_perception_to_the_loop_while_a_cycle_runs(tmp_path):
+    loop, q, actions, _, _ = make(tmp_path, "+go(N) <- act(N).\n")
+    q.put("go(1)")
+    with loop._cycling:                    # the loop's thread is in a cycle
+        assert loop.offer() is None and len(q) == 1 and actions == []
+    assert loop.step(timeout=1) is not None and actions == ["act(1)"]
+
+
+def test_offer_hands_a_keep_up_cycle_back_to_the_waiting_loop(tmp_path):
+    loop, q, actions, _, _ = make(tmp_path, "+go(N) <- act(N).\n")
+    reports = []
+    runner = threading.Thread(target=lambda: reports.extend(r for r in iter(lambda: loop.step(timeout=2), None)))
+    q.put("go(1) go(2)")
+    assert loop.offer() is not None and len(actions) == 1   # one event per cycle, as Jason
+    runner.start()                          # the loop was woken for the second, without a perception
+    assert wait_for(lambda: len(actions) == 2, 5)
+    q.close()
+    runner.join(5)
+    assert sorted(actions) == ["act(1)", "act(2)"] and [r.messages for r in reports] == [0]
+
+
+def test_offered_and_looped_cycles_never_overlap_and_lose_nothing(tmp_path):
+    loop, q, actions, _, _ = make(tmp_path, "+go(N) <- act(N).\n")
+    inside, overlaps = [0], []
+    cycle = loop.agent.reasoning_cycle
+
+    def guarded():
+        inside[0] += 1
+        overlaps.append(inside[0] > 1)
+        time.sleep(0.0005)
+        cycle()
+        inside[0] -= 1
+    loop.agent.reasoning_cycle = guarded
+    runner = threading.Thread(target=loop.run)
+    runner.start()
+
+    def send(base):
+        for n in range(base, base + 100):
+            q.put(f"go({n})")
+            loop.offer()
+    senders = [threading.Thread(target=send, args=(b,)) for b in (0, 1000)]
+    for s in senders:
+        s.start()
+    for s in senders:
+        s.join()
+    assert wait_for(lambda: len(actions) == 200, 10)
+    q.close()
+    runner.join(5)
+    assert not any(overlaps) and sorted(actions) == sorted(f"act({n})" for b in (0, 1000) for n in range(b, b + 100))
+
+
+def test_offer_leaves_cycles_to_the_loop_while_they_are_slow(tmp_path):
+    # a cycle in a subscriber's thread would keep that publisher's next messages out of the batch
+    loop, q, actions, _, _ = make(tmp_path, "+go(N) <- act(N).\n")
+    ticks = iter(range(0, 1000, 5))                        # a clock on which every cycle takes 5 ms
+    loop.clock = lambda: next(ticks) / 1000.0
+    q.put("go(1)")
+    assert loop.offer() is not None and loop._last_ms == 5.0
+    q.put("go(2)")
+    assert loop.offer() is None and len(q) == 1           # slow: left queued for the loop's batch
+    loop.clock = time.perf_counter
+    assert loop.step(timeout=1) is not None and loop.offer_max_ms >= loop._last_ms
+    q.put("go(3)")
+    assert loop.offer() is not None and actions == ["act(1)", "act(2)", "act(3)"]

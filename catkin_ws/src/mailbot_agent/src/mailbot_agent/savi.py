@@ -140,6 +140,15 @@ class PerceptionQueue:
         batch = self.take_batch(timeout)
         return None if batch is None else batch.texts
 
+    def wait(self, timeout: Optional[float] = None) -> bool:
+        """Wait, taking nothing, until a message is queued, the queue is closed or woken, or `timeout`
+        passes; a wake is used up. Whether messages are queued."""
+        with self._cond:
+            if not self._items and not self._closed and not self._woken:
+                self._cond.wait_for(lambda: self._items or self._closed or self._woken, timeout)
+            self._woken = False
+            return bool(self._items)
+
     def take_batch(self, timeout: Optional[float] = None) -> Optional[Batch]:
         """As `take`, with how many messages arrived and how long the oldest of them waited."""
         with self._cond:
@@ -333,27 +342,60 @@ class SaviLoop:
         # where a second trigger taken by one cycle waits for the next perception.
         self.keep_up = keep_up
         self.arch.wake = perceptions.wake   # an action's status ends the wait for perceptions
+        self._cycling = threading.Lock()    # one cycle at a time, in the loop's thread or in `offer`'s
+        self.offer_max_ms = 1.0
+        self._last_ms = 0.0
 
     def step(self, timeout: Optional[float] = None) -> Optional[CycleReport]:
         """One cycle (after waiting for perceptions, an action's status or its timeout); None if closed
-        or timed out before any came."""
-        if not self.perceptions.closed and ((self.cycle_while_busy and self.busy())
-                                            or (self.keep_up and self.backlog())):
-            return self._cycle_on(self.perceptions.take_batch(0))
+        or timed out before any came. A cycle that `offer` ran in the meantime does not count."""
         end = None if timeout is None else time.monotonic() + timeout
         while True:
+            with self._cycling:
+                report = self._due_cycle()
+            if report is not None or self.perceptions.closed:
+                return report
             left = None if end is None else max(0.0, end - time.monotonic())
+            if left == 0.0:
+                return None
             due = self.arch.feedback_due_in()   # a pending action's timeout also ends the wait
-            wait = due if left is None else (left if due is None else min(left, due))
-            batch = self.perceptions.take_batch(wait)
-            if batch is not None:
-                return self._cycle_on(batch)
-            if self.perceptions.closed:
-                return None
-            if self.arch.feedback_waiting():
-                return self._cycle_on(None)
-            if left is not None and time.monotonic() >= end:
-                return None
+            self.perceptions.wait(due if left is None else (left if due is None else min(left, due)))
+
+    def _due_cycle(self) -> Optional[CycleReport]:
+        """The cycle that is due now, run (holding `_cycling`), or None when none is."""
+        if self.perceptions.closed:
+            return None
+        if (self.cycle_while_busy and self.busy()) or (self.keep_up and self.backlog()):
+            return self._cycle_on(self.perceptions.take_batch(0))
+        batch = self.perceptions.take_batch(0)
+        if batch is not None:
+            return self._cycle_on(batch)
+        if self.arch.feedback_waiting():
+            return self._cycle_on(None)
+        return None
+
+    def offer(self) -> Optional[CycleReport]:
+        """Run the cycle the perception just queued in the calling thread (the subscriber's own),
+        unless a cycle is running; then the loop's thread takes it after that one.
+
+        Handing the perception to the loop's thread costs a second thread wake-up on the way from
+        perception to action, which doubled the tail of the node's latency against a plain relay.
+        Whatever is left for a further cycle (keep-up, busy cycling) goes back to the loop's thread.
+        While cycles are slower than `offer_max_ms` they all stay in the loop's thread: a cycle in a
+        subscriber's thread holds up that publisher's next messages in its socket, where they
+        cannot join the next cycle's batch, and a slow agent would fall behind its sensors.
+        """
+        if self._last_ms > self.offer_max_ms or not self._cycling.acquire(blocking=False):
+            return None
+        try:
+            batch = self.perceptions.take_batch(0) if not self.perceptions.closed else None
+            report = None if batch is None else self._cycle_on(batch)
+            if ((self.keep_up and self.backlog()) or (self.cycle_while_busy and self.busy())
+                    or self.arch.feedback_waiting()):
+                self.perceptions.wake()
+            return report
+        finally:
+            self._cycling.release()
 
     def _cycle_on(self, batch: Optional[Batch]) -> CycleReport:
         if batch is None:
@@ -390,6 +432,7 @@ class SaviLoop:
         start = self.clock()
         self.agent.reasoning_cycle()
         ms = (self.clock() - start) * 1000.0
+        self._last_ms = ms
         arch = self.arch
         report = CycleReport(self.agent.cycle, len(messages or ()), tuple(printed),
                              tuple(str(m) for m in arch.mail),

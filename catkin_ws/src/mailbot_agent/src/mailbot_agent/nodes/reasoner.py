@@ -7,6 +7,9 @@
     ~trusted_senders (list of str, [user]): senders whose messages reach the agent; others are
         dropped with a warning naming the sender.
     ~accept_plans (bool, false): accept tellHow/untellHow/askHow from trusted senders.
+    ~cycle_in_callback (bool, true): a perception's subscriber thread runs the cycle it makes due
+        itself, when no cycle is running (one thread wake-up less between perception and action);
+        false: every cycle runs in the node's main thread. Traces are the same either way.
     ~keep_up (bool, true): while external events or accepted inbox messages are still queued after
         a cycle, the next cycle runs at once, without waiting for a perception and with no belief
         update (Jason's loop); false is SAVI's, where they wait for the next perception.
@@ -111,9 +114,9 @@ class Reasoner:
         self.loop = SaviLoop(agent, self.queue, on_cycle=self._on_cycle, cycle_while_busy=cycle_while_busy,
                              keep_up=keep_up)
         rospy.on_shutdown(self.queue.close)
+        self.cycle_in_callback = bool(rospy.get_param("~cycle_in_callback", True))
         # queue_size=None: rospy keeps every message of a burst; the perception queue batches them.
-        self.subs = [rospy.Subscriber("perceptions", String, lambda m: self.queue.put(m.data, m._connection_header.get("callerid", "")),
-                                      queue_size=None, tcp_nodelay=True),
+        self.subs = [rospy.Subscriber("perceptions", String, self._on_perception, queue_size=None, tcp_nodelay=True),
                      rospy.Subscriber("inbox", String, lambda m: agent.arch.inbox.put(m.data),
                                       queue_size=None, tcp_nodelay=True)]
         if self.feedback:
@@ -123,6 +126,11 @@ class Reasoner:
                                               queue_size=None, tcp_nodelay=True))
         rospy.loginfo(f"reasoner: agent '{self.agent_name}' running {self.asl} "
                       f"({len(list(agent.pl))} plans), trusting {', '.join(self.trusted) or 'nobody'}")
+
+    def _on_perception(self, msg: String) -> None:
+        self.queue.put(msg.data, msg._connection_header.get("callerid", ""))
+        if self.cycle_in_callback:
+            self.loop.offer()
 
     def _build_agent(self, accept_plans: bool):
         self.feedback = bool(rospy.get_param("~action_feedback", False))
