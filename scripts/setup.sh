@@ -43,7 +43,7 @@ fi
 # else (half-made, interrupted, stale) is removed and rebuilt.
 want=$(sha256sum requirements.txt | cut -d' ' -f1)
 stamp=.venv/.mailbot-requirements
-check='import rospy, cv2, cv_bridge, numpy, rosbags, serial, astar, yaml, pydantic, segno, hypothesis, matplotlib, pytest, pytest_timeout, zxingcpp'
+check='import rospy, cv2, cv_bridge, numpy, rosbags, serial, astar, yaml, pydantic, segno, hypothesis, matplotlib, pytest, pytest_timeout, zxingcpp, fastapi, uvicorn, python_multipart, httpx, argon2, playwright'
 if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ] && .venv/bin/python3 -c "$check" 2>/dev/null; then
   exit 0
 fi
