@@ -1,0 +1,7 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(mailbot_web)
+find_package(catkin REQUIRED COMPONENTS rospy)
+catkin_python_setup()
+catkin_package(CATKIN_DEPENDS rospy)
+catkin_install_python(PROGRAMS nodes/server nodes/adduser DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY launch static DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -1,0 +1,1 @@
+"""The mail service on the web (issue 16)."""
