@@ -4,60 +4,14 @@ import re
 import sqlite3
 
 import pytest
-from fastapi.testclient import TestClient
 
-from mailbot_perception.maps import default_map_path, load_map
 from mailbot_service.store import RequestStore
-from mailbot_web.app import LOGIN_COOKIE, SESSION_COOKIE, WebConfig, create_app
-from mailbot_web.dispatch import CoreDispatch
-from mailbot_web.hub import LiveHub
+from mailbot_web.app import LOGIN_COOKIE, SESSION_COOKIE
 from mailbot_web.mapsvg import map_svg
 from mailbot_web.ratelimit import RateLimit, parse_rate
-from mailbot_web.users import Role, UserError, UserStore
+from mailbot_web.users import Role, UserError
 
 PASSWORD = "correct horse"
-
-
-class Web:
-    def __init__(self, tmp_path, requests_limit=100):
-        self.world = load_map(default_map_path())
-        self.users = UserStore(tmp_path / "users.db")
-        self.store = RequestStore(tmp_path / "requests.db")
-        self.hub = LiveHub(["mailbot1", "mailbot2"])
-        self.dispatch = CoreDispatch(self.store, self.world, ["mailbot1", "mailbot2"], self.hub)
-        self.config = WebConfig(RateLimit(requests_limit, 60.0), RateLimit(20, 60.0))
-        self.app = create_app(self.users, self.dispatch, self.hub, self.world, self.config)
-        for name, role in (("alice", Role.STAFF), ("bob", Role.STAFF), ("olga", Role.OPERATOR)):
-            self.users.add_user(name, role, PASSWORD)
-
-    def client(self, name=None) -> TestClient:
-        c = TestClient(self.app, follow_redirects=False)
-        if name:
-            login(c, name, PASSWORD)
-        return c
-
-
-def login(client, name, password):
-    page = client.get("/login")
-    csrf = re.search(r'name="csrf" value="([^"]+)"', page.text).group(1)
-    return client.post("/login", data={"name": name, "password": password, "csrf": csrf})
-
-
-def csrf_of(client) -> str:
-    return client.get("/api/me").json()["csrf"]
-
-
-def post(client, path, body=None, csrf=True):
-    headers = {"X-CSRF-Token": csrf_of(client)} if csrf is True else ({"X-CSRF-Token": csrf} if csrf else {})
-    return client.post(path, json=body if body is not None else {}, headers=headers)
-
-
-@pytest.fixture
-def web(tmp_path):
-    w = Web(tmp_path)
-    yield w
-    w.users.close()
-    w.store.close()
 
 
 def test_passwords_are_argon2_hashes_and_only_the_right_one_logs_in(web, tmp_path):
@@ -77,9 +31,9 @@ def test_passwords_are_argon2_hashes_and_only_the_right_one_logs_in(web, tmp_pat
 
 def test_login_sets_an_httponly_samesite_session_cookie_and_logout_ends_it(web, tmp_path):
     c = web.client()
-    wrong = login(c, "alice", "not the password")
+    wrong = web.login(c, "alice", "not the password")
     assert wrong.status_code == 401 and "wrong name or password" in wrong.text
-    ok = login(c, "alice", PASSWORD)
+    ok = web.login(c, "alice", PASSWORD)
     assert ok.status_code == 303 and ok.headers["location"] == "/"
     cookie = [h for h in ok.headers.get_list("set-cookie") if h.startswith(SESSION_COOKIE + "=")][0]
     assert "HttpOnly" in cookie and "SameSite=strict" in cookie and "Path=/" in cookie
@@ -87,7 +41,7 @@ def test_login_sets_an_httponly_samesite_session_cookie_and_logout_ends_it(web, 
     stored = sqlite3.connect(tmp_path / "users.db").execute("SELECT id_hash FROM sessions").fetchall()
     assert len(stored) == 1 and sid not in stored[0][0]   # the file has the hash, not the id
     assert c.get("/api/me").json()["name"] == "alice"
-    assert c.post("/logout", data={"csrf": csrf_of(c)}).status_code == 303
+    assert c.post("/logout", data={"csrf": web.csrf(c)}).status_code == 303
     assert c.get("/api/me").status_code == 401
     c.cookies.set(SESSION_COOKIE, sid)   # the old id is worth nothing now
     assert c.get("/api/me").status_code == 401
@@ -104,41 +58,41 @@ def test_the_login_form_needs_its_csrf_token(web):
 
 def test_staff_request_and_see_only_their_own_requests(web):
     alice, bob, olga = web.client("alice"), web.client("bob"), web.client("olga")
-    made = post(alice, "/api/requests", {"sender": "post1", "receiver": "post4", "note": "two letters"})
+    made = web.post(alice, "/api/requests", {"sender": "post1", "receiver": "post4", "note": "two letters"})
     assert made.status_code == 201, made.text
     r = made.json()
     assert (r["sender"], r["receiver"], r["requester"], r["state"], r["note"]) == \
         ("post1", "post4", "alice", "queued", "two letters")
     assert [x.requester for x in RequestStore(web.store.path).all()] == ["alice"]   # in the dispatcher's store
-    assert post(bob, "/api/requests", {"sender": "post2", "receiver": "post3", "urgent": True}).status_code == 201
+    assert web.post(bob, "/api/requests", {"sender": "post2", "receiver": "post3", "urgent": True}).status_code == 201
     assert [x["id"] for x in alice.get("/api/requests").json()] == [1]
     assert [x["id"] for x in bob.get("/api/requests").json()] == [2]
     assert [x["id"] for x in olga.get("/api/requests").json()] == [1, 2]
     assert bob.get("/api/requests/1").status_code == 403
     assert bob.get("/api/requests/9").status_code == 404
-    refused = post(bob, "/api/requests/1/cancel")
+    refused = web.post(bob, "/api/requests/1/cancel")
     assert refused.status_code == 403 and "not yours" in refused.json()["detail"]
     assert RequestStore(web.store.path).get(1).state.value == "queued"
-    done = post(alice, "/api/requests/1/cancel")
+    done = web.post(alice, "/api/requests/1/cancel")
     assert done.status_code == 200 and done.json()["state"] == "cancelled"
-    again = post(alice, "/api/requests/1/cancel")
+    again = web.post(alice, "/api/requests/1/cancel")
     assert again.status_code == 409 and "already cancelled" in again.json()["detail"]
-    assert post(olga, "/api/requests/2/cancel").json()["state"] == "cancelled"   # an operator may
+    assert web.post(olga, "/api/requests/2/cancel").json()["state"] == "cancelled"   # an operator may
 
 
 def test_a_refused_request_says_why_and_stores_nothing(web):
     alice = web.client("alice")
-    bad = post(alice, "/api/requests", {"sender": "post1", "receiver": "lab"})
+    bad = web.post(alice, "/api/requests", {"sender": "post1", "receiver": "lab"})
     assert bad.status_code == 400 and "receiver: 'lab' is not a post of map 'analogue'" in bad.json()["detail"]
-    same = post(alice, "/api/requests", {"sender": "post3", "receiver": "post3"})
+    same = web.post(alice, "/api/requests", {"sender": "post3", "receiver": "post3"})
     assert same.status_code == 400 and "same post" in same.json()["detail"]
-    assert post(alice, "/api/requests", {"sender": "post1"}).status_code == 422
+    assert web.post(alice, "/api/requests", {"sender": "post1"}).status_code == 422
     assert RequestStore(web.store.path).all() == []
 
 
 def test_request_history_follows_the_robot_and_only_operators_read_minds(web):
     alice, olga = web.client("alice"), web.client("olga")
-    post(alice, "/api/requests", {"sender": "post1", "receiver": "post4"})
+    web.post(alice, "/api/requests", {"sender": "post1", "receiver": "post4"})
     web.dispatch.robot_event(lambda core, now: core.robot_seen("mailbot1", now, post="post3", battery=0.9))
     for name in ("mailbot1", "mailbot2"):   # the in-process core knows no reasoner URIs
         web.dispatch.core.robots[name].reconciled = True
@@ -156,7 +110,7 @@ def test_request_history_follows_the_robot_and_only_operators_read_minds(web):
 
 def test_api_tokens_work_without_a_session_or_csrf_and_a_wrong_one_is_refused(web):
     alice = web.client("alice")
-    token = post(alice, "/api/tokens", {"label": "campus system"}).json()["token"]
+    token = web.post(alice, "/api/tokens", {"label": "campus system"}).json()["token"]
     api = web.client()
     headers = {"Authorization": f"Bearer {token}"}
     made = api.post("/api/requests", json={"sender": "post2", "receiver": "post4"}, headers=headers)

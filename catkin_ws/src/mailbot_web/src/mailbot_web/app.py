@@ -123,9 +123,9 @@ def create_app(users: UserStore, dispatch: Dispatch, hub: LiveHub, world: Map, c
 
     # -- pages ------------------------------------------------------------------------------------
     @app.get("/login", response_class=HTMLResponse, include_in_schema=False)
-    def login_page(request: Request, error: str = "") -> HTMLResponse:
+    def login_page(request: Request) -> HTMLResponse:
         token = secrets.token_urlsafe(24)
-        response = HTMLResponse(pages.login(token, error))
+        response = HTMLResponse(pages.login(token))
         response.set_cookie(LOGIN_COOKIE, token, httponly=True, samesite="strict", secure=config.secure_cookies,
                             path="/login")
         return response
