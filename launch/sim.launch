@@ -19,6 +19,9 @@
   <arg name="perception" default="latched" doc="latched (each sensor's newest message) or savi (the paper's semantics)"/>
   <arg name="action_feedback" default="false" doc="true: actions complete or fail when the robot says so (use asl/mailbot_feedback.asl)"/>
   <arg name="agent_name" default="0" doc="the reasoner's agent name (the robot's name under the mail service)"/>
+  <arg name="web" default="false" doc="true: the mail service too (dispatcher and web server, for this robot: run in namespace agent_name)"/>
+  <arg name="web_port" default="8080"/>
+  <arg name="db" default="" doc="with web: the dispatcher's request store (default in $ROS_HOME/mailbot_service/)"/>
   <!-- Where the sim puts the stable link to its pty, one per master so two sims can share a machine. -->
   <arg name="link_dir" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/sim-' + optenv('ROS_MASTER_URI', 'http://localhost:11311').rstrip('/').rsplit(':', 1)[-1])"/>
 
@@ -64,4 +67,16 @@
   </node>
 
   <include if="$(arg rviz)" file="$(dirname)/rviz.launch"/>
+
+  <!-- The mail service sits outside the robot's namespace (ns="/"), as in a fleet. -->
+  <group if="$(arg web)" ns="/">
+    <include file="$(find mailbot_service)/launch/dispatcher.launch">
+      <arg name="map" value="$(arg map)"/>
+      <arg name="robots" value="[$(arg agent_name)]"/>
+      <arg name="db" value="$(arg db)"/>
+    </include>
+    <include file="$(find mailbot_web)/launch/web.launch">
+      <arg name="port" value="$(arg web_port)"/>
+    </include>
+  </group>
 </launch>
