@@ -22,8 +22,9 @@ build: setup
 test: build
 	@$(ENV); python3 -m pytest $(PYTEST_ARGS)
 
+# make demo WEB=1: the simulator, the dispatcher and the web server; prints the URL and a demo login
 demo: build
-	@$(ENV); python3 scripts/demo.py $(if $(RVIZ),--rviz,)
+	@$(ENV); $(if $(WEB),python3 scripts/demo_web.py,python3 scripts/demo.py $(if $(RVIZ),--rviz,))
 
 bench: build
 	@$(ENV); python3 bench/run.py $(BENCH)

@@ -92,7 +92,10 @@
   }
   function put(r) {
     const before = requests.get(r.id);
-    if (before && before.updated > r.updated) return;
+    if (before && before.updated > r.updated) {
+      if (r.note && !before.note) { before.note = r.note; renderRequests(); }
+      return;
+    }
     if (before && !r.note) r.note = before.note;
     requests.set(r.id, r);
     changed(r, before);

@@ -121,10 +121,19 @@ def log_in(browser, url, name, viewport=DESKTOP):
 
 
 def colour_pixels(path: Path, rgb, tol=12) -> int:
+    import numpy as np
     from PIL import Image
-    img = Image.open(path).convert("RGB")
-    r0, g0, b0 = rgb
-    return sum(1 for r, g, b in img.getdata() if abs(r - r0) <= tol and abs(g - g0) <= tol and abs(b - b0) <= tol)
+    img = np.asarray(Image.open(path).convert("RGB")).astype(int)
+    return int((np.abs(img - np.array(rgb)).max(axis=2) <= tol).sum())
+
+
+def until(page, js: str, timeout_s: float) -> None:
+    """Wait until the page's expression is true (polled from here: the page's CSP forbids the eval
+    that Playwright's wait_for_function needs)."""
+    deadline = time.monotonic() + timeout_s
+    while not page.evaluate(js):
+        assert time.monotonic() < deadline, f"not within {timeout_s} s: {js}"
+        page.wait_for_timeout(250)
 
 
 def screenshot(page, name) -> Path:
@@ -195,15 +204,14 @@ def test_staff_request_watch_and_are_told_operators_see_robots_and_minds(graph, 
     olga = log_in(browser, url, "olga")
     olga.wait_for_selector('#robots tr[data-robot="mailbot2"]')
     assert olga.locator("#robots tbody tr").count() == 2
-    olga.wait_for_function("document.querySelector('#robots tr[data-robot=mailbot1]').innerText.includes('#1 post1')",
-                           timeout=60_000)
+    until(olga, "document.querySelector('#robots tr[data-robot=mailbot1]').innerText.includes('#1 post1')", 60)
     olga.select_option("#mind-robot", "mailbot1")
-    olga.wait_for_function("document.getElementById('mind').textContent.includes('beliefs (')", timeout=60_000)
+    until(olga, "document.getElementById('mind').textContent.includes('beliefs (')", 60)
     assert "agent mailbot1" in olga.inner_text("#mind")
     check_map_shot(screenshot(olga, "operator-desktop.png"), olga)
 
     # delivered: on the page and by a notification, within the mission's time
-    alice.wait_for_function("window.mailbotNotices.some(n => n.endsWith(': delivered'))", timeout=400_000)
+    until(alice, "window.mailbotNotices.some(n => n.endsWith(': delivered'))", 400)
     assert "delivered" in row.inner_text()
     shown = alice.evaluate("window.shownNotifications")
     assert any("picked up by mailbot1" in n for n in shown) and any(n.endswith(": delivered") for n in shown), shown

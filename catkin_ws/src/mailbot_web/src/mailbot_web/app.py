@@ -218,7 +218,8 @@ def create_app(users: UserStore, dispatch: Dispatch, hub: LiveHub, world: Map, c
             users.set_note(view.id, who.user.name, body.note)
             view.note = body.note
         hub.put_request(view)
-        hub.put_note(view.id, body.note)
+        if body.note:
+            hub.put_note(view.id, body.note)
         return (hub.request(view.id) or view).json()
 
     @app.post("/api/requests/{rid}/cancel", summary="cancel a request (yours, unless you are an operator)")

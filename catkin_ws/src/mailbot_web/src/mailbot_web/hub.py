@@ -95,8 +95,12 @@ class LiveHub:
 
     def put_note(self, rid: int, note: str) -> None:
         with self._lock:
-            if rid in self.requests:
-                self.requests[rid].note = note
+            view = self.requests.get(rid)
+            if view is None or view.note == note:
+                return
+            view.note = note
+            data = view.json()
+        self._broadcast("request", data, view.requester)
 
     def put_robot(self, name: str, **fields) -> None:
         """Robot fields changed; sent to the clients by the next `flush_robots`, so a 30 Hz odometry
