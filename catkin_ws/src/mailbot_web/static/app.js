@@ -77,7 +77,7 @@
                      r.robot || "-", clock(r.eta_pickup), clock(r.eta_delivery)];
       if (operator) cells.push(r.requester);
       cells.push(r.note || "");
-      for (const c of cells) tr.append(el("td", c));
+      cells.forEach((c, i) => tr.append(el("td", c, i === cells.length - 1 ? "note" : "")));
       const td = el("td");
       if (!FINISHED.includes(r.state) && !r.returning) {
         const b = el("button", "Cancel", "cancel");
@@ -115,9 +115,12 @@
     const nose = document.createElementNS(NS, "line");
     nose.setAttribute("x1", "0"); nose.setAttribute("y1", "0"); nose.setAttribute("x2", "0.17"); nose.setAttribute("y2", "0");
     const label = document.createElementNS(NS, "text");
-    label.setAttribute("y", "-0.22");
+    label.setAttribute("y", "-0.27");
     label.textContent = name;
-    g.append(body, nose, label);
+    const heading = document.createElementNS(NS, "g");
+    heading.setAttribute("class", "heading");
+    heading.append(body, nose);
+    g.append(heading, label);   // the name stays upright: only the body turns
     document.getElementById("robots").append(g);
     return g;
   }
@@ -132,7 +135,8 @@
       if (r.x !== null && r.x !== undefined) {
         const g = glyph(r.name);
         const x = r.x - frame.minX + frame.margin, y = frame.maxY - r.y + frame.margin;
-        g.setAttribute("transform", "translate(" + x.toFixed(3) + " " + y.toFixed(3) + ") rotate(" + (-r.yaw * 180 / Math.PI).toFixed(1) + ")");
+        g.setAttribute("transform", "translate(" + x.toFixed(3) + " " + y.toFixed(3) + ")");
+        g.firstChild.setAttribute("transform", "rotate(" + (-r.yaw * 180 / Math.PI).toFixed(1) + ")");
         g.dataset.x = r.x; g.dataset.y = r.y;
       }
       if (!table) continue;
