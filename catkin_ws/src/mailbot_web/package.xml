@@ -13,6 +13,7 @@
   <exec_depend>tf2_ros</exec_depend>
   <exec_depend>mailbot_common</exec_depend>      <!-- the node shell -->
   <exec_depend>mailbot_service</exec_depend>     <!-- the dispatcher's services and request states -->
+  <exec_depend>jasonpy</exec_depend>             <!-- the mind's text, outbox messages -->
   <exec_depend>mailbot_agent</exec_depend>       <!-- the mind topic, outbox progress lines -->
   <exec_depend>mailbot_perception</exec_depend>  <!-- the map -->
   <test_depend>python3-pytest</test_depend>

@@ -44,7 +44,12 @@ SECURITY_HEADERS = {
 
 
 def static_dir() -> Path:
-    return Path(__file__).resolve().parents[2] / "static"
+    """The package's static/: beside src/ in the source tree, in its share in an install."""
+    here = Path(__file__).resolve().parents[2] / "static"
+    if here.is_dir():
+        return here
+    from mailbot_common.share import share_dir
+    return share_dir("mailbot_web") / "static"
 
 
 @dataclass(frozen=True)

@@ -18,6 +18,7 @@
 """
 from __future__ import annotations
 
+import math
 import os
 import socket
 import threading
@@ -51,7 +52,6 @@ MIND_ASK_S = 3.0
 
 
 def _yaw(q) -> float:
-    import math
     return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
 
 
