@@ -44,6 +44,7 @@ LAUNCH = """<launch>
   </include>
   <include file="$(find mailbot_web)/launch/web.launch">
     <arg name="port" value="{port}"/>
+    <arg name="base_frames" value="{{mailbot1: base_footprint}}"/>
   </include>
 </launch>
 """
@@ -204,6 +205,8 @@ def test_staff_request_watch_and_are_told_operators_see_robots_and_minds(graph, 
     olga = log_in(browser, url, "olga")
     olga.wait_for_selector('#robots tr[data-robot="mailbot2"]')
     assert olga.locator("#robots tbody tr").count() == 2
+    assert olga.locator('#map g.robot[data-robot="mailbot1"]').count() == 1
+    assert olga.locator('#map g.robot[data-robot="mailbot2"]').count() == 0   # no graph, no pose: not drawn
     until(olga, "document.querySelector('#robots tr[data-robot=mailbot1]').innerText.includes('#1 post1')", 60)
     olga.select_option("#mind-robot", "mailbot1")
     until(olga, "document.getElementById('mind').textContent.includes('beliefs (')", 60)
@@ -217,6 +220,10 @@ def test_staff_request_watch_and_are_told_operators_see_robots_and_minds(graph, 
     assert any("picked up by mailbot1" in n for n in shown) and any(n.endswith(": delivered") for n in shown), shown
     assert bob.evaluate("window.mailbotNotices.length") == 0
     screenshot(alice, "staff-delivered.png")
+    # the API's own page, from this server only
+    olga.goto(url + "/docs")
+    olga.wait_for_selector("#endpoints tbody tr")
+    assert "/api/requests/{rid}/cancel" in olga.inner_text("#endpoints")
 
 
 def test_sigint_stops_the_server_with_a_live_stream_open_and_a_taken_port_is_refused(graph, tmp_path):

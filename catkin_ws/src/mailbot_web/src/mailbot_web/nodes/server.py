@@ -8,7 +8,9 @@
     ~users_db (str, users.db beside the dispatcher's ~db): the users file (`rosrun mailbot_web adduser`).
     ~rate_limit (str, 10/60): new requests per user: COUNT/SECONDS.
     ~pose_rate (float, 4.0): Hz at which the robots' poses are looked up and sent to the pages.
-    ~map_frame (str, map), ~base_frame (str, base_footprint; "{robot}" is replaced by the robot's name).
+    ~map_frame (str, map), ~base_frame (str, {robot}/base_footprint; "{robot}" is the robot's name): a
+        fleet of one robot whose frames have no prefix is looked up at base_footprint too.
+    ~base_frames (dict, {}): robot -> its base frame, for robots whose frame is not the pattern's.
     ~secure_cookies (bool, false): true behind TLS.
 :Subscribes:
     DISPATCHER/request_states (mailbot_service/RequestStates), /R/battery/charge_ratio (std_msgs/Float32),
@@ -104,7 +106,13 @@ class WebNode:
         rate = parse_rate(str(rospy.get_param("~rate_limit", "10/60")))
         self.pose_period = 1.0 / float(rospy.get_param("~pose_rate", 4.0))
         self.map_frame = str(rospy.get_param("~map_frame", "map"))
-        self.base_frame = str(rospy.get_param("~base_frame", "base_footprint"))
+        self.base_frame = str(rospy.get_param("~base_frame", "{robot}/base_footprint"))
+        self.base_frames = rospy.get_param("~base_frames", {}) or {}
+        if not isinstance(self.base_frames, dict):
+            raise ValueError(f"~base_frames must be a mapping robot -> frame, not {self.base_frames!r}")
+        if "{robot}" not in self.base_frame and len(self.robots) > 1:
+            raise ValueError(f"~base_frame {self.base_frame!r} must contain {{robot}}: the fleet has "
+                             f"{len(self.robots)} robots, each with its own frame")
         self.users = UserStore(users_db)
         self.hub = LiveHub(self.robots)
         self.dispatch = RosDispatch(dispatcher)
@@ -187,12 +195,8 @@ class WebNode:
     def step(self) -> None:
         now = time.time()
         for r in self.robots:
-            frame = self.base_frame.replace("{robot}", r)
-            try:
-                t = self.tf.lookup_transform(self.map_frame, frame, rospy.Time(0))
-            except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
-                pass
-            else:
+            t = self._pose(r)
+            if t is not None:
                 v = t.transform.translation
                 self.hub.put_robot(r, x=round(v.x, 3), y=round(v.y, 3), yaw=round(_yaw(t.transform.rotation), 3))
             if self.tracks[r].mind is None and now - self.mind_asked.get(r, 0.0) > MIND_ASK_S:
@@ -203,6 +207,17 @@ class WebNode:
         if not self.thread.is_alive():
             raise SystemExit("server: the web server stopped")
         time.sleep(self.pose_period)
+
+    def _pose(self, robot: str):
+        frames = [str(self.base_frames.get(robot) or self.base_frame.replace("{robot}", robot))]
+        if len(self.robots) == 1:
+            frames.append("base_footprint")   # one robot's graph, frames without a prefix (sim.launch)
+        for frame in frames:
+            try:
+                return self.tf.lookup_transform(self.map_frame, frame, rospy.Time(0))
+            except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException):
+                continue
+        return None
 
     def stop(self) -> None:
         self.server.should_exit = True
