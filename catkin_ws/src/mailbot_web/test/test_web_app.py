@@ -9,7 +9,7 @@ from mailbot_service.store import RequestStore
 from mailbot_web.app import LOGIN_COOKIE, SESSION_COOKIE
 from mailbot_web.mapsvg import map_svg
 from mailbot_web.ratelimit import RateLimit, parse_rate
-from mailbot_web.users import Role, UserError
+from mailbot_web.users import Role, UserError, UserStore
 
 PASSWORD = "correct horse"
 
@@ -146,3 +146,27 @@ def test_the_rate_limit_counts_per_user_in_a_sliding_window():
     assert parse_rate("5/30").limit == 5
     with pytest.raises(ValueError, match="COUNT/SECONDS"):
         parse_rate("five")
+
+
+def test_adduser_adds_users_with_a_role_and_refuses_bad_ones(tmp_path):
+    import subprocess
+    db = tmp_path / "users.db"
+
+    def adduser(*args, password="s3cret-enough"):
+        return subprocess.run(["rosrun", "mailbot_web", "adduser", *args, "--db", str(db), "--password-stdin"],
+                              input=password + "\n", capture_output=True, text=True, timeout=60)
+    ok = adduser("carol", "--role", "staff")
+    assert ok.returncode == 0 and f"carol (staff) added to {db}" in ok.stdout, ok.stderr
+    assert adduser("olga", "--role", "operator").returncode == 0
+    twice = adduser("carol")
+    assert twice.returncode == 2 and "user 'carol' exists already" in twice.stderr
+    role = adduser("dave", "--role", "admin")
+    assert role.returncode == 2 and "role must be one of staff, operator, not 'admin'" in role.stderr
+    short = adduser("erin", password="short")
+    assert short.returncode == 2 and "at least 8 characters" in short.stderr
+    token = subprocess.run(["rosrun", "mailbot_web", "adduser", "carol", "--token", "mail room", "--db", str(db)],
+                           capture_output=True, text=True, timeout=60)
+    store = UserStore(db)
+    assert [(u.name, u.role.value) for u in store.users()] == [("carol", "staff"), ("olga", "operator")]
+    assert store.check_password("carol", "s3cret-enough").name == "carol"
+    assert store.token_user(token.stdout.strip()).name == "carol"

@@ -241,6 +241,10 @@ def test_sigint_stops_the_server_with_a_live_stream_open_and_a_taken_port_is_ref
                        f"_users_db:={tmp_path / 'users2.db'}", name="web2")
     assert second.wait(timeout=60) == 1
     assert f"cannot listen on 127.0.0.1:{port} (~host, ~port)" in second.log_path.read_text()
+    bad = graph.run("rosrun", "mailbot_web", "server", "__name:=web3", f"_port:={free_port()}", "_rate_limit:=five",
+                    f"_users_db:={tmp_path / 'users3.db'}", name="web3")
+    assert bad.wait(timeout=60) == 1
+    assert "rate limit must be COUNT/SECONDS (e.g. 10/60), not 'five'" in bad.log_path.read_text()
     with httpx.Client(base_url=url, timeout=10) as client:
         csrf = re.search(r'name="csrf" value="([^"]+)"', client.get("/login").text).group(1)
         assert client.post("/login", data={"name": "alice", "password": PASSWORD, "csrf": csrf}).status_code == 303
