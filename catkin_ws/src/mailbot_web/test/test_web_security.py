@@ -4,8 +4,6 @@ data, and the per-user rate limit answers 429."""
 import re
 import sqlite3
 
-import pytest
-
 from mailbot_service.store import RequestStore
 from mailbot_web.app import SESSION_COOKIE
 
