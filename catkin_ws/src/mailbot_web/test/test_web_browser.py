@@ -109,6 +109,8 @@ window.Notification = RecordedNotification;
 
 def log_in(browser, url, name, viewport=DESKTOP):
     context = browser.new_context(viewport=viewport)
+    # events, not time, decide these tests: Playwright's 30 s default is too short on 2 loaded cores
+    context.set_default_timeout(120_000)
     context.add_init_script(RECORD_NOTIFICATIONS)
     page = context.new_page()
     page.goto(url + "/")
