@@ -8,7 +8,7 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 PACKAGES = ["jasonpy", "mailbot_agent", "mailbot_perception", "mailbot_actions", "create_driver", "mailbot_sim",
-            "mailbot_report", "mailbot_common"]
+            "mailbot_report", "mailbot_common", "mailbot_service", "mailbot_web"]
 ROS_FREE = {"jasonpy", "mailbot_report"}   # pure Python: no rospy anywhere in their code
 
 
