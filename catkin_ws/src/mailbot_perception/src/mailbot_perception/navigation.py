@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import List, Optional, Tuple
+from typing import Collection, List, Optional, Tuple
 
 import astar
 from jasonpy import wire
@@ -38,8 +38,9 @@ def direction_for_turn(heading: float, leg: float) -> str:
 
 
 class _MapSearch(astar.AStar):
-    def __init__(self, map_: Map) -> None:
+    def __init__(self, map_: Map, avoid: Collection[str] = ()) -> None:
         self.map = map_
+        self.avoid = frozenset(avoid)
         # Costs need not be metres (the analogue map's are 1 per 1.5 m edge): scale the straight-line
         # heuristic by the cheapest cost per metre so it never overestimates and A* stays optimal.
         ratios = [e.cost / math.dist(map_.post(e.a).xy, map_.post(e.b).xy) for e in map_.edges
@@ -47,7 +48,7 @@ class _MapSearch(astar.AStar):
         self.per_metre = min(ratios) if ratios else 0.0
 
     def neighbors(self, node):
-        return self.map.neighbours(node)
+        return [n for n in self.map.neighbours(node) if n not in self.avoid]
 
     def distance_between(self, n1, n2) -> float:
         return self.map.edge(n1, n2).cost
@@ -56,14 +57,16 @@ class _MapSearch(astar.AStar):
         return self.per_metre * math.dist(self.map.post(current).xy, self.map.post(goal).xy)
 
 
-def plan_route(map_: Map, start: str, goal: str) -> List[str]:
-    """The cheapest post sequence from start to goal, both included."""
+def plan_route(map_: Map, start: str, goal: str, avoid: Collection[str] = ()) -> List[str]:
+    """The cheapest post sequence from start to goal, both included, through none of the posts `avoid`
+    (the traffic manager's way round a post another robot holds); UnknownPost when there is none."""
     for name in (start, goal):
         if name not in map_.posts:
             raise UnknownPost(f"'{name}' is not a post of map '{map_.name}'")
-    path = _MapSearch(map_).astar(start, goal)
-    if path is None:  # the loader refuses disconnected maps; kept for maps built in code
-        raise UnknownPost(f"no route from '{start}' to '{goal}' on map '{map_.name}'")
+    path = _MapSearch(map_, avoid).astar(start, goal)
+    if path is None:  # the loader refuses disconnected maps; kept for maps built in code and for `avoid`
+        raise UnknownPost(f"no route from '{start}' to '{goal}' on map '{map_.name}'"
+                          + (f" avoiding {', '.join(sorted(avoid))}" if avoid else ""))
     return list(path)
 
 

@@ -1,0 +1,274 @@
+"""The traffic manager's core: single-lane tapes, so posts and edges are reserved one robot at a time.
+
+A robot holds the post it stands on and, before leaving it, asks for the next edge and the post at its
+end (`reserve(robot, at, next, destination)`); arriving at another post releases everything else it
+held. A request that finds the edge or the post held by another robot waits, and is granted as soon
+as they are released (in the order the requests came), so the robot's next question finds it granted.
+
+Waiting robots form a wait-for graph (robot -> the robots holding what it asked for). A cycle in it
+is a deadlock (two robots facing each other on one tape, three round a loop): the robot whose request
+closes the cycle is moved out of it, by a route to its destination that avoids the post it waits for
+(the navigator's own A*, `plan_route(avoid=...)`), or else by backing off to a free neighbouring
+post. When it can do neither, it waits and another robot of the cycle is moved when it asks again.
+
+Nothing here knows ROS: the `traffic_manager` node is a shell around `TrafficManager`.
+"""
+from __future__ import annotations
+
+from collections import defaultdict
+from dataclasses import dataclass, field
+from typing import Dict, FrozenSet, List, Optional, Set, Tuple
+
+from mailbot_perception.maps import Map
+from mailbot_perception.navigation import UnknownPost, plan_route
+
+Resource = Tuple[str, ...]   # ("post", NAME) or ("edge", A, B) with A < B
+
+
+class TrafficError(ValueError):
+    """A request the manager cannot take (a post off the map, posts with no edge between them)."""
+
+
+def post_resource(name: str) -> Resource:
+    return ("post", name)
+
+
+def edge_resource(a: str, b: str) -> Resource:
+    return ("edge",) + tuple(sorted((a, b)))
+
+
+def describe(resource: Resource) -> str:
+    return resource[1] if resource[0] == "post" else f"edge {resource[1]}-{resource[2]}"
+
+
+@dataclass(frozen=True)
+class Answer:
+    """What a robot at `at` may do. granted: go to `next` (on `route` when the manager chose it:
+    a reroute or a back-off); not granted: stop at `at` and ask again."""
+    granted: bool
+    next: str = ""
+    route: Tuple[str, ...] = ()
+    reason: str = ""
+
+    @property
+    def rerouted(self) -> bool:
+        return bool(self.route)
+
+
+@dataclass
+class _Pending:
+    at: str
+    next: str
+    destination: str
+    needs: Tuple[Resource, ...]
+
+
+@dataclass
+class Counts:
+    granted: int = 0
+    waits: int = 0
+    deadlocks: int = 0          # distinct cycles seen
+    reroutes: int = 0
+    backoffs: int = 0
+    unbroken: int = 0           # answers to a robot in a cycle it could not leave (another one must)
+
+
+@dataclass
+class TrafficManager:
+    map: Map
+    holders: Dict[Resource, Set[str]] = field(default_factory=lambda: defaultdict(set))
+    held: Dict[str, Set[Resource]] = field(default_factory=lambda: defaultdict(set))
+    position: Dict[str, str] = field(default_factory=dict)
+    grant: Dict[str, Tuple[str, str]] = field(default_factory=dict)     # robot -> (at, next) it may take
+    pending: Dict[str, _Pending] = field(default_factory=dict)          # insertion order: who asked first
+    counts: Counts = field(default_factory=Counts)
+    _cycles: Set[FrozenSet[str]] = field(default_factory=set)
+
+    # ---- the two requests
+    def reserve(self, robot: str, at: str, next: str = "", destination: str = "") -> Answer:
+        """Robot `robot` stands at `at` and wants to go to `next` ("": it stays, e.g. arrived)."""
+        self._check(robot, at, next, destination)
+        self._arrive(robot, at)
+        old = self.grant.get(robot)
+        if old is not None and old != (at, next):
+            self._drop_grant(robot)       # a new plan at the same post: the robot never left on the old one
+        if not next:
+            self.pending.pop(robot, None)
+            return Answer(True, reason=f"{robot} holds {at}")
+        if self.grant.get(robot) == (at, next):
+            return Answer(True, next, reason=f"{robot} may go {at} -> {next}")
+        needs = (edge_resource(at, next), post_resource(next))
+        blockers = self._blockers(robot, needs)
+        if not blockers:
+            self._take(robot, at, next, needs)
+            return Answer(True, next, reason=f"{robot} may go {at} -> {next}")
+        same = self.pending.get(robot)
+        if same is not None and (same.at, same.next) == (at, next):
+            same.destination = destination      # asking again keeps its place in the queue
+        else:
+            self.pending.pop(robot, None)
+            self.pending[robot] = _Pending(at, next, destination, needs)
+        cycle = self._cycle_through(robot)
+        if cycle is None:
+            self.counts.waits += 1
+            return Answer(False, reason=self._held_by(robot, needs))
+        return self._break(robot, cycle)
+
+    def release(self, robot: str) -> None:
+        """Everything `robot` holds or waits for (it left the tapes, or its navigator stopped)."""
+        self.pending.pop(robot, None)
+        self.grant.pop(robot, None)
+        self.position.pop(robot, None)
+        self._free(robot, set(self.held.pop(robot, set())))
+
+    # ---- what it knows
+    def holding(self, robot: str) -> Set[Resource]:
+        return set(self.held.get(robot, set()))
+
+    def waits_for(self, robot: str) -> Set[str]:
+        p = self.pending.get(robot)
+        return self._blockers(robot, p.needs) if p else set()
+
+    # ---- inside
+    def _check(self, robot: str, at: str, next: str, destination: str) -> None:
+        if not robot:
+            raise TrafficError("no robot name")
+        for what, name in (("post", at), ("next post", next), ("destination", destination)):
+            if (name or what == "post") and name not in self.map.posts:
+                raise TrafficError(f"{robot}: {what} '{name}' is not a post of map '{self.map.name}'")
+        if next and self.map.edge(at, next) is None:
+            raise TrafficError(f"{robot}: no edge {at}-{next} on map '{self.map.name}'")
+
+    def _arrive(self, robot: str, at: str) -> None:
+        if self.position.get(robot) == at:
+            return
+        self.position[robot] = at
+        self.pending.pop(robot, None)
+        self.grant.pop(robot, None)
+        # standing there, it holds the post even if someone else reserved it: the other waits (no contact)
+        here = post_resource(at)
+        left = self.held[robot] - {here}
+        self.held[robot] = {here}
+        self.holders[here].add(robot)
+        self._free(robot, left)
+
+    def _drop_grant(self, robot: str) -> None:
+        at, next = self.grant.pop(robot)
+        self._free(robot, {edge_resource(at, next), post_resource(next)} - {post_resource(at)})
+
+    def _take(self, robot: str, at: str, next: str, needs: Tuple[Resource, ...]) -> None:
+        for r in needs:
+            self.holders[r].add(robot)
+            self.held[robot].add(r)
+        self.grant[robot] = (at, next)
+        self.pending.pop(robot, None)
+        self.counts.granted += 1
+
+    def _free(self, robot: str, resources: Set[Resource]) -> None:
+        for r in resources:
+            self.holders[r].discard(robot)
+            self.held[robot].discard(r)
+            if not self.holders[r]:
+                del self.holders[r]
+        if resources:
+            self._grant_waiting()
+
+    def _grant_waiting(self) -> None:
+        """Hand what was freed to the robots waiting for it, first asked first served."""
+        for robot, p in list(self.pending.items()):
+            if robot in self.pending and not self._blockers(robot, p.needs):
+                self._take(robot, p.at, p.next, p.needs)
+        self._cycles = {c for c in self._cycles if all(r in self.pending for r in c)}
+
+    def _blockers(self, robot: str, needs) -> Set[str]:
+        return {other for r in needs for other in self.holders.get(r, ()) if other != robot}
+
+    def _held_by(self, robot: str, needs) -> str:
+        parts = [f"{describe(r)} is held by {', '.join(sorted(self.holders[r] - {robot}))}"
+                 for r in needs if self.holders.get(r, set()) - {robot}]
+        return f"{robot} waits: " + "; ".join(parts)
+
+    def _cycle_through(self, robot: str) -> Optional[List[str]]:
+        """The robots of a wait-for cycle that starts and ends at `robot`, or None (depth first)."""
+        path: List[str] = [robot]
+        seen = {robot}
+
+        def visit(r: str) -> bool:
+            for other in sorted(self.waits_for(r)):
+                if other == robot:
+                    return True
+                if other not in seen:
+                    seen.add(other)
+                    path.append(other)
+                    if visit(other):
+                        return True
+                    path.pop()
+            return False
+
+        return path if visit(robot) else None
+
+    def _break(self, robot: str, cycle: List[str]) -> Answer:
+        key = frozenset(cycle)
+        if key not in self._cycles:
+            self._cycles.add(key)
+            self.counts.deadlocks += 1
+        p = self.pending[robot]
+        others = " -> ".join(cycle[1:] + [robot])
+        detour = self._detour(robot, p)
+        if detour is not None:
+            self.counts.reroutes += 1
+            kind = "reroute"
+        else:
+            detour = self._backoff(robot, p, cycle)
+            if detour is None:
+                self.counts.unbroken += 1
+                return Answer(False, reason=f"{self._held_by(robot, p.needs)} (deadlock {robot} -> {others}; "
+                                            f"no way round from {p.at}: another robot of the cycle must give way)")
+            self.counts.backoffs += 1
+            kind = "back off"
+        nxt = detour[1]
+        self._take(robot, p.at, nxt, (edge_resource(p.at, nxt), post_resource(nxt)))
+        self._cycles.discard(key)
+        return Answer(True, nxt, tuple(detour),
+                      f"deadlock {robot} -> {others} broken: {robot} {kind} {' -> '.join(detour)}")
+
+    def _detour(self, robot: str, p: _Pending) -> Optional[List[str]]:
+        if not p.destination or p.destination == p.next:
+            return None
+        try:
+            route = plan_route(self.map, p.at, p.destination, avoid={p.next})
+        except UnknownPost:
+            return None
+        if len(route) < 2 or self._blockers(robot, (edge_resource(p.at, route[1]), post_resource(route[1]))):
+            return None
+        return route
+
+    def _backoff(self, robot: str, p: _Pending, cycle: List[str]) -> Optional[List[str]]:
+        """A free neighbour of the robot's post off the others' ways (backing off along the way of the
+        robot it faces would only meet it again); any free neighbour when no robot of the cycle has such."""
+        strict = self._backoffs(robot, p, cycle, strict=True)
+        if not strict and not any(self._backoffs(r, self.pending[r], cycle, strict=True)
+                                  for r in cycle if r != robot and r in self.pending):
+            strict = self._backoffs(robot, p, cycle, strict=False)
+        if not strict:
+            return None
+        best = min(strict, key=lambda n: (self.map.edge(p.at, n).cost, n))
+        return [p.at, best]
+
+    def _backoffs(self, robot: str, p: _Pending, cycle: List[str], strict: bool) -> List[str]:
+        ways: Set[str] = set()
+        if strict:
+            for other in cycle:
+                if other != robot and other in self.pending:
+                    ways.update(self._way(self.pending[other]))
+        return [n for n in self.map.neighbours(p.at) if n != p.next and n not in ways
+                and not self._blockers(robot, (edge_resource(p.at, n), post_resource(n)))]
+
+    def _way(self, p: _Pending) -> List[str]:
+        """The posts a waiting robot will pass: its A* route, or just its next post without a destination."""
+        if p.destination:
+            try:
+                return plan_route(self.map, p.at, p.destination)
+            except UnknownPost:
+                pass
+        return [p.at, p.next]

@@ -1,0 +1,207 @@
+"""The traffic manager's core: reservations, waits granted on release, deadlocks found and broken."""
+import random
+
+import pytest
+
+from mailbot_perception.maps import load_map, maps_dir, parse_map
+from mailbot_perception.navigation import plan_route
+from mailbot_service.traffic import TrafficError, TrafficManager, edge_resource, post_resource
+
+
+@pytest.fixture
+def analogue():
+    return load_map(maps_dir() / "analogue.yaml")
+
+
+@pytest.fixture
+def tunnels():
+    return load_map(maps_dir() / "tunnels.yaml")
+
+
+def square():
+    """a - b - c - d - a, a ring of four posts 1 m apart (two ways between any two)."""
+    return parse_map({"name": "square", "posts": [
+        {"name": "a", "x": 0.0, "y": 0.0}, {"name": "b", "x": 1.0, "y": 0.0},
+        {"name": "c", "x": 1.0, "y": 1.0}, {"name": "d", "x": 0.0, "y": 1.0}],
+        "edges": [{"from": "a", "to": "b"}, {"from": "b", "to": "c"}, {"from": "c", "to": "d"},
+                  {"from": "d", "to": "a"}], "docks": []})
+
+
+def triangle_with_spurs():
+    """x, y, z in a triangle, each with a dead-end spur (xs, ys, zs) to back off into."""
+    posts = [{"name": "x", "x": 0.0, "y": 0.0}, {"name": "y", "x": 2.0, "y": 0.0}, {"name": "z", "x": 1.0, "y": 2.0},
+             {"name": "xs", "x": -1.0, "y": -1.0}, {"name": "ys", "x": 3.0, "y": -1.0}, {"name": "zs", "x": 1.0, "y": 3.0}]
+    edges = [("x", "y"), ("y", "z"), ("z", "x"), ("x", "xs"), ("y", "ys"), ("z", "zs")]
+    return parse_map({"name": "tri", "posts": posts, "edges": [{"from": a, "to": b} for a, b in edges], "docks": []})
+
+
+def test_a_free_edge_is_granted_and_held_with_both_posts(analogue):
+    tm = TrafficManager(analogue)
+    answer = tm.reserve("r1", "post1", "post2", "post4")
+    assert answer.granted and answer.next == "post2" and not answer.rerouted
+    assert tm.holding("r1") == {post_resource("post1"), edge_resource("post1", "post2"), post_resource("post2")}
+    # asking again is the same grant, not a second one
+    assert tm.reserve("r1", "post1", "post2", "post4").granted
+    assert tm.counts.granted == 1
+
+
+def test_arriving_releases_the_post_and_edge_behind(analogue):
+    tm = TrafficManager(analogue)
+    tm.reserve("r1", "post1", "post2")
+    tm.reserve("r1", "post2", "post3")
+    assert tm.holding("r1") == {post_resource("post2"), edge_resource("post2", "post3"), post_resource("post3")}
+    assert tm.reserve("r1", "post3").granted
+    assert tm.holding("r1") == {post_resource("post3")}
+
+
+def test_a_held_post_makes_the_other_wait_and_is_granted_once_released(analogue):
+    tm = TrafficManager(analogue)
+    tm.reserve("r1", "post2", "post3", "post4")
+    answer = tm.reserve("r2", "post1", "post2", "post3")
+    assert not answer.granted
+    assert "post2 is held by r1" in answer.reason
+    assert tm.waits_for("r2") == {"r1"}
+    tm.reserve("r1", "post3", "post4", "post4")        # r1 is at post3: post2 and the edge behind are free
+    assert tm.holding("r2") >= {edge_resource("post1", "post2"), post_resource("post2")}
+    assert tm.reserve("r2", "post1", "post2", "post3").granted
+    assert tm.counts.waits == 1 and tm.counts.deadlocks == 0
+
+
+def test_waiters_are_served_in_the_order_they_asked(analogue):
+    tm = TrafficManager(analogue)
+    tm.reserve("r1", "post3")                          # stands at the junction
+    assert not tm.reserve("r2", "post4", "post3").granted
+    assert not tm.reserve("r3", "post5", "post3").granted
+    assert not tm.reserve("r2", "post4", "post3").granted   # asking again keeps r2 first
+    tm.reserve("r1", "post3", "post2")
+    tm.reserve("r1", "post2")                          # r1 has left the junction
+    assert tm.reserve("r2", "post4", "post3").granted
+    assert not tm.reserve("r3", "post5", "post3").granted
+
+
+def test_a_new_plan_at_the_same_post_gives_back_the_old_grant(analogue):
+    tm = TrafficManager(analogue)
+    tm.reserve("r1", "post3", "post4")
+    assert tm.reserve("r1", "post3", "post5").granted
+    assert post_resource("post4") not in tm.holding("r1")
+    assert tm.reserve("r2", "post2", "post3").granted is False      # post3 itself is still r1's
+    assert tm.reserve("r3", "post1").granted
+    assert tm.reserve("r4", "post4").granted                         # post4 was freed
+
+
+def test_release_frees_everything_and_serves_the_waiter(analogue):
+    tm = TrafficManager(analogue)
+    tm.reserve("r1", "post2", "post1")
+    assert not tm.reserve("r2", "post3", "post2").granted
+    tm.release("r1")
+    assert tm.holding("r1") == set()
+    assert tm.reserve("r2", "post3", "post2").granted
+
+
+def test_head_on_on_a_single_tape_backs_one_robot_off_the_others_way(analogue):
+    tm = TrafficManager(analogue)
+    # r1 at post2 for post4, r2 at post3 for post1: each wants the post the other stands on
+    tm.reserve("r1", "post2")
+    assert not tm.reserve("r2", "post3", "post2", "post1").granted
+    answer = tm.reserve("r1", "post2", "post3", "post4")
+    # r1 could only back off to post1, which is on r2's way: it waits, and says why
+    assert not answer.granted and "deadlock" in answer.reason
+    assert tm.counts.deadlocks == 1 and tm.counts.unbroken == 1
+    answer = tm.reserve("r2", "post3", "post2", "post1")          # r2 asks again: it can leave the way
+    assert answer.granted and answer.route == ("post3", "post5")
+    assert "broken" in answer.reason and tm.counts.backoffs == 1
+    tm.reserve("r2", "post5", "post3", "post1")                   # r2 backed off to post5: post3 is r1's
+    assert tm.reserve("r1", "post2", "post3", "post4").granted
+    assert tm.counts.deadlocks == 1
+
+
+def test_a_deadlock_on_a_ring_is_broken_by_a_route_the_other_way_round():
+    tm = TrafficManager(square())
+    tm.reserve("r1", "a")
+    assert not tm.reserve("r2", "b", "a", "d").granted
+    answer = tm.reserve("r1", "a", "b", "c")
+    assert answer.granted and answer.next == "d" and answer.route == ("a", "d", "c")
+    assert tm.counts.reroutes == 1 and tm.counts.deadlocks == 1
+    tm.reserve("r1", "d", "c", "c")                                # r1 took the other way: a is free
+    assert tm.reserve("r2", "b", "a", "d").granted
+
+
+def test_a_three_robot_cycle_is_found_and_broken():
+    tm = TrafficManager(triangle_with_spurs())
+    for robot, post in (("r1", "x"), ("r2", "y"), ("r3", "z")):
+        tm.reserve(robot, post)
+    assert not tm.reserve("r1", "x", "y", "y").granted
+    assert not tm.reserve("r2", "y", "z", "z").granted
+    assert tm.counts.deadlocks == 0                                 # a chain so far, not a cycle
+    answer = tm.reserve("r3", "z", "x", "x")
+    assert answer.granted and answer.route == ("z", "zs")
+    assert "r3 -> r1 -> r2 -> r3" in answer.reason
+    assert tm.counts.deadlocks == 1 and tm.counts.backoffs == 1
+
+
+@pytest.mark.parametrize("at,next,destination,message", [
+    ("post9", "", "", "post 'post9' is not a post of map 'analogue'"),
+    ("post1", "post3", "", "no edge post1-post3"),
+    ("post1", "post2", "lab", "destination 'lab' is not a post"),
+])
+def test_bad_requests_are_refused_and_change_nothing(analogue, at, next, destination, message):
+    tm = TrafficManager(analogue)
+    tm.reserve("r1", "post2")
+    with pytest.raises(TrafficError, match=message):
+        tm.reserve("r2", at, next, destination)
+    assert dict(tm.holders) == {post_resource("post2"): {"r1"}} and tm.holding("r2") == set()
+
+
+def drive(map_, starts, goals, steps=400):
+    """Robots taking one edge per step on the manager's grants; (arrived, most robots on one post or
+    tape at once, the manager's counts)."""
+    tm = TrafficManager(map_)
+    at, goal = dict(starts), dict(goals)
+    detour = {}
+    arrived, worst = set(), 1
+    for _ in range(steps):
+        moves = {}
+        for robot in sorted(at):
+            here = at[robot]
+            if here == goal[robot]:
+                tm.release(robot)
+                arrived.add(robot)
+                continue
+            way = detour.get(robot)
+            route = way[way.index(here):] if way and here in way[:-1] else plan_route(map_, here, goal[robot])
+            answer = tm.reserve(robot, here, route[1], goal[robot])
+            if answer.granted:
+                detour[robot] = answer.route or None
+                moves[robot] = answer.next
+        edges = [frozenset((at[robot], nxt)) for robot, nxt in moves.items()]
+        worst = max(worst, max((edges.count(e) for e in edges), default=1))   # two on one tape at once
+        for robot, nxt in moves.items():
+            at[robot] = nxt
+        for robot in arrived:
+            at.pop(robot, None)
+        on_post = {}
+        for robot, post in at.items():
+            on_post.setdefault(post, []).append(robot)
+        worst = max([worst] + [len(v) for v in on_post.values()])
+        if not at:
+            break
+    return arrived, worst, tm.counts
+
+
+def test_two_robots_crossing_the_t_both_arrive_without_meeting(analogue):
+    arrived, worst, counts = drive(analogue, {"r1": "post1", "r2": "post4"}, {"r1": "post4", "r2": "post1"})
+    assert arrived == {"r1", "r2"} and worst == 1
+    assert counts.deadlocks >= 1 and counts.unbroken <= counts.deadlocks * 2
+
+
+def test_robots_on_the_tunnels_all_arrive_and_never_meet(tunnels):
+    deadlocks = 0
+    for seed in range(20):
+        rnd = random.Random(seed)
+        picks = rnd.sample(sorted(tunnels.posts), 8)
+        starts = {f"r{i}": picks[i] for i in range(4)}
+        goals = {f"r{i}": picks[4 + i] for i in range(4)}
+        arrived, worst, counts = drive(tunnels, starts, goals)
+        assert (seed, arrived, worst) == (seed, set(starts), 1)
+        deadlocks += counts.deadlocks
+    assert deadlocks > 0        # the seeds do make robots face each other
