@@ -18,7 +18,8 @@ from jasonpy import wire
 from .maps import Map, Point, bearing
 from .post_tracker import UNKNOWN
 
-DIRECTIONS = ("forward", "right", "behind", "left", "arrived")
+WAIT = "wait"    # the traffic manager holds the next edge or post for another robot (traffic_gate)
+DIRECTIONS = ("forward", "right", "behind", "left", "arrived", WAIT)
 
 
 class UnknownPost(ValueError):
@@ -116,11 +117,19 @@ class Navigator:
     def __init__(self, map_: Map) -> None:
         self.map = map_
         self.destination: Optional[str] = None
+        # a route the traffic manager chose (round a robot, or backing off): followed while the robot
+        # is on it, before its last post; A* from there on
+        self.detour: Optional[Tuple[str, ...]] = None
+
+    def follow(self, route) -> None:
+        self.detour = tuple(route) if len(route) >= 2 else None
 
     def set_destination(self, name: str) -> None:
         """Raises UnknownPost (and keeps the old destination) for a name that is not a post."""
         if name not in self.map.posts:
             raise UnknownPost(f"destination '{name}' is not a post of map '{self.map.name}'")
+        if name != self.destination:
+            self.detour = None
         self.destination = name
 
     def on_destination(self, text: str) -> str:
@@ -138,7 +147,7 @@ class Navigator:
             return NO_DESTINATION
         if current not in self.map.posts:
             raise UnknownPost(f"post point '{current}' is not a post of map '{self.map.name}'")
-        route = tuple(plan_route(self.map, current, self.destination))
+        route = self._route(current)
         if len(route) == 1:
             return Direction(self.destination, "arrived", route)
         if previous == UNKNOWN or previous not in self.map.posts or previous == current:
@@ -146,6 +155,12 @@ class Navigator:
         heading = _arrival_heading(self.map, previous, current)
         leg = _departure_bearing(self.map, current, route[1])
         return Direction(self.destination, direction_for_turn(heading, leg), route)
+
+    def _route(self, current: str) -> Tuple[str, ...]:
+        if self.detour and current in self.detour[:-1]:
+            return self.detour[self.detour.index(current):]
+        self.detour = None
+        return tuple(plan_route(self.map, current, self.destination))
 
 
 def route_points(map_: Map, route) -> List[Point]:

@@ -2,13 +2,17 @@
 
 :ROS Parameters:
     ~map (str, maps/analogue.yaml): the map to plan on.
+    ~traffic (str, ""): the traffic manager (e.g. ``/traffic_manager``: its ``reserve`` service) asked
+        before each direction for the next edge; empty: no traffic management (one robot).
+    ~robot (str, the node's namespace): this robot's name for the traffic manager.
 :Subscribes:
     postPoint (std_msgs/String): ``postPoint(CURRENT,PREVIOUS)`` from sensor_node.
     setDestination (std_msgs/String): a post name, e.g. ``post4``; one that is not a post (or not a
         name) is logged and the old destination stays.
 :Publishes:
     perceptions (std_msgs/String): ``direction(DEST,DIR)`` for every post point,
-        ``direction(unknown,unknown)`` before a destination is set.
+        ``direction(unknown,unknown)`` before a destination is set; with ``~traffic``,
+        ``direction(DEST,wait)`` while the manager holds the next edge or post for another robot.
 """
 import threading
 
@@ -19,16 +23,46 @@ from jasonpy.wire import WireError
 from mailbot_common.node_main import run_node
 from mailbot_perception.maps import MapError, default_map_path, load_map
 from mailbot_perception.navigation import Navigator, UnknownPost
+from mailbot_perception.traffic_gate import Grant, TrafficGate
+
+
+class TrafficClient:
+    """The gate's question as a call of the manager's `reserve` service; unreachable, the robot waits."""
+
+    def __init__(self, manager: str, robot: str) -> None:
+        # imported here: only a fleet needs mailbot_service, and it is built after this package
+        from mailbot_service.srv import Reserve
+        self.robot = robot
+        self.name = manager.rstrip("/") + "/reserve"
+        self.proxy = rospy.ServiceProxy(self.name, Reserve)
+        self.warned = False
+
+    def __call__(self, at: str, nxt: str, destination: str) -> Grant:
+        try:
+            r = self.proxy(robot=self.robot, at=at, next=nxt, destination=destination)
+        except (rospy.ServiceException, rospy.ROSException) as exc:
+            if not self.warned:
+                rospy.logwarn(f"navigator: traffic manager {self.name} unreachable ({exc}); waiting")
+                self.warned = True
+            return Grant(False, reason=f"traffic manager unreachable: {exc}")
+        self.warned = False
+        if r.error:
+            rospy.logwarn(f"navigator: traffic manager refused {at} -> {nxt or '(stay)'}: {r.error}")
+        return Grant(r.granted, r.next, tuple(r.route), r.reason)
 
 
 class NavigatorNode:
     def __init__(self) -> None:
         self.nav = Navigator(load_map(rospy.get_param("~map", str(default_map_path()))))
         self.lock = threading.Lock()
+        traffic = str(rospy.get_param("~traffic", ""))
+        robot = str(rospy.get_param("~robot", rospy.get_namespace().strip("/") or "mailbot"))
+        self.gate = TrafficGate(self.nav, TrafficClient(traffic, robot)) if traffic else None
         self.pub = rospy.Publisher("perceptions", String, queue_size=10)
         rospy.Subscriber("setDestination", String, self.on_destination, queue_size=10)
         rospy.Subscriber("postPoint", String, self.on_post_point, queue_size=10)
-        rospy.loginfo(f"navigator: map '{self.nav.map.name}' with {len(self.nav.map.posts)} posts")
+        rospy.loginfo(f"navigator: map '{self.nav.map.name}' with {len(self.nav.map.posts)} posts"
+                      + (f"; robot {robot} asks {traffic} for each edge" if traffic else ""))
 
     def on_destination(self, msg: String) -> None:
         with self.lock:
@@ -42,7 +76,7 @@ class NavigatorNode:
     def on_post_point(self, msg: String) -> None:
         try:
             with self.lock:
-                answer = self.nav.on_post_point(msg.data)
+                answer = self.gate.on_post_point(msg.data) if self.gate else self.nav.on_post_point(msg.data)
             text = answer.literal
         except (WireError, UnknownPost) as exc:
             rospy.logwarn(f"postPoint: {exc}; no direction")

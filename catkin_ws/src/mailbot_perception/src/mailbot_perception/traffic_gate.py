@@ -1,0 +1,68 @@
+"""The navigator's side of traffic management: the next edge is asked for before its direction is sent.
+
+Several robots share single-lane tapes, so before the navigator tells its agent which way to leave a
+post it asks the traffic manager (mailbot_service.traffic) for the edge to the next post of its route
+and that post. Granted, the direction goes out as without traffic; refused, the agent perceives
+``direction(DEST,wait)`` (it stops and waits, asl/mailbot.asl) and the next post point asks again; a
+route the manager chose instead (round a deadlock, or backing off to a free post) is followed. At the
+destination, or with none, the robot just holds the post it stands on.
+
+The question itself is a callable (the node's service client), so this core needs no ROS.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Optional, Tuple
+
+from .navigation import WAIT, Direction, Navigator, parse_post_point
+from .post_tracker import UNKNOWN
+
+
+@dataclass(frozen=True)
+class Grant:
+    """The traffic manager's answer: go to `next` (on `route` when the manager chose the way) or wait."""
+    granted: bool
+    next: str = ""
+    route: Tuple[str, ...] = ()
+    reason: str = ""
+
+
+# (at, next, destination) -> Grant; next "" asks only to hold `at`
+Reserve = Callable[[str, str, str], Grant]
+
+
+class TrafficGate:
+    def __init__(self, navigator: Navigator, reserve: Reserve) -> None:
+        self.nav = navigator
+        self.reserve = reserve
+        self.held: Optional[Tuple[str, str, str]] = None   # (at, next, destination) last granted
+        self.last: Optional[Grant] = None                  # the manager's last answer (for the log)
+
+    def on_post_point(self, text: str) -> Direction:
+        """The direction to send for a `postPoint` message; WireError / UnknownPost as Navigator's."""
+        current, previous = parse_post_point(text)
+        answer = self.nav.direction(current, previous)
+        destination = "" if answer.destination == UNKNOWN else answer.destination
+        if answer.direction == "arrived" or len(answer.route) < 2:
+            self._ask(current, "", destination)
+            return answer
+        grant = self._ask(current, answer.route[1], destination)
+        if grant is None:
+            return Direction(answer.destination, WAIT, answer.route)
+        if grant.next != answer.route[1]:          # the manager sent it another way: follow that
+            answer = self.nav.direction(current, previous)
+        return answer
+
+    def _ask(self, at: str, nxt: str, destination: str) -> Optional[Grant]:
+        """The grant for at -> nxt, asked only when it is not the one held; None when refused."""
+        if self.held == (at, nxt, destination):
+            return self.last
+        grant = self.reserve(at, nxt, destination)
+        self.last = grant
+        if not grant.granted:
+            self.held = None
+            return None
+        if grant.route:
+            self.nav.follow(grant.route)
+        self.held = (at, grant.next if nxt else "", destination)
+        return grant

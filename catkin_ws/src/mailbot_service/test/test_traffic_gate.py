@@ -1,0 +1,88 @@
+"""Two robots' navigators (mailbot_perception.traffic_gate) asking one traffic manager, without ROS."""
+import pytest
+
+from mailbot_perception.maps import load_map, maps_dir, parse_map
+from mailbot_perception.navigation import Navigator
+from mailbot_perception.traffic_gate import Grant, TrafficGate
+from mailbot_service.traffic import TrafficManager
+
+
+def gate_for(tm: TrafficManager, robot: str, destination: str, calls=None) -> TrafficGate:
+    def reserve(at, nxt, dest):
+        if calls is not None:
+            calls.append((robot, at, nxt))
+        a = tm.reserve(robot, at, nxt, dest)
+        return Grant(a.granted, a.next, a.route, a.reason)
+    nav = Navigator(tm.map)
+    nav.set_destination(destination)
+    return TrafficGate(nav, reserve)
+
+
+@pytest.fixture
+def analogue():
+    return load_map(maps_dir() / "analogue.yaml")
+
+
+def direction(gate, current, previous="unknown"):
+    return gate.on_post_point(f"postPoint({current},{previous})").literal
+
+
+def test_two_robots_facing_each_other_wait_back_off_and_both_arrive(analogue):
+    tm = TrafficManager(analogue)
+    a, b = gate_for(tm, "a", "post4"), gate_for(tm, "b", "post1")
+    assert direction(a, "post1") == "direction(post4,forward)"
+    assert direction(b, "post4") == "direction(post1,forward)"
+    assert direction(a, "post2", "post1") == "direction(post4,wait)"        # b holds post3
+    # b at post3 wants post2, which a holds: a deadlock; b backs off to post5, off a's way
+    assert direction(b, "post3", "post4") == "direction(post1,forward)"
+    assert tm.counts.deadlocks == 1 and tm.counts.backoffs == 1
+    assert b.nav.detour == ("post3", "post5")
+    assert direction(a, "post2", "post1") == "direction(post4,wait)"        # b is still on post3
+    assert direction(b, "post5", "post3") == "direction(post1,wait)"        # post3 went to a, who asked first
+    assert direction(a, "post2", "post1") == "direction(post4,left)"
+    assert direction(a, "post3", "post2") == "direction(post4,right)"
+    assert direction(b, "post5", "post3") == "direction(post1,wait)"        # a is on post3 yet
+    assert direction(a, "post4", "post3") == "direction(post4,arrived)"
+    assert direction(b, "post5", "post3") == "direction(post1,behind)"
+    assert direction(b, "post3", "post5") == "direction(post1,right)"
+    assert direction(b, "post2", "post3") == "direction(post1,right)"
+    assert direction(b, "post1", "post2") == "direction(post1,arrived)"
+
+
+def test_a_granted_edge_is_not_asked_for_again_at_every_post_point(analogue):
+    tm, calls = TrafficManager(analogue), []
+    a = gate_for(tm, "a", "post4", calls)
+    for _ in range(5):
+        assert direction(a, "post1") == "direction(post4,forward)"
+    assert calls == [("a", "post1", "post2")]
+
+
+def test_a_waiting_robot_asks_again_at_every_post_point(analogue):
+    tm, calls = TrafficManager(analogue), []
+    tm.reserve("other", "post2")
+    a = gate_for(tm, "a", "post4", calls)
+    for _ in range(3):
+        assert direction(a, "post1") == "direction(post4,wait)"
+    assert len(calls) == 3
+    tm.reserve("other", "post3")                   # gone on: post2 is free (and a's already)
+    assert direction(a, "post1") == "direction(post4,forward)"
+
+
+def test_a_rerouted_robot_follows_the_way_round_to_its_destination():
+    ring = parse_map({"name": "ring", "posts": [
+        {"name": "a", "x": 0.0, "y": 0.0}, {"name": "b", "x": 1.0, "y": 0.0}, {"name": "c", "x": 2.0, "y": 0.0},
+        {"name": "d", "x": 2.0, "y": 1.2}, {"name": "e", "x": 0.0, "y": 1.2}],
+        "edges": [{"from": "a", "to": "b"}, {"from": "b", "to": "c"}, {"from": "c", "to": "d"},
+                  {"from": "d", "to": "e"}, {"from": "e", "to": "a"}], "docks": []})
+    tm = TrafficManager(ring)
+    r1, r2 = gate_for(tm, "r1", "c"), gate_for(tm, "r2", "e")
+    tm.reserve("r1", "a")                                      # r1 stands at a
+    assert direction(r2, "b") == "direction(e,wait)"           # r2 at b for e by a: a is r1's
+    # r1 at a for c by b, which r2 holds: a cycle, and r1 has a way round by e and d
+    answer = direction(r1, "a")
+    assert answer != "direction(c,wait)" and answer.startswith("direction(c,")
+    assert r1.nav.detour == ("a", "e", "d", "c") and tm.counts.reroutes == 1
+    assert direction(r2, "b") == "direction(e,wait)"           # r1 has not left a yet
+    assert direction(r1, "e", "a").startswith("direction(c,")
+    assert r1.nav.detour == ("a", "e", "d", "c")               # still on it at e: not re-planned
+    assert direction(r2, "b") == "direction(e,forward)"
