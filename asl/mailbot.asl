@@ -120,6 +120,17 @@ tapeEnd(0).
 	<-	.broadcast(tell, goTo(arrived,LOCATION));
 		drive(stop).
 
+// Added for a fleet on single-lane tapes: the traffic manager holds the next edge or post for
+// another robot (direction(_,wait), only with the navigator's ~traffic). Stop at the post and look
+// again in a second; the navigator asks the manager again at each post point, and the direction
+// perceived once it grants the way takes the robot on.
++!goTo(LOCATION,_)
+	:	direction(LOCATION,wait)
+	<-	.broadcast(tell, goTo(wait,LOCATION));
+		drive(stop);
+		.wait(1000);
+		!goTo(LOCATION,1).
+
 +!goTo(LOCATION,_)
 	:	direction(LOCATION,behind)
 	<-	.broadcast(tell, goTo(behind,LOCATION));

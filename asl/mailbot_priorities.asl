@@ -132,6 +132,16 @@ tapeEnd(0).
 	<-	.broadcast(tell, goTo(arrived,LOCATION));
 		drive(stop).
 
+// (priority above every other goTo plan: none of them applies with direction(LOCATION,wait) but the
+// watchdog's and the default, which would drive on into the other robot's way)
+@goTo_wait[priority(210)]
++!goTo(LOCATION,_)
+	:	direction(LOCATION,wait)
+	<-	.broadcast(tell, goTo(wait,LOCATION));
+		drive(stop);
+		.wait(1000);
+		!goTo(LOCATION,1).
+
 @goTo_behind[priority(206)]
 +!goTo(LOCATION,_)
 	:	direction(LOCATION,behind)

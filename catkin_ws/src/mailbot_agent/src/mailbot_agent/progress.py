@@ -42,6 +42,7 @@ _TEMPLATES = {
     ("goTo", "setDestination"): (STEP, "heading for {0}"),
     ("goTo", "changeDestination"): (STEP, "heading for {0} (was {1})"),
     ("goTo", "arrived"): (STEP, "arrived at {0}"),
+    ("goTo", "wait"): (STEP, "waiting at a post: another robot holds the way to {0}"),
     ("goTo", "behind"): (STEP, "turning around towards {0}"),
     ("goTo", "forward"): (DETAIL, "straight on towards {0}"),
     ("goTo", "turn"): (STEP, "turning {1} towards {0}"),
