@@ -4,7 +4,7 @@
     ~map (str, maps/analogue.yaml): the map to plan on.
     ~traffic (str, ""): the traffic manager (e.g. ``/traffic_manager``: its ``reserve`` service) asked
         before each direction for the next edge; empty: no traffic management (one robot).
-    ~robot (str, the node's namespace): this robot's name for the traffic manager.
+    ~robot (str, the innermost namespace: /fleet/mailbot2 -> mailbot2): this robot's name for the traffic manager.
 :Subscribes:
     postPoint (std_msgs/String): ``postPoint(CURRENT,PREVIOUS)`` from sensor_node.
     setDestination (std_msgs/String): a post name, e.g. ``post4``; one that is not a post (or not a
@@ -56,7 +56,7 @@ class NavigatorNode:
         self.nav = Navigator(load_map(rospy.get_param("~map", str(default_map_path()))))
         self.lock = threading.Lock()
         traffic = str(rospy.get_param("~traffic", ""))
-        robot = str(rospy.get_param("~robot", rospy.get_namespace().strip("/") or "mailbot"))
+        robot = str(rospy.get_param("~robot", rospy.get_namespace().strip("/").split("/")[-1] or "mailbot"))
         self.gate = TrafficGate(self.nav, TrafficClient(traffic, robot)) if traffic else None
         self.pub = rospy.Publisher("perceptions", String, queue_size=10)
         rospy.Subscriber("setDestination", String, self.on_destination, queue_size=10)

@@ -1,0 +1,85 @@
+"""traffic_manager and two robots' navigators (~traffic) on a real master, driven through the
+navigators' own inputs (setDestination, postPoint): a wait, a grant, a deadlock broken."""
+import uuid
+
+from std_msgs.msg import String
+
+
+class Robot:
+    """One navigator in namespace NS/NAME: its inputs, and the perceptions it answers with."""
+
+    def __init__(self, rospy, nodes, ns, name, destination, wait):
+        self.name, self.wait = name, wait
+        self.proc = nodes.run("rosrun", "mailbot_perception", "navigator", f"__ns:={ns}/{name}",
+                              f"_traffic:={ns}/traffic_manager", name=f"navigator_{name}")
+        self.answers = []
+        self.sub = rospy.Subscriber(f"{ns}/{name}/perceptions", String, lambda m: self.answers.append(m.data),
+                                    queue_size=100)
+        self.dest = rospy.Publisher(f"{ns}/{name}/setDestination", String, queue_size=10, latch=True)
+        self.post = rospy.Publisher(f"{ns}/{name}/postPoint", String, queue_size=10)
+        self.destination = destination
+        self.dest.publish(String(destination))
+
+    def at(self, current, previous, expect):
+        """Report the robot at `current` (as sensor_node does, again and again while it stands there)
+        until the navigator answers `expect`; the answers seen meanwhile."""
+        start = len(self.answers)
+
+        def answered():
+            self.post.publish(String(f"postPoint({current},{previous})"))
+            return self.answers[-1:] == [f"direction({self.destination},{expect})"]
+        assert self.wait(answered, 20, period=0.2), (self.name, current, expect, self.answers[start:][-5:])
+        return self.answers[start:]
+
+    def close(self):
+        self.sub.unregister()
+
+
+def test_two_navigators_wait_are_granted_and_a_deadlock_is_broken(rospy_node, nodes, wait):
+    ns = "/t" + uuid.uuid4().hex[:8]
+    tm = nodes.run("rosrun", "mailbot_service", "traffic_manager", f"__ns:={ns}", name="traffic_manager")
+    events = []
+    sub = rospy_node.Subscriber(f"{ns}/traffic_manager/events", String, lambda m: events.append(m.data),
+                                queue_size=100)
+    r1 = Robot(rospy_node, nodes, ns, "mailbot1", "post4", wait)
+    r2 = Robot(rospy_node, nodes, ns, "mailbot2", "post1", wait)
+    r1.at("post1", "unknown", "forward")                  # granted post1 -> post2
+    r2.at("post4", "unknown", "forward")                  # granted post4 -> post3
+    r1.at("post2", "post1", "wait")                       # post3 is mailbot2's
+    assert wait(lambda: any(e.startswith("wait mailbot1: ") and "post3 is held by mailbot2" in e for e in events), 10), events
+    # mailbot2 at post3 wants post2, where mailbot1 stands: a cycle; mailbot2 backs off to post5
+    r2.at("post3", "post4", "forward")
+    assert wait(lambda: any(e.startswith("deadlock mailbot2: ") and "broken" in e for e in events), 10), events
+    deadlock = next(e for e in events if e.startswith("deadlock"))
+    assert "mailbot2 back off post3 -> post5" in deadlock
+    r2.at("post5", "post3", "wait")                       # post3 went to mailbot1, who asked first
+    r1.at("post2", "post1", "left")                       # granted: on to post3
+    r1.at("post3", "post2", "right")
+    r1.at("post4", "post3", "arrived")
+    r2.at("post5", "post3", "behind")                     # post3 is free again
+    r2.at("post3", "post5", "right")
+    r2.at("post2", "post3", "right")
+    r2.at("post1", "post2", "arrived")
+    assert sum(e.startswith("deadlock") for e in events) == 1
+    assert tm.poll() is None and r1.proc.poll() is None and r2.proc.poll() is None
+    for r in (r1, r2):
+        r.close()
+    sub.unregister()
+
+
+def test_a_bad_reservation_is_refused_with_the_reason_and_the_manager_goes_on(rospy_node, nodes, wait):
+    from mailbot_service.srv import Reserve
+    ns = "/t" + uuid.uuid4().hex[:8]
+    tm = nodes.run("rosrun", "mailbot_service", "traffic_manager", f"__ns:={ns}", name="traffic_manager")
+    rospy_node.wait_for_service(f"{ns}/traffic_manager/reserve", timeout=30)
+    reserve = rospy_node.ServiceProxy(f"{ns}/traffic_manager/reserve", Reserve)
+    bad = reserve(robot="mailbot1", at="post1", next="post3", destination="post4")
+    assert not bad.granted and "no edge post1-post3" in bad.error
+    bad = reserve(robot="mailbot1", at="lab", next="", destination="")
+    assert not bad.granted and "'lab' is not a post of map 'analogue'" in bad.error
+    good = reserve(robot="mailbot1", at="post1", next="post2", destination="post4")
+    assert good.granted and good.next == "post2" and good.error == ""
+    other = reserve(robot="mailbot2", at="post3", next="post2", destination="post1")
+    assert not other.granted and "post2 is held by mailbot1" in other.reason
+    nodes.stop(tm)
+    assert tm.returncode == 0
