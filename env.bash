@@ -7,7 +7,9 @@ if [ -f "$_mailbot_root/.venv/bin/activate" ]; then
   VIRTUAL_ENV_DISABLE_PROMPT=1 . "$_mailbot_root/.venv/bin/activate"
 fi
 export ROS_HOME=${ROS_HOME:-$_mailbot_root/.ros_home}   # logs and test results stay in the repo
-export ROS_HOSTNAME=${ROS_HOSTNAME:-localhost}
+# localhost unless this machine names its address (a fleet: ROS_IP or ROS_HOSTNAME, README Deployment);
+# ROS_HOSTNAME wins over ROS_IP, so it is not set beside a ROS_IP
+if [ -z "${ROS_IP:-}" ]; then export ROS_HOSTNAME=${ROS_HOSTNAME:-localhost}; fi
 mkdir -p "$ROS_HOME"
 if [ -f "$_mailbot_root/catkin_ws/devel/setup.bash" ]; then
   case $- in *u*) _mailbot_u=1; set +u ;; *) _mailbot_u= ;; esac   # P5

@@ -13,6 +13,7 @@
        failed one fails its goal; false: SAVI's, an action succeeds when published -->
   <arg name="action_feedback" default="false"/>
   <arg name="feedback_drive_time" default="0.15" doc="s one drive lasts with action_feedback"/>
+  <arg name="traffic" default="" doc="the traffic manager the navigator asks for each edge (/traffic_manager), empty: none"/>
 
   <!-- Checked while roslaunch reads this file, so a missing or broken map or program stops the
        launch with file:line: reason before any node starts (the same pattern as xacro). -->
@@ -26,6 +27,7 @@
   <node pkg="mailbot_perception" type="battery_translator" name="battery_translator" respawn="true"/>
   <node pkg="mailbot_perception" type="navigator" name="navigator" respawn="true">
     <param name="map" value="$(arg map)"/>
+    <param name="traffic" value="$(arg traffic)"/>
   </node>
   <node pkg="mailbot_perception" type="map_markers" name="map_markers" respawn="true">
     <param name="map" value="$(arg map)"/>

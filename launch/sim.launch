@@ -19,6 +19,7 @@
   <arg name="perception" default="latched" doc="latched (each sensor's newest message) or savi (the paper's semantics)"/>
   <arg name="action_feedback" default="false" doc="true: actions complete or fail when the robot says so (use asl/mailbot_feedback.asl)"/>
   <arg name="agent_name" default="0" doc="the reasoner's agent name (the robot's name under the mail service)"/>
+  <arg name="traffic" default="" doc="the fleet's traffic manager the navigator asks for each edge (/traffic_manager); empty: none"/>
   <!-- Where the sim puts the stable link to its pty, one per master so two sims can share a machine. -->
   <arg name="link_dir" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/sim-' + optenv('ROS_MASTER_URI', 'http://localhost:11311').rstrip('/').rsplit(':', 1)[-1])"/>
 
@@ -31,6 +32,7 @@
     <arg name="action_feedback" value="$(arg action_feedback)"/>
     <arg name="publish_cycles" value="$(arg publish_cycles)"/>
     <arg name="agent_name" value="$(arg agent_name)"/>
+    <arg name="traffic" value="$(arg traffic)"/>
   </include>
 
   <!-- Owns the world and the clock: everything else is meaningless without it. -->

@@ -65,7 +65,8 @@ class NodeLauncher:
             stdin=None) -> subprocess.Popen:
         label = name or Path(cmd[1] if cmd[0] in ("rosrun", "roslaunch") and len(cmd) > 2 else cmd[0]).name
         log = open(self.log_dir / f"{label}-{len(self.procs)}.log", "wb")
-        full_env = dict(self.master.env, **(env or {}))
+        # a value None takes the variable out (ROS_HOSTNAME, which would win over a test's ROS_IP)
+        full_env = {k: v for k, v in dict(self.master.env, **(env or {})).items() if v is not None}
         proc = subprocess.Popen(list(cmd), env=full_env, stdout=log, stderr=subprocess.STDOUT,
                                 stdin=stdin, start_new_session=True)
         proc.log_path = Path(log.name)  # type: ignore[attr-defined]

@@ -1,0 +1,25 @@
+<!-- The mail service's server side of a fleet: the dispatcher (respawned; it reloads its store) and
+     the traffic manager that every robot's navigator asks for each single-lane edge. Run it on the
+     server, beside the master (roscore); each robot joins with
+     `roslaunch launch/robot.launch robot:=mailbot2` on its own computer (README, Deployment).
+     To start the robots from here instead, see launch/fleet_machines.launch (<machine> tags). -->
+<launch>
+  <arg name="map" default="$(find mailbot_perception)/maps/analogue.yaml"/>
+  <arg name="robots" default="[mailbot1, mailbot2]" doc="the fleet, a YAML list of robot (namespace and agent) names"/>
+  <arg name="db" default="" doc="the request store (default: $ROS_HOME/mailbot_service/requests.db)"/>
+  <arg name="robot_timeout" default="60.0"/>
+
+  <param name="mailbot/map_summary" command="rosrun mailbot_perception check_map '$(arg map)'"/>
+
+  <include file="$(find mailbot_service)/launch/dispatcher.launch">
+    <arg name="map" value="$(arg map)"/>
+    <arg name="robots" value="$(arg robots)"/>
+    <arg name="db" value="$(arg db)"/>
+    <arg name="robot_timeout" value="$(arg robot_timeout)"/>
+  </include>
+  <!-- Respawned: what it held is rebuilt as the robots ask again at their next post points (a robot
+       between posts is unknown to a fresh manager until it reaches one). -->
+  <node pkg="mailbot_service" type="traffic_manager" name="traffic_manager" respawn="true" output="screen">
+    <param name="map" value="$(arg map)"/>
+  </node>
+</launch>
