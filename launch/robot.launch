@@ -16,28 +16,29 @@
   <arg name="traffic" default="$(eval '/traffic_manager' if arg('robot') else '')"
        doc="the fleet's traffic manager (in a fleet: /traffic_manager); empty: no traffic management"/>
 
-  <!-- no robot name: the root namespace, as before fleets (roslaunch refuses an empty ns) -->
+  <!-- the robot's graph (not indented, to keep this file's history readable); no robot name: the
+       root namespace, as before fleets (roslaunch refuses an empty ns) -->
   <group ns="$(eval arg('robot') or '/')">
-    <include file="$(dirname)/mailbot_core.launch">
-      <arg name="map" value="$(arg map)"/>
-      <arg name="asl" value="$(arg asl)"/>
-      <arg name="perception" value="$(arg perception)"/>
-      <arg name="action_feedback" value="$(arg action_feedback)"/>
-      <arg name="agent_name" value="$(eval arg('robot') or '0')"/>
-      <arg name="traffic" value="$(arg traffic)"/>
-    </include>
+  <include file="$(dirname)/mailbot_core.launch">
+    <arg name="map" value="$(arg map)"/>
+    <arg name="asl" value="$(arg asl)"/>
+    <arg name="perception" value="$(arg perception)"/>
+    <arg name="action_feedback" value="$(arg action_feedback)"/>
+    <arg name="agent_name" value="$(eval arg('robot') or '0')"/>
+    <arg name="traffic" value="$(arg traffic)"/>
+  </include>
 
-    <node pkg="create_driver" type="create_driver" name="create_driver" respawn="true">
-      <param name="dev" value="$(arg dev)"/>
-      <param name="undock_turn" value="3.14159"/>
-    </node>
-    <node pkg="mailbot_perception" type="sensor_node" name="sensor_node" respawn="true">
-      <param name="map" value="$(arg map)"/>
-      <param name="line_backend" value="gpio"/>
-      <rosparam param="gpio_pins" subst_value="true">$(arg gpio_pins)</rosparam>
-      <param name="camera" value="v4l2"/>
-      <param name="device" value="$(arg camera_device)"/>
-    </node>
+  <node pkg="create_driver" type="create_driver" name="create_driver" respawn="true">
+    <param name="dev" value="$(arg dev)"/>
+    <param name="undock_turn" value="3.14159"/>
+  </node>
+  <node pkg="mailbot_perception" type="sensor_node" name="sensor_node" respawn="true">
+    <param name="map" value="$(arg map)"/>
+    <param name="line_backend" value="gpio"/>
+    <rosparam param="gpio_pins" subst_value="true">$(arg gpio_pins)</rosparam>
+    <param name="camera" value="v4l2"/>
+    <param name="device" value="$(arg camera_device)"/>
+  </node>
   </group>
 
   <include if="$(arg rviz)" file="$(dirname)/rviz.launch"/>
