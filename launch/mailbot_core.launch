@@ -41,8 +41,12 @@
   <!-- The Create's bumpers, cliffs and wheel drops as percepts; the LEDs and songs for people. -->
   <node pkg="mailbot_perception" type="hazard_translator" name="hazard_translator" respawn="true"/>
   <node pkg="mailbot_actions" type="signals" name="signals" respawn="true"/>
-  <!-- Not respawned: a restarted agent would have lost its beliefs and its mission. -->
-  <node pkg="mailbot_agent" type="reasoner" name="reasoner" required="true" output="screen">
+  <arg name="respawn_reasoner" default="false"
+       doc="true in a fleet: the dispatcher sees the new reasoner and sends it its request again"/>
+  <!-- Alone, not respawned: a restarted agent would have lost its beliefs and its mission. Under the
+       mail service it is: the dispatcher notices the new process and re-sends what it had. -->
+  <node pkg="mailbot_agent" type="reasoner" name="reasoner" output="screen"
+        required="$(eval not arg('respawn_reasoner'))" respawn="$(arg respawn_reasoner)">
     <param name="asl" value="$(arg asl)"/>
     <param name="agent_name" value="$(arg agent_name)"/>
     <param name="publish_cycles" value="$(arg publish_cycles)"/>

@@ -15,6 +15,8 @@
   <arg name="action_feedback" default="false" doc="true: actions complete or fail when the robot says so (use asl/mailbot_feedback.asl)"/>
   <arg name="traffic" default="$(eval '/traffic_manager' if arg('robot') else '')"
        doc="the fleet's traffic manager (in a fleet: /traffic_manager); empty: no traffic management"/>
+  <arg name="respawn_reasoner" default="$(eval bool(arg('robot')))"
+       doc="in a fleet true: the dispatcher re-sends a restarted reasoner its request"/>
 
   <!-- the robot's graph (not indented, to keep this file's history readable); no robot name: the
        root namespace, as before fleets (roslaunch refuses an empty ns) -->
@@ -26,6 +28,7 @@
     <arg name="action_feedback" value="$(arg action_feedback)"/>
     <arg name="agent_name" value="$(eval arg('robot') or '0')"/>
     <arg name="traffic" value="$(arg traffic)"/>
+    <arg name="respawn_reasoner" value="$(arg respawn_reasoner)"/>
   </include>
 
   <node pkg="create_driver" type="create_driver" name="create_driver" respawn="true">

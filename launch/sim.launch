@@ -20,6 +20,7 @@
   <arg name="action_feedback" default="false" doc="true: actions complete or fail when the robot says so (use asl/mailbot_feedback.asl)"/>
   <arg name="agent_name" default="0" doc="the reasoner's agent name (the robot's name under the mail service)"/>
   <arg name="traffic" default="" doc="the fleet's traffic manager the navigator asks for each edge (/traffic_manager); empty: none"/>
+  <arg name="respawn_reasoner" default="false" doc="true under the mail service: a dead reasoner is restarted and re-sent its request"/>
   <!-- Where the sim puts the stable link to its pty, one per master so two sims can share a machine. -->
   <arg name="link_dir" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/sim-' + optenv('ROS_MASTER_URI', 'http://localhost:11311').rstrip('/').rsplit(':', 1)[-1])"/>
 
@@ -33,6 +34,7 @@
     <arg name="publish_cycles" value="$(arg publish_cycles)"/>
     <arg name="agent_name" value="$(arg agent_name)"/>
     <arg name="traffic" value="$(arg traffic)"/>
+    <arg name="respawn_reasoner" value="$(arg respawn_reasoner)"/>
   </include>
 
   <!-- Owns the world and the clock: everything else is meaningless without it. -->
