@@ -24,6 +24,7 @@ NODES = [  # (package, node, params); mailbot_sim below, with subscribers
     ("mailbot_actions", "signals", {}),
     ("mailbot_agent", "reasoner", {"asl": REPO / "asl" / "mailbot.asl"}),
     ("create_driver", "create_driver", {"dev": "/nonexistent/create2"}),   # retrying a port that is not there
+    ("mailbot_service", "traffic_manager", {"map": REPO / "maps" / "analogue.yaml"}),
 ]
 
 
