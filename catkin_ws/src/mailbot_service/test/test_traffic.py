@@ -157,6 +157,8 @@ def drive(map_, starts, goals, steps=400):
     tape at once, the manager's counts)."""
     tm = TrafficManager(map_)
     at, goal = dict(starts), dict(goals)
+    for robot, post in at.items():     # each robot's first post point, before anyone moves
+        tm.reserve(robot, post)
     detour = {}
     arrived, worst = set(), 1
     for _ in range(steps):
@@ -194,13 +196,14 @@ def test_two_robots_crossing_the_t_both_arrive_without_meeting(analogue):
     assert counts.deadlocks >= 1 and counts.unbroken <= counts.deadlocks * 2
 
 
-def test_robots_on_the_tunnels_all_arrive_and_never_meet(tunnels):
+@pytest.mark.parametrize("robots", [3, 6])
+def test_robots_on_the_tunnels_all_arrive_and_never_meet(tunnels, robots):
     deadlocks = 0
-    for seed in range(20):
+    for seed in range(40):
         rnd = random.Random(seed)
-        picks = rnd.sample(sorted(tunnels.posts), 8)
-        starts = {f"r{i}": picks[i] for i in range(4)}
-        goals = {f"r{i}": picks[4 + i] for i in range(4)}
+        picks = rnd.sample(sorted(tunnels.posts), 2 * robots)
+        starts = {f"r{i}": picks[i] for i in range(robots)}
+        goals = {f"r{i}": picks[robots + i] for i in range(robots)}
         arrived, worst, counts = drive(tunnels, starts, goals)
         assert (seed, arrived, worst) == (seed, set(starts), 1)
         deadlocks += counts.deadlocks
