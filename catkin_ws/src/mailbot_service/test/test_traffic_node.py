@@ -83,3 +83,14 @@ def test_a_bad_reservation_is_refused_with_the_reason_and_the_manager_goes_on(ro
     assert not other.granted and "post2 is held by mailbot1" in other.reason
     nodes.stop(tm)
     assert tm.returncode == 0
+
+
+def test_a_navigator_whose_traffic_manager_does_not_answer_makes_its_robot_wait(rospy_node, nodes, wait):
+    ns = "/t" + uuid.uuid4().hex[:8]
+    robot = Robot(rospy_node, nodes, ns, "mailbot1", "post4", wait)     # no traffic_manager in ns
+    robot.at("post1", "unknown", "wait")
+    assert "traffic manager " + f"{ns}/traffic_manager/reserve unreachable" in robot.proc.log_path.read_text()
+    # the manager comes up: the next post point is granted
+    nodes.run("rosrun", "mailbot_service", "traffic_manager", f"__ns:={ns}", name="traffic_manager")
+    robot.at("post1", "unknown", "forward")
+    robot.close()
