@@ -13,6 +13,7 @@
        failed one fails its goal; false: SAVI's, an action succeeds when published -->
   <arg name="action_feedback" default="false"/>
   <arg name="feedback_drive_time" default="0.15" doc="s one drive lasts with action_feedback"/>
+  <arg name="traffic" default="" doc="the traffic manager the navigator asks for each edge (/traffic_manager), empty: none"/>
 
   <!-- Checked while roslaunch reads this file, so a missing or broken map or program stops the
        launch with file:line: reason before any node starts (the same pattern as xacro). -->
@@ -26,6 +27,7 @@
   <node pkg="mailbot_perception" type="battery_translator" name="battery_translator" respawn="true"/>
   <node pkg="mailbot_perception" type="navigator" name="navigator" respawn="true">
     <param name="map" value="$(arg map)"/>
+    <param name="traffic" value="$(arg traffic)"/>
   </node>
   <node pkg="mailbot_perception" type="map_markers" name="map_markers" respawn="true">
     <param name="map" value="$(arg map)"/>
@@ -39,8 +41,12 @@
   <!-- The Create's bumpers, cliffs and wheel drops as percepts; the LEDs and songs for people. -->
   <node pkg="mailbot_perception" type="hazard_translator" name="hazard_translator" respawn="true"/>
   <node pkg="mailbot_actions" type="signals" name="signals" respawn="true"/>
-  <!-- Not respawned: a restarted agent would have lost its beliefs and its mission. -->
-  <node pkg="mailbot_agent" type="reasoner" name="reasoner" required="true" output="screen">
+  <arg name="respawn_reasoner" default="false"
+       doc="true in a fleet: the dispatcher sees the new reasoner and sends it its request again"/>
+  <!-- Alone, not respawned: a restarted agent would have lost its beliefs and its mission. Under the
+       mail service it is: the dispatcher notices the new process and re-sends what it had. -->
+  <node pkg="mailbot_agent" type="reasoner" name="reasoner" output="screen"
+        required="$(eval not arg('respawn_reasoner'))" respawn="$(arg respawn_reasoner)">
     <param name="asl" value="$(arg asl)"/>
     <param name="agent_name" value="$(arg agent_name)"/>
     <param name="publish_cycles" value="$(arg publish_cycles)"/>

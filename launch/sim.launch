@@ -22,6 +22,8 @@
   <arg name="web" default="false" doc="true: the mail service too (dispatcher and web server, for this robot: run in namespace agent_name)"/>
   <arg name="web_port" default="8080"/>
   <arg name="db" default="" doc="with web: the dispatcher's request store (default in $ROS_HOME/mailbot_service/)"/>
+  <arg name="traffic" default="" doc="the fleet's traffic manager the navigator asks for each edge (/traffic_manager); empty: none"/>
+  <arg name="respawn_reasoner" default="false" doc="true under the mail service: a dead reasoner is restarted and re-sent its request"/>
   <!-- Where the sim puts the stable link to its pty, one per master so two sims can share a machine. -->
   <arg name="link_dir" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/sim-' + optenv('ROS_MASTER_URI', 'http://localhost:11311').rstrip('/').rsplit(':', 1)[-1])"/>
 
@@ -34,6 +36,8 @@
     <arg name="action_feedback" value="$(arg action_feedback)"/>
     <arg name="publish_cycles" value="$(arg publish_cycles)"/>
     <arg name="agent_name" value="$(arg agent_name)"/>
+    <arg name="traffic" value="$(arg traffic)"/>
+    <arg name="respawn_reasoner" value="$(arg respawn_reasoner)"/>
   </include>
 
   <!-- Owns the world and the clock: everything else is meaningless without it. -->

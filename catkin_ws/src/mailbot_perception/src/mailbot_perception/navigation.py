@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import List, Optional, Tuple
+from typing import Collection, List, Optional, Tuple
 
 import astar
 from jasonpy import wire
@@ -18,7 +18,8 @@ from jasonpy import wire
 from .maps import Map, Point, bearing
 from .post_tracker import UNKNOWN
 
-DIRECTIONS = ("forward", "right", "behind", "left", "arrived")
+WAIT = "wait"    # the traffic manager holds the next edge or post for another robot (traffic_gate)
+DIRECTIONS = ("forward", "right", "behind", "left", "arrived", WAIT)
 
 
 class UnknownPost(ValueError):
@@ -38,8 +39,9 @@ def direction_for_turn(heading: float, leg: float) -> str:
 
 
 class _MapSearch(astar.AStar):
-    def __init__(self, map_: Map) -> None:
+    def __init__(self, map_: Map, avoid: Collection[str] = ()) -> None:
         self.map = map_
+        self.avoid = frozenset(avoid)
         # Costs need not be metres (the analogue map's are 1 per 1.5 m edge): scale the straight-line
         # heuristic by the cheapest cost per metre so it never overestimates and A* stays optimal.
         ratios = [e.cost / math.dist(map_.post(e.a).xy, map_.post(e.b).xy) for e in map_.edges
@@ -47,7 +49,7 @@ class _MapSearch(astar.AStar):
         self.per_metre = min(ratios) if ratios else 0.0
 
     def neighbors(self, node):
-        return self.map.neighbours(node)
+        return [n for n in self.map.neighbours(node) if n not in self.avoid]
 
     def distance_between(self, n1, n2) -> float:
         return self.map.edge(n1, n2).cost
@@ -56,14 +58,16 @@ class _MapSearch(astar.AStar):
         return self.per_metre * math.dist(self.map.post(current).xy, self.map.post(goal).xy)
 
 
-def plan_route(map_: Map, start: str, goal: str) -> List[str]:
-    """The cheapest post sequence from start to goal, both included."""
+def plan_route(map_: Map, start: str, goal: str, avoid: Collection[str] = ()) -> List[str]:
+    """The cheapest post sequence from start to goal, both included, through none of the posts `avoid`
+    (the traffic manager's way round a post another robot holds); UnknownPost when there is none."""
     for name in (start, goal):
         if name not in map_.posts:
             raise UnknownPost(f"'{name}' is not a post of map '{map_.name}'")
-    path = _MapSearch(map_).astar(start, goal)
-    if path is None:  # the loader refuses disconnected maps; kept for maps built in code
-        raise UnknownPost(f"no route from '{start}' to '{goal}' on map '{map_.name}'")
+    path = _MapSearch(map_, avoid).astar(start, goal)
+    if path is None:  # the loader refuses disconnected maps; kept for maps built in code and for `avoid`
+        raise UnknownPost(f"no route from '{start}' to '{goal}' on map '{map_.name}'"
+                          + (f" avoiding {', '.join(sorted(avoid))}" if avoid else ""))
     return list(path)
 
 
@@ -113,11 +117,19 @@ class Navigator:
     def __init__(self, map_: Map) -> None:
         self.map = map_
         self.destination: Optional[str] = None
+        # a route the traffic manager chose (round a robot, or backing off): followed while the robot
+        # is on it, before its last post; A* from there on
+        self.detour: Optional[Tuple[str, ...]] = None
+
+    def follow(self, route) -> None:
+        self.detour = tuple(route) if len(route) >= 2 else None
 
     def set_destination(self, name: str) -> None:
         """Raises UnknownPost (and keeps the old destination) for a name that is not a post."""
         if name not in self.map.posts:
             raise UnknownPost(f"destination '{name}' is not a post of map '{self.map.name}'")
+        if name != self.destination:
+            self.detour = None
         self.destination = name
 
     def on_destination(self, text: str) -> str:
@@ -135,7 +147,7 @@ class Navigator:
             return NO_DESTINATION
         if current not in self.map.posts:
             raise UnknownPost(f"post point '{current}' is not a post of map '{self.map.name}'")
-        route = tuple(plan_route(self.map, current, self.destination))
+        route = self._route(current)
         if len(route) == 1:
             return Direction(self.destination, "arrived", route)
         if previous == UNKNOWN or previous not in self.map.posts or previous == current:
@@ -143,6 +155,12 @@ class Navigator:
         heading = _arrival_heading(self.map, previous, current)
         leg = _departure_bearing(self.map, current, route[1])
         return Direction(self.destination, direction_for_turn(heading, leg), route)
+
+    def _route(self, current: str) -> Tuple[str, ...]:
+        if self.detour and current in self.detour[:-1]:
+            return self.detour[self.detour.index(current):]
+        self.detour = None
+        return tuple(plan_route(self.map, current, self.destination))
 
 
 def route_points(map_: Map, route) -> List[Point]:
