@@ -1,8 +1,12 @@
 cmake_minimum_required(VERSION 3.0.2)
 project(mailbot_perception)
-find_package(catkin REQUIRED COMPONENTS rospy std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs)
+find_package(catkin REQUIRED COMPONENTS message_generation rospy std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs)
 catkin_python_setup()
-catkin_package(CATKIN_DEPENDS rospy std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs)
+# The traffic manager's services (mailbot_service serves them): defined here, with their client,
+# because mailbot_service already depends on this package for maps and A*.
+add_service_files(FILES Reserve.srv Release.srv)
+generate_messages(DEPENDENCIES std_msgs)
+catkin_package(CATKIN_DEPENDS message_runtime rospy std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs)
 catkin_install_python(PROGRAMS nodes/battery_translator nodes/hazard_translator nodes/sensor_node nodes/navigator nodes/map_markers nodes/check_map
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # maps/ is the repository's root folder, linked from here so that $(find mailbot_perception)/maps finds it

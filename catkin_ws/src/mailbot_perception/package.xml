@@ -6,6 +6,8 @@
   <maintainer email="team@mailbot.invalid">mailbot team</maintainer>
   <license>BSD</license>
   <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>message_generation</build_depend>  <!-- srv/: the traffic manager's Reserve, Release -->
+  <exec_depend>message_runtime</exec_depend>
   <depend>rospy</depend>
   <exec_depend>mailbot_common</exec_depend>  <!-- the node shell; the share lookup of maps, programs, launch files -->
   <depend>std_msgs</depend>

@@ -11,7 +11,7 @@
   <depend>rospy</depend>
   <depend>std_msgs</depend>
   <exec_depend>message_runtime</exec_depend>
-  <exec_depend>rosgraph</exec_depend>             <!-- the node reads its ROS_HOME default -->
+  <exec_depend>rosgraph</exec_depend>             <!-- the master: where each robot's reasoner answers -->
   <exec_depend>mailbot_common</exec_depend>      <!-- the node shell -->
   <exec_depend>jasonpy</exec_depend>             <!-- the messages to the robots (wire, Message) -->
   <exec_depend>mailbot_agent</exec_depend>       <!-- the outbox progress protocol -->

@@ -68,7 +68,7 @@ def test_two_navigators_wait_are_granted_and_a_deadlock_is_broken(rospy_node, no
 
 
 def test_a_bad_reservation_is_refused_with_the_reason_and_the_manager_goes_on(rospy_node, nodes, wait):
-    from mailbot_service.srv import Reserve
+    from mailbot_perception.srv import Reserve
     ns = "/t" + uuid.uuid4().hex[:8]
     tm = nodes.run("rosrun", "mailbot_service", "traffic_manager", f"__ns:={ns}", name="traffic_manager")
     rospy_node.wait_for_service(f"{ns}/traffic_manager/reserve", timeout=30)

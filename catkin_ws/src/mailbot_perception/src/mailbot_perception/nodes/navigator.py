@@ -30,8 +30,7 @@ class TrafficClient:
     """The gate's question as a call of the manager's `reserve` service; unreachable, the robot waits."""
 
     def __init__(self, manager: str, robot: str) -> None:
-        # imported here: only a fleet needs mailbot_service, and it is built after this package
-        from mailbot_service.srv import Reserve
+        from mailbot_perception.srv import Reserve
         self.robot = robot
         self.name = manager.rstrip("/") + "/reserve"
         self.proxy = rospy.ServiceProxy(self.name, Reserve)

@@ -20,7 +20,7 @@ from std_msgs.msg import String
 
 from mailbot_common.node_main import run_node
 from mailbot_perception.maps import MapError, default_map_path, load_map
-from mailbot_service.srv import Release, ReleaseResponse, Reserve, ReserveResponse
+from mailbot_perception.srv import Release, ReleaseResponse, Reserve, ReserveResponse
 from mailbot_service.traffic import TrafficError, TrafficManager
 
 
