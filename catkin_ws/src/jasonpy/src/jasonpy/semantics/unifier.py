@@ -5,7 +5,7 @@ import logging
 import math
 from typing import Dict, Iterator, Optional
 
-from ..syntax.terms import (AnnVar, Arith, Cons, Log, NIL, Num, OpNode, PlanTerm, Rel, Str, Struct, Term,
+from ..syntax.terms import (AnnTail, AnnVar, Arith, Cons, Log, NIL, Num, OpNode, PlanTerm, Rel, Str, Struct, Term,
                             Var, compare, fresh_var, list_items)
 
 Unifier = Dict[str, Term]
@@ -139,6 +139,8 @@ def _unify_operands(a: OpNode, b: OpNode, u: Unifier) -> bool:
 
 def annots_subset(aa, ba, u: Unifier) -> bool:
     """Deterministic subset test (first matching annotation for each)."""
+    if type(aa[-1]) is AnnTail or (ba and type(ba[-1]) is AnnTail):
+        return _annots_subset_tail(aa, ba, u)
     for x in aa:
         if x.is_ground() and type(x) is Struct:
             if x in ba:
@@ -155,6 +157,67 @@ def annots_subset(aa, ba, u: Unifier) -> bool:
     return True
 
 
+def _split_tail(annots):
+    if annots and type(annots[-1]) is AnnTail:
+        return list(annots[:-1]), Var(annots[-1].name)
+    return list(annots), None
+
+
+def _annots_subset_tail(aa, ba, u: Unifier) -> bool:
+    """Jason's Pred.hasSubsetAnnot when a tail is involved: each of a's annotations consumes the
+    first of b's it unifies with; one b lacks goes to b's tail; a's tail gets what b has left."""
+    items, a_tail = _split_tail(aa)
+    rest, b_tail = _split_tail(ba)
+    extra = []
+    b_tail_kept = b_tail is not None
+    for x in items:
+        for k, y in enumerate(rest):
+            u2 = dict(u)
+            if unify(x, y, u2):
+                u.clear()
+                u.update(u2)
+                if k == len(rest) - 1:
+                    # Jason's ListTermImpl iterator drops the tail with the last element it removes
+                    b_tail_kept = False
+                del rest[k]
+                break
+        else:
+            if b_tail is None:
+                return False
+            extra.append(capply(x, u))
+    if extra and not unify(b_tail, _annot_list(extra, NIL), u):
+        return False
+    if a_tail is not None:
+        return unify(a_tail, _annot_list(rest, b_tail if b_tail_kept else NIL), u)
+    return True
+
+
+def _annot_list(items, tail):
+    out = tail
+    for x in reversed(items):
+        out = Cons(x, out)
+    return out
+
+
+def _annots_gen_tail(items, i, rest, a_tail, u):
+    """Backtracking version of _annots_subset_tail for queries (b, a belief, has no tail)."""
+    if i == len(items):
+        if a_tail is None:
+            yield u
+            return
+        u2 = dict(u)
+        if unify(a_tail, _annot_list(rest, NIL), u2):
+            yield u2
+        return
+    x = items[i]
+    for k, y in enumerate(rest):
+        u2 = dict(u)
+        if unify(x, y, u2):
+            yield from _annots_gen_tail(items, i + 1, rest[:k] + rest[k + 1:], a_tail, u2)
+            if type(x) is Struct and x.is_ground():
+                return
+
+
 def unify_gen(a: Struct, b: Struct, u: Unifier) -> Iterator[Unifier]:
     """All unifiers of literal a with literal b, backtracking over a's annotations (queries)."""
     if not a.annots:
@@ -168,6 +231,14 @@ def unify_gen(a: Struct, b: Struct, u: Unifier) -> Iterator[Unifier]:
     for x, y in zip(a.args, b.args):
         if not unify(x, y, u2):
             return
+    if type(a.annots[-1]) is AnnTail or (b.annots and type(b.annots[-1]) is AnnTail):
+        if b.annots and type(b.annots[-1]) is AnnTail:
+            if annots_subset(a.annots, b.annots, u2):
+                yield u2
+            return
+        items, a_tail = _split_tail(a.annots)
+        yield from _annots_gen_tail(items, 0, list(b.annots), a_tail, u2)
+        return
     yield from _annots_gen(a.annots, 0, b.annots, u2)
 
 
@@ -208,8 +279,7 @@ def capply(t: Term, u: Unifier) -> Term:
                 return evaluate_func(t.functor, f, args)
         annots = t.annots
         if annots and not all(a.is_ground() for a in annots):
-            from ..syntax.terms import merge_annots
-            annots = merge_annots((), [capply(a, u) for a in annots])
+            annots = capply_annots(annots, u)
         return Struct(t.functor, args, annots, t.neg)
     if tt is Cons:
         items = []
@@ -233,13 +303,28 @@ def capply(t: Term, u: Unifier) -> Term:
     if tt is Rel or tt is Log:
         return t.map(capply, u)
     if tt is AnnVar:
-        annots = tuple(capply(x, u) for x in t.annots)
+        annots = capply_annots(t.annots, u)
         v = u.get(t.name)
         if v is not None:
             v = capply(v, u)
             return v.add_annots(annots) if type(v) is Struct else v
         return AnnVar(t.name, annots)
     return t
+
+
+def capply_annots(annots, u: Unifier):
+    """Annotations with u applied, sorted; a bound tail is spread into them (Jason's Pred.capply)."""
+    from ..syntax.terms import merge_annots
+    items, tail = _split_tail(annots)
+    out = [capply(a, u) for a in items]
+    if tail is not None:
+        v = deref(tail, u)
+        while type(v) is Cons:
+            out.append(capply(v.head, u))
+            v = deref(v.tail, u)
+        if type(v) is Var:
+            out.append(AnnTail(v.name))
+    return merge_annots((), out)
 
 
 def evaluate_func(name, f, args) -> Term:
@@ -311,6 +396,8 @@ def rename_vars(t: Term, mapping: Dict[str, Var]) -> Term:
     if tt is AnnVar:
         return AnnVar(rename_vars(Var(t.name), mapping).name,
                       tuple(rename_vars(a, mapping) for a in t.annots))
+    if tt is AnnTail:
+        return AnnTail(rename_vars(Var(t.name), mapping).name)
     return t
 
 
@@ -331,6 +418,8 @@ def var_occurrences(t: Term) -> Iterator[str]:
         yield t.name
         for a in t.annots:
             yield from var_occurrences(a)
+    elif tt is AnnTail:
+        yield t.name
     elif tt in (Arith, Rel, Log):
         yield from var_occurrences(t.a)
         if t.b is not None:

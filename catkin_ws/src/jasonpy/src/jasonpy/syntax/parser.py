@@ -10,7 +10,7 @@ from .lexer import AslSyntaxError, Token, error_at, tokenize
 from .plans import (ACHIEVE, ACHIEVE_NF, ACTION, ADD_BEL, ADD_BEL_BEGIN, ADD_BEL_END, ADD_BEL_NF,
                     BodyStep, CONSTRAINT, DEL_ADD_BEL, DEL_BEL, DEL_BEL_NF, FOR, IF, INTERNAL, Plan,
                     Program, Rule, TEST, Trigger, VAR_STEP, WHILE)
-from .terms import (AnnVar, Arith, Cons, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term, Var, merge_annots)
+from .terms import (AnnTail, AnnVar, Arith, Cons, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term, Var, merge_annots)
 
 _anon = itertools.count(1)
 _REL_OPS = ("==", "\\==", "=..", "=", "<=", ">=", "<", ">")
@@ -430,13 +430,19 @@ class Parser:
         """`[a, b(X)]` after a literal or a variable (sorted, duplicates merged)."""
         self.next()
         annots: Tuple[Term, ...] = ()
-        if not self.is_op("]"):
-            al = [self.and_expr()]
+        al = []
+        if not self.is_op("]") and not self.is_op("|"):
+            al.append(self.and_expr())
             while self.is_op(","):
                 self.next()
                 al.append(self.and_expr())
-            if self.is_op("|"):
-                raise self.err(self.peek(), "annotation tails are not supported")
+        if self.is_op("|"):
+            self.next()
+            t = self.next()
+            if t.kind != "var":
+                raise self.err(t, f"the tail of annotations must be a variable, not {self.describe(t)}")
+            al.append(AnnTail(f"_{next(_anon)}" if t.text == "_" else t.text))
+        if al:
             annots = merge_annots((), al)
         self.expect("]")
         return annots

@@ -59,6 +59,29 @@ class AnnVar(Term):
         return False
 
 
+class AnnTail(Term):
+    """The tail variable of an annotation list, `T` in `p[a|T]`: always the last annotation, it
+    stands for the annotations the other side has beyond the listed ones (Jason's Pred tail)."""
+    __slots__ = ("name",)
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+
+    def __eq__(self, other) -> bool:
+        return type(other) is AnnTail and other.name == self.name
+
+    def __hash__(self) -> int:
+        return hash(("|", self.name))
+
+    def __repr__(self) -> str:
+        return "|" + self.name
+
+    __str__ = __repr__
+
+    def is_ground(self) -> bool:
+        return False
+
+
 _fresh = itertools.count(1)
 
 
@@ -402,6 +425,9 @@ def _write(t: Term, out: list) -> None:
             out.append("[")
             first = True
             for a in t.annots:
+                if type(a) is AnnTail:
+                    out.append("|" + a.name)
+                    break
                 if not first:
                     out.append(",")
                 first = False
@@ -524,7 +550,13 @@ def compare(a: Term, b: Term) -> int:
 def merge_annots(existing: Tuple[Term, ...], extra: Iterable[Term]) -> Tuple[Term, ...]:
     """Sorted set union, as Jason's addAnnot keeps annotations."""
     out = list(existing)
+    # a tail (`p[a|T]`) stays last, whatever the order of the others
+    tail = out.pop() if out and type(out[-1]) is AnnTail else None
     for x in extra:
+        if type(x) is AnnTail:
+            if tail is None:
+                tail = x
+            continue
         lo, hi = 0, len(out)
         while lo < hi:
             mid = (lo + hi) // 2
@@ -538,4 +570,6 @@ def merge_annots(existing: Tuple[Term, ...], extra: Iterable[Term]) -> Tuple[Ter
                 break
         if lo >= 0:
             out.insert(lo, x)
+    if tail is not None:
+        out.append(tail)
     return tuple(out)

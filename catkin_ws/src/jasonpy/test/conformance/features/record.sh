@@ -10,7 +10,8 @@ if [ ! -x "$oracle" ]; then
 fi
 for n in "$@"; do
   n=$(basename "${n%.asl}")
-  [ -f "$n.percepts" ] || yes '' | head -"${CYCLES:-40}" > "$n.percepts"
+  # not `yes | head`: under pipefail yes's SIGPIPE would end the script, silently
+  [ -f "$n.percepts" ] || printf '\n%.0s' $(seq "${CYCLES:-40}") > "$n.percepts"
   [ -f "$n.inbox" ] || : > "$n.inbox"
   timeout 120 "$oracle" "$n.asl" "$n.percepts" --inbox "$n.inbox" --agent-name 0 > "$n.trace"
   echo "$n: $(wc -l < "$n.trace") trace lines"
