@@ -149,6 +149,8 @@ class Circumstance:
         self.SE: Optional[Event] = None
         self.SI: Optional[Intention] = None
         self._intention_ids = itertools.count(1)
+        # the agent's goal_states.GoalStates when its plans have meta events (^!g), else None
+        self.goals = None
 
     def new_intention(self) -> Intention:
         return Intention(next(self._intention_ids))
@@ -158,6 +160,17 @@ class Circumstance:
             self.AE = ev
         else:
             self.E.append(ev)
+        if self.goals is not None and ev.trigger.op == "+" and ev.trigger.kind:
+            self.goals.changed(ev.trigger.lit, "!", "pending")
+
+    def insert_meta_event(self, ev: Event) -> None:
+        """At the front of E, after the meta events already there (Jason's insertMetaEvent)."""
+        pos = 0
+        for e in self.E:
+            if e.trigger.op != "^":
+                break
+            pos += 1
+        self.E.insert(pos, ev)
 
     def add_running(self, i: Intention) -> None:
         if i.atomic_count > 0:

@@ -16,6 +16,7 @@ from ..syntax.terms import (list_items, Log, NIL, ObjTerm, PlanTerm, Rel, SOURCE
                             Struct, Term, Var, make_list, source)
 from .belief_base import BeliefBase
 from .circumstance import ActionExec, Circumstance, Event, IntendedMeans, Intention, Option
+from .goal_states import GoalStates, failure_reason
 from .java_order import bucket, capacity
 from .logic import first, solve
 from .message import Message, MessageError, nested_source, parse_message
@@ -114,6 +115,8 @@ class Agent:
                 p.label = p.label.add_annots(url)  # Jason: url("file.asl") on a file's plans
         for p in _kqml_program.plans:
             self.pl.add(Plan(p.label, p.trigger, p.context, p.body, "kqml", p.line, p.src_line))
+        for p in program.plans:
+            self.plan_added(p)
         for b in reversed(program.beliefs):
             if isinstance(b, Rule):
                 self.bb.add_rule(b)
@@ -123,6 +126,11 @@ class Agent:
         for g in program.goals:
             lit = g if g.has_source() else g.add_annots([SOURCE_SELF])
             self.C.add_event(Event(Trigger("+", "!", lit)))
+
+    def plan_added(self, plan: Plan) -> None:
+        """A `^` plan turns goal meta events on, for good (Jason's GoalListenerForMetaEvents)."""
+        if plan.trigger.op == "^" and self.C.goals is None:
+            self.C.goals = GoalStates(self)
 
     # -- customisation points (Jason's Agent) ---------------------------------------------------
     # With `@label[priority(N)]` plans these select by priority (semantics/priorities.py).
@@ -268,6 +276,8 @@ class Agent:
     def deliberate(self) -> None:
         self._check_timers()
         C = self.C
+        if C.goals is not None:
+            C.goals.flush()
         while True:
             if C.AI is not None:
                 return
@@ -322,10 +332,21 @@ class Agent:
         """applyRelApplPlRule2; True when another event should be selected in this cycle."""
         t = ev.trigger
         C = self.C
+        if t.op == "^":
+            return True  # a meta event no plan takes is dropped
         if t.is_goal:
             msg = f"Found a goal for which there is no {kind} plan: {t}"
             if t.is_addition:
                 fe = self.find_event_for_failure(ev.intention, t, on_stack=False)
+                if C.goals is not None:
+                    C.goals.changed(t.lit, t.kind, "failed", Struct(f"no_{kind}_plan"))
+                    if fe is not None:
+                        C.goals.changed(t.lit, t.kind, "executing", Struct("has_failure_plan"))
+                    else:
+                        C.goals.finished(t, None)
+                        if ev.intention is not None:
+                            for im in reversed(ev.intention.stack):
+                                C.goals.finished(im.trigger, "failed")
                 if fe is not None:
                     fe.trigger = Trigger(fe.trigger.op, fe.trigger.kind,
                                          fe.trigger.lit.add_annots(error_annots("no_" + kind, msg)))
@@ -345,6 +366,8 @@ class Agent:
     def add_im(self, ev: Event, opt: Option) -> None:
         im = IntendedMeans(opt, Trigger(ev.trigger.op, ev.trigger.kind, capply(ev.trigger.lit, opt.unif)))
         C = self.C
+        if C.goals is not None and ev.trigger.op == "+" and ev.trigger.kind == "!":
+            C.goals.changed(ev.trigger.lit, "!", "executing")
         if ev.intention is None:
             i = C.new_intention()
             i.push(im)
@@ -358,6 +381,8 @@ class Agent:
                 a, b = top.trigger.lit, im.trigger.lit
                 if type(a) is Struct and type(b) is Struct and a.functor == b.functor \
                         and len(a.args) == len(b.args):
+                    if C.goals is not None:
+                        C.goals.finished(top.trigger, "achieved")
                     i.pop()
         i.push(im)
         C.add_running(i)
@@ -381,6 +406,10 @@ class Agent:
         if a is not None:
             C.A = None
             C.PA[a.intention.id] = a
+            if C.goals is not None:
+                top = a.intention.peek()
+                if top is not None and top.trigger.op == "+" and top.trigger.kind:
+                    C.goals.changed(top.trigger.lit, top.trigger.kind, "waiting", Struct("action", (a.term,)))
             if a.intention.atomic_count > 0:
                 # Jason's atomicIntSuspended: no event and no other intention until the feedback
                 C.AI = a.intention
@@ -400,6 +429,10 @@ class Agent:
             if a.result:
                 self.remove_action_requeue(i)
                 self.clr_int(i)
+                if C.goals is not None:
+                    why = Struct("action_executed", (a.term,))
+                    for im in reversed(i.stack):
+                        C.goals.changed(im.trigger.lit, im.trigger.kind, "executing", why)
             else:
                 annots = error_annots("action_failed", str(a.reason or ""))
                 self.generate_goal_deletion(i, annots)
@@ -625,6 +658,8 @@ class Agent:
             if im.steps:
                 return
             top = i.pop()
+            if C.goals is not None and top.trigger.kind and top.trigger.op != "^":
+                C.goals.finished(top.trigger, "achieved")
             top_lit = capply(top.trigger.lit, top.unif)
             if top.trigger.kind and top.trigger.op == "-" and i.stack:
                 im = i.peek()
@@ -684,6 +719,8 @@ class Agent:
         relevant = fe is not None
         if fe is None:
             fe = Event(im.trigger, i)
+        if self.C.goals is not None and fe.trigger.kind:
+            self.C.goals.failed(i, im, failure_reason(annots), relevant)
         cur = im.current()
         extra = list(annots or error_annots("unknown", ""))
         if cur is not None:

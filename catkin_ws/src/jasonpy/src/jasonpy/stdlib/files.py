@@ -32,7 +32,7 @@ def include(ag, args, u):
     url = (Str(path.name),)
     for p in prog.plans:
         try:
-            ag.pl.add(p)
+            ag.plan_added(ag.pl.add(p))
         except ValueError as e:
             raise IAError(f".include: {e}")
         from ..syntax.terms import Struct

@@ -30,7 +30,7 @@ def add_plan(ag, args, u):
     items = list_items(args[0])
     for t in (items if items is not None else [args[0]]):
         try:
-            ag.pl.add(_to_plan(t, src), end=end, src=Struct("source", (src,)))
+            ag.plan_added(ag.pl.add(_to_plan(t, src), end=end, src=Struct("source", (src,))))
         except ValueError as e:
             raise IAError(f".add_plan: {e}")
     return True

@@ -165,8 +165,6 @@ class Parser:
         t = self.next()
         if t.kind != "op" or t.text not in "+-^":
             raise self.err(t, f"expected a triggering event but found {self.describe(t)}")
-        if t.text == "^":
-            raise self.err(t, "meta events (^) are not supported")
         kind = ""
         if self.is_op("!"):
             self.next()
