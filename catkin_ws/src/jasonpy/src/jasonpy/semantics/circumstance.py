@@ -77,7 +77,7 @@ _ids = itertools.count(1)
 
 
 class Intention:
-    __slots__ = ("id", "stack", "atomic_count", "suspended")
+    __slots__ = ("id", "stack", "atomic_count", "suspended", "suspended_ia", "wait_reason")
 
     def __init__(self, id: Optional[int] = None) -> None:
         # ids count per agent (Circumstance.new_intention), as Jason's do per run: 1, 2, ...
@@ -85,6 +85,9 @@ class Intention:
         self.stack: List[IntendedMeans] = []
         self.atomic_count = 0
         self.suspended = False
+        # suspended by .suspend while it waited (in PI): it stays suspended when the wait ends
+        self.suspended_ia = False
+        self.wait_reason = None  # what a goal meta event says it waits for
 
     def push(self, im: IntendedMeans) -> None:
         self.stack.append(im)

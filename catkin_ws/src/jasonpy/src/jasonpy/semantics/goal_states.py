@@ -57,6 +57,19 @@ class GoalStates:
                 if other is not im:
                     self.finished(other.trigger, "failed")
 
+    def dropped(self, i) -> None:
+        """Jason's intentionDropped: every goal of i ends, dropped."""
+        for im in reversed(i.stack):
+            t = im.trigger
+            if t.op == "+" and t.kind:
+                self.finished(t, "dropped")
+
+    def top(self, i, state: str, reason: Optional[Term] = None) -> None:
+        """intentionWaiting / intentionResumed / intentionExecuting: about i's top goal only."""
+        im = i.peek()
+        if im is not None and im.trigger.op == "+" and im.trigger.kind:
+            self.changed(im.trigger.lit, im.trigger.kind, state, reason)
+
     def flush(self) -> None:
         """Run at the beginning of deliberation: the noted changes become meta events."""
         if not self.pending:

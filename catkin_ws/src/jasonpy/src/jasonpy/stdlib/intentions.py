@@ -11,6 +11,8 @@ from ..syntax.terms import Num, PlanTerm, Struct
 from . import internal_action
 
 log = logging.getLogger("jasonpy")
+_SUSPEND_IA = Struct("suspend_ia")
+_RESUME_IA = Struct("resume_ia")
 
 
 def _goal_matches(pattern, lit) -> bool:
@@ -56,16 +58,24 @@ def desire(ag, args, u):
 
 def _drop_intention(ag, i) -> None:
     C = ag.C
-    C.drop_running(i)
-    if C.SI is i:
-        C.SI = None
-        i.stack.clear()
-    C.PA.pop(i.id, None)
-    for k in [k for k, v in C.PI.items() if v is i]:
-        del C.PI[k]
+    # Jason's Circumstance.dropIntention: one "dropped" per place the intention leaves
+    drops = sum(1 for e in C.E if e.intention is i)
     C.E = type(C.E)(e for e in C.E if e.intention is not i)
     if C.AE is not None and C.AE.intention is i:
         C.AE = None
+        drops += 1
+    drops += C.PA.pop(i.id, None) is not None
+    drops += C.drop_running(i)
+    if C.SI is i:
+        C.SI = None
+        i.stack.clear()
+    keys = [k for k, v in C.PI.items() if v is i]
+    for k in keys:
+        del C.PI[k]
+    drops += bool(keys)
+    if C.goals is not None:
+        for _ in range(drops):
+            C.goals.dropped(i)
 
 
 @internal_action(".drop_intention")
@@ -178,14 +188,28 @@ def suspend(ag, args, u):
     if not args:
         i = C.SI
         C.PI[f"suspended-{i.id}"] = i
+        if C.goals is not None:
+            C.goals.top(i, "suspended", _SUSPEND_IA)
         i.peek().remove_current()
         raise SuspendIntention()
     pat = args[0]
+    for k, i in list(C.PI.items()):
+        # waiting (.wait, an ask): it stays where it is, and stays suspended once the wait ends
+        if not k.startswith("suspended-") and _has_goal(i, pat):
+            i.suspended_ia = True
+            if C.goals is not None:
+                C.goals.changed(pat, "!", "suspended", _SUSPEND_IA)
     for i in list(C.I):
-        if any(_im_goal(im) is not None and _goal_matches(pat, _im_goal(im)) for im in i):
+        if _has_goal(i, pat):
             C.drop_running(i)
             C.PI[f"suspended-{i.id}"] = i
+            if C.goals is not None:
+                C.goals.top(i, "suspended", _SUSPEND_IA)
     return True
+
+
+def _has_goal(i, pat) -> bool:
+    return any(_im_goal(im) is not None and _goal_matches(pat, _im_goal(im)) for im in i)
 
 
 @internal_action(".resume")
@@ -193,10 +217,19 @@ def resume(ag, args, u):
     C = ag.C
     pat = args[0]
     for k, i in list(C.PI.items()):
-        if k.startswith("suspended-") and any(
-                _im_goal(im) is not None and _goal_matches(pat, _im_goal(im)) for im in i):
+        if k.startswith("suspended-") and _has_goal(i, pat):
+            i.suspended_ia = False
+            if C.goals is not None:
+                C.goals.top(i, "resumed", _RESUME_IA)
             del C.PI[k]
             C.add_running(i)
+            if C.goals is not None:
+                C.goals.top(i, "executing")
+        elif i.suspended_ia and _has_goal(i, pat):
+            i.suspended_ia = False  # still waiting: only no longer suspended
+            if C.goals is not None:
+                C.goals.top(i, "resumed", _RESUME_IA)
+                C.goals.top(i, "waiting", i.wait_reason)
     return True
 
 
@@ -225,6 +258,12 @@ def wait(ag, args, u):
             return True
     key = f"wait-{i.id}-{ag.cycle}"
     C.PI[key] = i
+    if C.goals is not None:
+        # Jason's pending reason: wait(IntentionId)[what is waited for]
+        what = cond.trigger.lit if isinstance(cond, PlanTerm) and getattr(cond, "trigger", None) is not None \
+            else cond if cond is not None else Struct("time", (Num(int(timeout * 1000)),))
+        i.wait_reason = Struct("wait", (Num(i.id),), (what,))
+        C.goals.top(i, "waiting", i.wait_reason)
 
     def resume_now(k, ok=True):
         intention = C.PI.pop(k, None)
@@ -235,9 +274,17 @@ def wait(ag, args, u):
             u2 = dict(im.unif)
             if unify(elapsed, Num(int((ag.clock() - start) * 1000)), u2):
                 im.unif = u2
-        if ok:
+        if ok and intention.suspended_ia:
+            # Jason: back to PI under the suspension's key, until .resume
+            intention.peek().remove_current()
+            C.PI[f"suspended-{intention.id}"] = intention
+            if C.goals is not None:
+                C.goals.top(intention, "suspended", Struct(f"suspended-{intention.id}"))
+        elif ok:
             intention.peek().remove_current()
             C.add_running(intention)
+            if C.goals is not None:
+                C.goals.top(intention, "executing")
         else:
             ag.generate_goal_deletion(intention, error_annots("wait_timeout", "timeout in .wait"))
 
