@@ -711,7 +711,9 @@ class Agent:
             return Event(ft, i)
         return None
 
-    def generate_goal_deletion(self, i: Intention, annots, step: Optional[BodyStep] = None) -> bool:
+    def generate_goal_deletion(self, i: Intention, annots, step: Optional[BodyStep] = None,
+                               notify: bool = True) -> bool:
+        """The failure event of i's top goal; notify=False: the caller tells the goal listeners."""
         im = i.peek()
         if im is None:
             return False
@@ -719,7 +721,7 @@ class Agent:
         relevant = fe is not None
         if fe is None:
             fe = Event(im.trigger, i)
-        if self.C.goals is not None and fe.trigger.kind:
+        if notify and self.C.goals is not None and fe.trigger.kind:
             self.C.goals.failed(i, im, failure_reason(annots), relevant)
         cur = im.current()
         extra = list(annots or error_annots("unknown", ""))

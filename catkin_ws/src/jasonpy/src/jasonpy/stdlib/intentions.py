@@ -5,7 +5,7 @@ import logging
 
 from ..semantics.circumstance import Event
 from ..semantics.reasoning_cycle import IAError, SuspendIntention, error_annots
-from ..semantics.unifier import unify
+from ..semantics.unifier import capply, unify
 from ..syntax.plans import Trigger
 from ..syntax.terms import Num, PlanTerm, Struct
 from . import internal_action
@@ -13,6 +13,7 @@ from . import internal_action
 log = logging.getLogger("jasonpy")
 _SUSPEND_IA = Struct("suspend_ia")
 _RESUME_IA = Struct("resume_ia")
+_DROP_BY_FAIL_GOAL = Struct("drop_by_fail_goal")
 
 
 def _goal_matches(pattern, lit) -> bool:
@@ -137,9 +138,42 @@ def drop_all_events(ag, args, u):
     return True
 
 
+def _finish_goal_in_events(ag, pat, fail: bool) -> None:
+    """The goal only an event so far (`!g` not yet planned, `!!g`): Jason's dropInEvent."""
+    C = ag.C
+    goals = C.goals
+    for e in list(C.E) + ([C.AE] if C.AE is not None else []):
+        i = e.intention
+        if i is not None and _has_goal(i, pat):
+            continue  # the intention's own goal: done below, as for any intention
+        t = e.trigger
+        lit = capply(t.lit, i.peek().unif) if i is not None and i.stack else t.lit
+        if not (t.op == "+" and t.kind == "!" and unify(pat, lit, {})):
+            continue
+        if fail:
+            if goals is not None:
+                goals.changed(t.lit, "!", "failed", _DROP_BY_FAIL_GOAL)
+            e.trigger = Trigger("-", t.kind, t.lit)  # it stays in E, now a failure event
+            continue
+        if C.AE is e:
+            C.AE = None
+        else:
+            C.E.remove(e)
+        if goals is not None:
+            if i is not None:
+                goals.dropped(i)
+            goals.finished(t, "achieved")
+        if i is not None:
+            i.peek().remove_current()
+            ag.clr_int(i)
+            C.add_running(i)
+
+
 def _finish_goal(ag, pat, fail: bool):
     """Shared by .succeed_goal/.fail_goal: act on the first intention with a matching goal."""
     C = ag.C
+    _finish_goal_in_events(ag, pat, fail)
+    goals = C.goals
     for i in list(C.all_intentions()):
         ims = list(i)
         for depth, im in enumerate(ims):
@@ -149,17 +183,25 @@ def _finish_goal(ag, pat, fail: bool):
             if fail:
                 while i.peek() is not im:
                     i.pop()
-                ag.C.drop_running(i)
-                if C.SI is not i:
-                    ag.generate_goal_deletion(i, error_annots("fail_goal", ".fail_goal"))
-                else:
-                    ag.generate_goal_deletion(i, error_annots("fail_goal", ".fail_goal"))
+                was_running = ag.C.drop_running(i)
+                if goals is not None:
+                    goals.changed(im.trigger.lit, im.trigger.kind, "failed", _DROP_BY_FAIL_GOAL)
+                relevant = ag.generate_goal_deletion(i, error_annots("fail_goal", ".fail_goal"), notify=False)
+                if goals is not None:
+                    if not relevant:
+                        goals.finished(im.trigger, None)
+                    if was_running:  # Jason's dropRunningIntention: the goals below im end, dropped
+                        for below in reversed(i.stack[:-1]):
+                            if below.trigger.op == "+" and below.trigger.kind:
+                                goals.finished(below.trigger, "dropped")
+                if C.SI is i:
                     i.stack.clear()
-                    i.stack.extend([])
             else:
                 while i.peek() is not im:
                     i.pop()
                 i.pop()
+                if goals is not None:
+                    goals.finished(im.trigger, "achieved")
                 if i.stack and C.SI is not i:
                     # the running intention: its `!g` step goes when the action returns (Jason)
                     i.peek().remove_current()
