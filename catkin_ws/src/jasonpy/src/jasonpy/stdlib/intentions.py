@@ -111,16 +111,31 @@ def drop_desire(ag, args, u):
     return drop_intention(ag, args, u)
 
 
+def _dropped(C, intentions) -> None:
+    if C.goals is not None:
+        for i in intentions:
+            if i is not None:
+                C.goals.dropped(i)
+
+
 @internal_action(".drop_all_desires")
 def drop_all_desires(ag, args, u):
     C = ag.C
+    drop_all_intentions(ag, args, u)
+    # Jason's clearEvents(true): every event's intention is told it is dropped, goal events go
+    _dropped(C, [e.intention for e in C.E])
     C.E = type(C.E)(e for e in C.E if not (e.trigger.kind == "!" and e.trigger.op == "+"))
-    return drop_all_intentions(ag, args, u)
+    return True
 
 
 @internal_action(".drop_all_intentions")
 def drop_all_intentions(ag, args, u):
     C = ag.C
+    # in Jason's order: running, pending intentions, pending actions, internal events
+    _dropped(C, list(C.I))
+    _dropped(C, list(C.PI.values()))
+    _dropped(C, [a.intention for a in C.PA.values()])
+    _dropped(C, [e.intention for e in C.E] + ([C.AE.intention] if C.AE is not None else []))
     C.I.clear()
     C.AI = None
     C.PI.clear()
@@ -134,6 +149,7 @@ def drop_all_intentions(ag, args, u):
 
 @internal_action(".drop_all_events")
 def drop_all_events(ag, args, u):
+    _dropped(ag.C, [e.intention for e in ag.C.E])
     ag.C.E.clear()
     return True
 

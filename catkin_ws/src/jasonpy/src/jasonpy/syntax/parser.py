@@ -401,7 +401,7 @@ class Parser:
 
     def plan_term(self) -> Term:
         self.expect("{")
-        if self.is_op("@") or ((self.is_op("+") or self.is_op("-")) and
+        if self.is_op("@") or self.is_op("^") or ((self.is_op("+") or self.is_op("-")) and
                                not (self.peek(1).kind == "op" and self.glued()
                                     and self.peek(1).text in "<>+-")):
             if self.is_op("@"):
