@@ -789,7 +789,7 @@ class Agent:
         else:
             content = self._answer(m, im, content)
         del self.C.PI[m.in_reply_to]
-        self._resume_with(i, im, content)
+        self._resume_with(i, im, content, m.in_reply_to)
 
     def _answer(self, m: Message, im: IntendedMeans, content: Term) -> Term:
         """The reply's content as the asking .send binds it (Jason's applyProcMsg)."""
@@ -804,13 +804,15 @@ class Agent:
             content = make_list([nested_source(x, Struct(m.sender)) for x in items])
         return content
 
-    def _resume_with(self, i: Intention, im: IntendedMeans, content: Term) -> None:
+    def _resume_with(self, i: Intention, im: IntendedMeans, content: Term, mid: str = "") -> None:
         send = im.current().term
         im.remove_current()
         u2 = dict(im.unif)
         if unify(send.args[3], content, u2):
             im.unif = u2
             self.C.add_running(i)
+            if self.C.goals is not None:
+                self.C.goals.top(i, "executing", Struct("ask_answer", (Str(mid),)))
         else:
             i.stack[-1].steps.append(BodyStep(INTERNAL, send))
             self.generate_goal_deletion(i, error_annots("ask_failed", f"reply {content} does not unify"))

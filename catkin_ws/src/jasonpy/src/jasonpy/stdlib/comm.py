@@ -39,6 +39,8 @@ def send(ag, args, u):
     if sync:
         i = ag.C.SI
         ag.C.PI[mid] = i
+        if ag.C.goals is not None:
+            ag.C.goals.top(i, "waiting", Struct("waiting_ask"))
         if len(args) >= 5:
             if type(args[4]) is not Num:
                 raise IAError(f"the 5th argument of .send must be a timeout in ms, not {args[4]}",
@@ -106,3 +108,5 @@ def _ask_timed_out(ag, mid: str, to_list: bool) -> None:
     if unify(send.args[3], make_list(answers) if to_list else Struct("timeout"), u2):
         im.unif = u2
     ag.C.add_running(i)
+    if ag.C.goals is not None:
+        ag.C.goals.top(i, "executing", Struct("send_ask_msg_timeout"))
