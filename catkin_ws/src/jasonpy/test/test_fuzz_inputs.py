@@ -38,7 +38,9 @@ _garbage = st.sampled_from(["line(", "42", "Battery(low)", ")", "[a", "a]", "X",
 
 
 @settings(max_examples=60, deadline=None)
-@given(st.lists(_literals(), min_size=1, max_size=5), st.lists(_garbage, max_size=5), st.randoms())
+# one literal per functor and arguments: the same one twice with other annotations is a merge, not a loss
+@given(st.lists(_literals(), min_size=1, max_size=5, unique_by=lambda t: t.split("[")[0]),
+       st.lists(_garbage, max_size=5), st.randoms())
 def test_a_percept_line_keeps_every_valid_literal_and_drops_the_rest(valid, garbage, rnd):
     tokens = valid + garbage
     rnd.shuffle(tokens)

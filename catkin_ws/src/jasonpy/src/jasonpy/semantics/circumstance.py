@@ -163,8 +163,17 @@ class Circumstance:
             self.AE = ev
         else:
             self.E.append(ev)
-        if self.goals is not None and ev.trigger.op == "+" and ev.trigger.kind:
-            self.goals.changed(ev.trigger.lit, "!", "pending")
+
+    def watch_goals(self, goals) -> None:
+        """Goal meta events from now on: add_event also notes every new goal as pending."""
+        self.goals = goals
+        plain = self.add_event
+
+        def add_event(ev: Event) -> None:
+            plain(ev)
+            if ev.trigger.op == "+" and ev.trigger.kind:
+                goals.changed(ev.trigger.lit, "!", "pending")
+        self.add_event = add_event  # only this agent's, and only once it has ^ plans
 
     def insert_meta_event(self, ev: Event) -> None:
         """At the front of E, after the meta events already there (Jason's insertMetaEvent)."""

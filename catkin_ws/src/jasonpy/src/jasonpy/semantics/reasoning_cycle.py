@@ -130,7 +130,7 @@ class Agent:
     def plan_added(self, plan: Plan) -> None:
         """A `^` plan turns goal meta events on, for good (Jason's GoalListenerForMetaEvents)."""
         if plan.trigger.op == "^" and self.C.goals is None:
-            self.C.goals = GoalStates(self)
+            self.C.watch_goals(GoalStates(self))
 
     # -- customisation points (Jason's Agent) ---------------------------------------------------
     # With `@label[priority(N)]` plans these select by priority (semantics/priorities.py).

@@ -139,13 +139,14 @@ def _unify_operands(a: OpNode, b: OpNode, u: Unifier) -> bool:
 
 def annots_subset(aa, ba, u: Unifier) -> bool:
     """Deterministic subset test (first matching annotation for each)."""
-    if type(aa[-1]) is AnnTail or (ba and type(ba[-1]) is AnnTail):
-        return _annots_subset_tail(aa, ba, u)
+    # tails (`p[a|T]`) are looked for only off the common path: a non-ground annotation, or a miss
     for x in aa:
         if x.is_ground() and type(x) is Struct:
             if x in ba:
                 continue
-            return False
+            return type(ba[-1]) is AnnTail and _annots_subset_tail(aa, ba, u) if ba else False
+        if type(x) is AnnTail:
+            return _annots_subset_tail(aa, ba, u)
         for y in ba:
             u2 = dict(u)
             if unify(x, y, u2):
@@ -153,7 +154,7 @@ def annots_subset(aa, ba, u: Unifier) -> bool:
                 u.update(u2)
                 break
         else:
-            return False
+            return type(ba[-1]) is AnnTail and _annots_subset_tail(aa, ba, u) if ba else False
     return True
 
 
@@ -231,7 +232,7 @@ def unify_gen(a: Struct, b: Struct, u: Unifier) -> Iterator[Unifier]:
     for x, y in zip(a.args, b.args):
         if not unify(x, y, u2):
             return
-    if type(a.annots[-1]) is AnnTail or (b.annots and type(b.annots[-1]) is AnnTail):
+    if type(a.annots[-1]) is AnnTail:
         if b.annots and type(b.annots[-1]) is AnnTail:
             if annots_subset(a.annots, b.annots, u2):
                 yield u2

@@ -500,7 +500,8 @@ def _rank(t: Term) -> int:
         return 2
     if tt is Cons or t is NIL:
         return 3
-    return 4
+    # an annotation tail (`p[a|T]`) sorts after every annotation, so merges keep it last
+    return 4 if tt is not AnnTail else 9
 
 
 def compare(a: Term, b: Term) -> int:
@@ -550,13 +551,7 @@ def compare(a: Term, b: Term) -> int:
 def merge_annots(existing: Tuple[Term, ...], extra: Iterable[Term]) -> Tuple[Term, ...]:
     """Sorted set union, as Jason's addAnnot keeps annotations."""
     out = list(existing)
-    # a tail (`p[a|T]`) stays last, whatever the order of the others
-    tail = out.pop() if out and type(out[-1]) is AnnTail else None
     for x in extra:
-        if type(x) is AnnTail:
-            if tail is None:
-                tail = x
-            continue
         lo, hi = 0, len(out)
         while lo < hi:
             mid = (lo + hi) // 2
@@ -570,6 +565,4 @@ def merge_annots(existing: Tuple[Term, ...], extra: Iterable[Term]) -> Tuple[Ter
                 break
         if lo >= 0:
             out.insert(lo, x)
-    if tail is not None:
-        out.append(tail)
     return tuple(out)
