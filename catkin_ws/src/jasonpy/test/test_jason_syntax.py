@@ -96,6 +96,23 @@ CASES = [
     ('+!g(X) : X <- a.\n', True),
     ('+!g : .member(X, [1]) <- a.\n', True),
     ('+!g : .print(1) <- a.\n', True),
+    # annotation tails and goal meta events
+    ('+!g <- X = p[a|T].\n', True),
+    ('+!g <- X = p[|T].\n', True),
+    ('+!g <- X = p[|].\n', False),
+    ('+!g <- X = p[a|b].\n', False),
+    ('+!g <- X = p[a|_].\n', True),
+    ('+!g <- X = p[a|[b]].\n', True),
+    ('+!g[a|T] <- x.\n', True),
+    ('+b[source(S)|T] <- x.\n', True),
+    ('p(X)[k|T] :- q(X).\n', True),
+    ('^!g[state(S)] <- x.\n', True),
+    ('^!g[state(S)[reason(R)]] : S == failed <- x.\n', True),
+    ('^?g[state(S)] <- x.\n', True),
+    ('^b <- x.\n', True),
+    ('^+!g <- x.\n', False),
+    ('^!g.\n', True),
+    ('+!g <- .add_plan({ ^!h[state(S)] <- a }).\n', True),
 ]
 
 

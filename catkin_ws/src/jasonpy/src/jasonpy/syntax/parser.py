@@ -436,10 +436,20 @@ class Parser:
                 al.append(self.and_expr())
         if self.is_op("|"):
             self.next()
-            t = self.next()
-            if t.kind != "var":
-                raise self.err(t, f"the tail of annotations must be a variable, not {self.describe(t)}")
-            al.append(AnnTail(f"_{next(_anon)}" if t.text == "_" else t.text))
+            if self.is_op("["):
+                # Jason's grammar takes a list as the tail too: `p[a|[b|T]]` is `p[a,b|T]`
+                t = self.and_expr()
+                while type(t) is Cons:
+                    al.append(t.head)
+                    t = t.tail
+                if type(t) is Var:
+                    al.append(AnnTail(t.name))
+            else:
+                t = self.next()
+                if t.kind != "var":
+                    raise self.err(t, f"the tail of annotations must be a variable or a list, not "
+                                      f"{self.describe(t)}")
+                al.append(AnnTail(f"_{next(_anon)}" if t.text == "_" else t.text))
         if al:
             annots = merge_annots((), al)
         self.expect("]")
