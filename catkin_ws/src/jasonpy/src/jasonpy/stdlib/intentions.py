@@ -158,7 +158,8 @@ def _finish_goal_in_events(ag, pat, fail: bool) -> None:
     """The goal only an event so far (`!g` not yet planned, `!!g`): Jason's dropInEvent."""
     C = ag.C
     goals = C.goals
-    for e in list(C.E) + ([C.AE] if C.AE is not None else []):
+    pending = list(C.PE.values())
+    for e in list(C.E) + ([C.AE] if C.AE is not None else []) + pending:
         i = e.intention
         if i is not None and _has_goal(i, pat):
             continue  # the intention's own goal: done below, as for any intention
@@ -171,12 +172,13 @@ def _finish_goal_in_events(ag, pat, fail: bool) -> None:
                 goals.changed(t.lit, "!", "failed", _DROP_BY_FAIL_GOAL)
             e.trigger = Trigger("-", t.kind, t.lit)  # it stays in E, now a failure event
             continue
+        in_e = e in C.E
         if C.AE is e:
             C.AE = None
-        else:
-            C.E.remove(e)
+        elif in_e:
+            C.E.remove(e)  # a suspended one (in PE) stays there, as in Jason
         if goals is not None:
-            if i is not None:
+            if i is not None and (in_e or e is C.AE):
                 goals.dropped(i)
             goals.finished(t, "achieved")
         if i is not None:
@@ -263,7 +265,32 @@ def suspend(ag, args, u):
             C.PI[f"suspended-{i.id}"] = i
             if C.goals is not None:
                 C.goals.top(i, "suspended", _SUSPEND_IA)
+    _suspend_events(C, pat)
     return True
+
+
+def _event_is(e, pat) -> bool:
+    t = e.trigger
+    return t.op == "+" and t.kind == "!" and unify(pat, t.lit, {})
+
+
+def _suspend_events(C, pat) -> None:
+    """A goal still an event (not yet planned) waits in PE until .resume (Jason's addPendingEvent)."""
+    c = 0
+    for e in list(C.E) + ([C.AE] if C.AE is not None else []):
+        i = e.intention
+        if _event_is(e, pat) or (i is not None and _has_goal(i, pat)):
+            if C.AE is e:
+                C.AE = None
+            else:
+                C.E.remove(e)
+            C.PE[f"suspended-{e.trigger}{c}"] = e
+            c += 1
+            if i is not None:
+                i.suspended_ia = True
+            t = e.trigger
+            if C.goals is not None and t.op == "+" and t.kind:
+                C.goals.changed(t.lit, t.kind, "suspended", _SUSPEND_IA)
 
 
 def _has_goal(i, pat) -> bool:
@@ -288,6 +315,18 @@ def resume(ag, args, u):
             if C.goals is not None:
                 C.goals.top(i, "resumed", _RESUME_IA)
                 C.goals.top(i, "waiting", i.wait_reason)
+    for k, e in list(C.PE.items()):
+        i = e.intention
+        if k.startswith("suspended-") and (_event_is(e, pat) or (i is not None and _has_goal(i, pat))):
+            del C.PE[k]
+            if C.goals is not None:
+                if i is None:
+                    C.goals.changed(e.trigger.lit, e.trigger.kind, "resumed", _RESUME_IA)
+                else:
+                    C.goals.top(i, "resumed", _RESUME_IA)
+            C.add_event(e)
+            if i is not None:
+                i.suspended_ia = False
     return True
 
 
