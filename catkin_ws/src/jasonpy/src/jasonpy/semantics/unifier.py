@@ -200,25 +200,6 @@ def _annot_list(items, tail):
     return out
 
 
-def _annots_gen_tail(items, i, rest, a_tail, u):
-    """Backtracking version of _annots_subset_tail for queries (b, a belief, has no tail)."""
-    if i == len(items):
-        if a_tail is None:
-            yield u
-            return
-        u2 = dict(u)
-        if unify(a_tail, _annot_list(rest, NIL), u2):
-            yield u2
-        return
-    x = items[i]
-    for k, y in enumerate(rest):
-        u2 = dict(u)
-        if unify(x, y, u2):
-            yield from _annots_gen_tail(items, i + 1, rest[:k] + rest[k + 1:], a_tail, u2)
-            if type(x) is Struct and x.is_ground():
-                return
-
-
 def unify_gen(a: Struct, b: Struct, u: Unifier) -> Iterator[Unifier]:
     """All unifiers of literal a with literal b, backtracking over a's annotations (queries)."""
     if not a.annots:
@@ -233,12 +214,9 @@ def unify_gen(a: Struct, b: Struct, u: Unifier) -> Iterator[Unifier]:
         if not unify(x, y, u2):
             return
     if type(a.annots[-1]) is AnnTail:
-        if b.annots and type(b.annots[-1]) is AnnTail:
-            if annots_subset(a.annots, b.annots, u2):
-                yield u2
-            return
-        items, a_tail = _split_tail(a.annots)
-        yield from _annots_gen_tail(items, 0, list(b.annots), a_tail, u2)
+        # Jason does not backtrack over the annotations of a query with a tail (p[A|R])
+        if annots_subset(a.annots, b.annots, u2):
+            yield u2
         return
     yield from _annots_gen(a.annots, 0, b.annots, u2)
 
@@ -429,9 +407,9 @@ def var_occurrences(t: Term) -> Iterator[str]:
 
 def rel_holds(op: str, a: Term, b: Term) -> bool:
     if op == "==":
-        return a == b
+        return a == b or _equal_but_tails(a, b)
     if op == "\\==":
-        return a != b
+        return a != b and not _equal_but_tails(a, b)
     if type(a) is Num and type(b) is Num:
         x, y = a.val, b.val
         if op == "<":
@@ -451,12 +429,24 @@ def rel_holds(op: str, a: Term, b: Term) -> bool:
     return c >= 0
 
 
+def _equal_but_tails(a: Term, b: Term) -> bool:
+    """Jason's == does not look at annotation tails: `b[y|T] == b[y]` holds."""
+    if type(a) is not Struct or type(b) is not Struct:
+        return False
+    ta = bool(a.annots) and type(a.annots[-1]) is AnnTail
+    tb = bool(b.annots) and type(b.annots[-1]) is AnnTail
+    if not (ta or tb):
+        return False
+    return a.with_annots(tuple(_split_tail(a.annots)[0])) == b.with_annots(tuple(_split_tail(b.annots)[0]))
+
+
 def univ_list(t: Term) -> Optional[Term]:
     from ..syntax.terms import make_list
     if type(t) is Struct:
         # Jason prints a strongly negated functor with its `~` (an atom `~q`)
         functor = Struct("~" + t.functor if t.neg else t.functor)
-        return make_list([Struct("default"), functor, make_list(t.args), make_list(t.annots)])
+        items, tail = _split_tail(t.annots)
+        return make_list([Struct("default"), functor, make_list(t.args), make_list(items, tail or NIL)])
     if type(t) in (Num, Str):
         return make_list([t, NIL, NIL])
     return None
@@ -475,7 +465,16 @@ def univ_build(lst: Term) -> Optional[Term]:
         return None
     args = list_items(items[1])
     annots = list_items(items[2])
-    if args is None or annots is None:
+    if annots is None:  # a list with a tail variable: the annotations' tail (`p[a|T]`)
+        annots = []
+        t = items[2]
+        while type(t) is Cons:
+            annots.append(t.head)
+            t = t.tail
+        if type(t) is not Var:
+            return None
+        annots.append(AnnTail(t.name))
+    if args is None:
         return None
     f = items[0].functor
     if items[0].neg:  # `~r` written in the list
