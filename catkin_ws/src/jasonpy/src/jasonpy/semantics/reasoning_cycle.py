@@ -283,6 +283,9 @@ class Agent:
                 return
             ev = C.AE
             C.AE = None
+            if ev is not None and C.goals is not None and ev.intention is not None:
+                # Jason's removeAtomicEvent tells the listeners the intention was dropped
+                C.goals.dropped(ev.intention)
             if ev is None:
                 if not C.E:
                     return
