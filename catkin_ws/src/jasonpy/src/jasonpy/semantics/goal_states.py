@@ -57,6 +57,17 @@ class GoalStates:
                 if other is not im:
                     self.finished(other.trigger, "failed")
 
+    def no_plan(self, t: Trigger, kind: str, relevant: bool, i) -> None:
+        """generateGoalDeletionFromEvent's listeners: no relevant/applicable plan for goal t."""
+        self.changed(t.lit, t.kind, "failed", Struct(f"no_{kind}_plan"))
+        if relevant:
+            self.changed(t.lit, t.kind, "executing", Struct("has_failure_plan"))
+            return
+        self.finished(t, None)
+        if i is not None:
+            for im in reversed(i.stack):
+                self.finished(im.trigger, "failed")
+
     def dropped(self, i) -> None:
         """Jason's intentionDropped: every goal of i ends, dropped."""
         for im in reversed(i.stack):

@@ -342,14 +342,7 @@ class Agent:
             if t.is_addition:
                 fe = self.find_event_for_failure(ev.intention, t, on_stack=False)
                 if C.goals is not None:
-                    C.goals.changed(t.lit, t.kind, "failed", Struct(f"no_{kind}_plan"))
-                    if fe is not None:
-                        C.goals.changed(t.lit, t.kind, "executing", Struct("has_failure_plan"))
-                    else:
-                        C.goals.finished(t, None)
-                        if ev.intention is not None:
-                            for im in reversed(ev.intention.stack):
-                                C.goals.finished(im.trigger, "failed")
+                    C.goals.no_plan(t, kind, fe is not None, ev.intention)
                 if fe is not None:
                     fe.trigger = Trigger(fe.trigger.op, fe.trigger.kind,
                                          fe.trigger.lit.add_annots(error_annots("no_" + kind, msg)))
