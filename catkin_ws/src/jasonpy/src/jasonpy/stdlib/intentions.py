@@ -172,13 +172,13 @@ def _finish_goal_in_events(ag, pat, fail: bool) -> None:
                 goals.changed(t.lit, "!", "failed", _DROP_BY_FAIL_GOAL)
             e.trigger = Trigger("-", t.kind, t.lit)  # it stays in E, now a failure event
             continue
-        in_e = e in C.E
+        removed = C.AE is e or e in C.E  # a suspended one (in PE) stays there, as in Jason
         if C.AE is e:
             C.AE = None
-        elif in_e:
-            C.E.remove(e)  # a suspended one (in PE) stays there, as in Jason
+        elif removed:
+            C.E.remove(e)
         if goals is not None:
-            if i is not None and (in_e or e is C.AE):
+            if i is not None and removed:  # Jason's removeEvent tells the listeners
                 goals.dropped(i)
             goals.finished(t, "achieved")
         if i is not None:
@@ -358,7 +358,7 @@ def wait(ag, args, u):
     if C.goals is not None:
         # Jason's pending reason: wait(IntentionId)[what is waited for]
         what = cond.trigger.lit if isinstance(cond, PlanTerm) and getattr(cond, "trigger", None) is not None \
-            else cond if cond is not None else Struct("time", (Num(int(timeout * 1000)),))
+            else cond if cond is not None else Struct("time", (Num(int(round((timeout or 0) * 1000))),))
         i.wait_reason = Struct("wait", (Num(i.id),), (what,))
         C.goals.top(i, "waiting", i.wait_reason)
 
