@@ -77,7 +77,7 @@ _ids = itertools.count(1)
 
 
 class Intention:
-    __slots__ = ("id", "stack", "atomic_count", "suspended")
+    __slots__ = ("id", "stack", "atomic_count", "suspended", "suspended_ia", "wait_reason")
 
     def __init__(self, id: Optional[int] = None) -> None:
         # ids count per agent (Circumstance.new_intention), as Jason's do per run: 1, 2, ...
@@ -85,6 +85,9 @@ class Intention:
         self.stack: List[IntendedMeans] = []
         self.atomic_count = 0
         self.suspended = False
+        # suspended by .suspend while it waited (in PI): it stays suspended when the wait ends
+        self.suspended_ia = False
+        self.wait_reason = None  # what a goal meta event says it waits for
 
     def push(self, im: IntendedMeans) -> None:
         self.stack.append(im)
@@ -149,6 +152,8 @@ class Circumstance:
         self.SE: Optional[Event] = None
         self.SI: Optional[Intention] = None
         self._intention_ids = itertools.count(1)
+        # the agent's goal_states.GoalStates when its plans have meta events (^!g), else None
+        self.goals = None
 
     def new_intention(self) -> Intention:
         return Intention(next(self._intention_ids))
@@ -158,6 +163,26 @@ class Circumstance:
             self.AE = ev
         else:
             self.E.append(ev)
+
+    def watch_goals(self, goals) -> None:
+        """Goal meta events from now on: add_event also notes every new goal as pending."""
+        self.goals = goals
+        plain = self.add_event
+
+        def add_event(ev: Event) -> None:
+            plain(ev)
+            if ev.trigger.op == "+" and ev.trigger.kind:
+                goals.changed(ev.trigger.lit, "!", "pending")
+        self.add_event = add_event  # only this agent's, and only once it has ^ plans
+
+    def insert_meta_event(self, ev: Event) -> None:
+        """At the front of E, after the meta events already there (Jason's insertMetaEvent)."""
+        pos = 0
+        for e in self.E:
+            if e.trigger.op != "^":
+                break
+            pos += 1
+        self.E.insert(pos, ev)
 
     def add_running(self, i: Intention) -> None:
         if i.atomic_count > 0:

@@ -5,7 +5,7 @@ import logging
 import math
 from typing import Dict, Iterator, Optional
 
-from ..syntax.terms import (AnnVar, Arith, Cons, Log, NIL, Num, OpNode, PlanTerm, Rel, Str, Struct, Term,
+from ..syntax.terms import (AnnTail, AnnVar, Arith, Cons, Log, NIL, Num, OpNode, PlanTerm, Rel, Str, Struct, Term,
                             Var, compare, fresh_var, list_items)
 
 Unifier = Dict[str, Term]
@@ -139,11 +139,14 @@ def _unify_operands(a: OpNode, b: OpNode, u: Unifier) -> bool:
 
 def annots_subset(aa, ba, u: Unifier) -> bool:
     """Deterministic subset test (first matching annotation for each)."""
+    # tails (`p[a|T]`) are looked for only off the common path: a non-ground annotation, or a miss
     for x in aa:
         if x.is_ground() and type(x) is Struct:
             if x in ba:
                 continue
-            return False
+            return type(ba[-1]) is AnnTail and _annots_subset_tail(aa, ba, u) if ba else False
+        if type(x) is AnnTail:
+            return _annots_subset_tail(aa, ba, u)
         for y in ba:
             u2 = dict(u)
             if unify(x, y, u2):
@@ -151,8 +154,50 @@ def annots_subset(aa, ba, u: Unifier) -> bool:
                 u.update(u2)
                 break
         else:
-            return False
+            return type(ba[-1]) is AnnTail and _annots_subset_tail(aa, ba, u) if ba else False
     return True
+
+
+def _split_tail(annots):
+    if annots and type(annots[-1]) is AnnTail:
+        return list(annots[:-1]), Var(annots[-1].name)
+    return list(annots), None
+
+
+def _annots_subset_tail(aa, ba, u: Unifier) -> bool:
+    """Jason's Pred.hasSubsetAnnot when a tail is involved: each of a's annotations consumes the
+    first of b's it unifies with; one b lacks goes to b's tail; a's tail gets what b has left."""
+    items, a_tail = _split_tail(aa)
+    rest, b_tail = _split_tail(ba)
+    extra = []
+    b_tail_kept = b_tail is not None
+    for x in items:
+        for k, y in enumerate(rest):
+            u2 = dict(u)
+            if unify(x, y, u2):
+                u.clear()
+                u.update(u2)
+                if k == len(rest) - 1:
+                    # Jason's ListTermImpl iterator drops the tail with the last element it removes
+                    b_tail_kept = False
+                del rest[k]
+                break
+        else:
+            if b_tail is None:
+                return False
+            extra.append(capply(x, u))
+    if extra and not unify(b_tail, _annot_list(extra, NIL), u):
+        return False
+    if a_tail is not None:
+        return unify(a_tail, _annot_list(rest, b_tail if b_tail_kept else NIL), u)
+    return True
+
+
+def _annot_list(items, tail):
+    out = tail
+    for x in reversed(items):
+        out = Cons(x, out)
+    return out
 
 
 def unify_gen(a: Struct, b: Struct, u: Unifier) -> Iterator[Unifier]:
@@ -168,6 +213,11 @@ def unify_gen(a: Struct, b: Struct, u: Unifier) -> Iterator[Unifier]:
     for x, y in zip(a.args, b.args):
         if not unify(x, y, u2):
             return
+    if type(a.annots[-1]) is AnnTail:
+        # Jason does not backtrack over the annotations of a query with a tail (p[A|R])
+        if annots_subset(a.annots, b.annots, u2):
+            yield u2
+        return
     yield from _annots_gen(a.annots, 0, b.annots, u2)
 
 
@@ -208,8 +258,7 @@ def capply(t: Term, u: Unifier) -> Term:
                 return evaluate_func(t.functor, f, args)
         annots = t.annots
         if annots and not all(a.is_ground() for a in annots):
-            from ..syntax.terms import merge_annots
-            annots = merge_annots((), [capply(a, u) for a in annots])
+            annots = capply_annots(annots, u)
         return Struct(t.functor, args, annots, t.neg)
     if tt is Cons:
         items = []
@@ -233,13 +282,28 @@ def capply(t: Term, u: Unifier) -> Term:
     if tt is Rel or tt is Log:
         return t.map(capply, u)
     if tt is AnnVar:
-        annots = tuple(capply(x, u) for x in t.annots)
+        annots = capply_annots(t.annots, u)
         v = u.get(t.name)
         if v is not None:
             v = capply(v, u)
             return v.add_annots(annots) if type(v) is Struct else v
         return AnnVar(t.name, annots)
     return t
+
+
+def capply_annots(annots, u: Unifier):
+    """Annotations with u applied, sorted; a bound tail is spread into them (Jason's Pred.capply)."""
+    from ..syntax.terms import merge_annots
+    items, tail = _split_tail(annots)
+    out = [capply(a, u) for a in items]
+    if tail is not None:
+        v = deref(tail, u)
+        while type(v) is Cons:
+            out.append(capply(v.head, u))
+            v = deref(v.tail, u)
+        if type(v) is Var:
+            out.append(AnnTail(v.name))
+    return merge_annots((), out)
 
 
 def evaluate_func(name, f, args) -> Term:
@@ -311,6 +375,8 @@ def rename_vars(t: Term, mapping: Dict[str, Var]) -> Term:
     if tt is AnnVar:
         return AnnVar(rename_vars(Var(t.name), mapping).name,
                       tuple(rename_vars(a, mapping) for a in t.annots))
+    if tt is AnnTail:
+        return AnnTail(rename_vars(Var(t.name), mapping).name)
     return t
 
 
@@ -331,6 +397,8 @@ def var_occurrences(t: Term) -> Iterator[str]:
         yield t.name
         for a in t.annots:
             yield from var_occurrences(a)
+    elif tt is AnnTail:
+        yield t.name
     elif tt in (Arith, Rel, Log):
         yield from var_occurrences(t.a)
         if t.b is not None:
@@ -339,9 +407,9 @@ def var_occurrences(t: Term) -> Iterator[str]:
 
 def rel_holds(op: str, a: Term, b: Term) -> bool:
     if op == "==":
-        return a == b
+        return a == b or _equal_but_tails(a, b)
     if op == "\\==":
-        return a != b
+        return a != b and not _equal_but_tails(a, b)
     if type(a) is Num and type(b) is Num:
         x, y = a.val, b.val
         if op == "<":
@@ -361,12 +429,24 @@ def rel_holds(op: str, a: Term, b: Term) -> bool:
     return c >= 0
 
 
+def _equal_but_tails(a: Term, b: Term) -> bool:
+    """Jason's == does not look at annotation tails: `b[y|T] == b[y]` holds."""
+    if type(a) is not Struct or type(b) is not Struct:
+        return False
+    ta = bool(a.annots) and type(a.annots[-1]) is AnnTail
+    tb = bool(b.annots) and type(b.annots[-1]) is AnnTail
+    if not (ta or tb):
+        return False
+    return a.with_annots(tuple(_split_tail(a.annots)[0])) == b.with_annots(tuple(_split_tail(b.annots)[0]))
+
+
 def univ_list(t: Term) -> Optional[Term]:
     from ..syntax.terms import make_list
     if type(t) is Struct:
         # Jason prints a strongly negated functor with its `~` (an atom `~q`)
         functor = Struct("~" + t.functor if t.neg else t.functor)
-        return make_list([Struct("default"), functor, make_list(t.args), make_list(t.annots)])
+        items, tail = _split_tail(t.annots)
+        return make_list([Struct("default"), functor, make_list(t.args), make_list(items, tail or NIL)])
     if type(t) in (Num, Str):
         return make_list([t, NIL, NIL])
     return None
@@ -385,7 +465,16 @@ def univ_build(lst: Term) -> Optional[Term]:
         return None
     args = list_items(items[1])
     annots = list_items(items[2])
-    if args is None or annots is None:
+    if annots is None:  # a list with a tail variable: the annotations' tail (`p[a|T]`)
+        annots = []
+        t = items[2]
+        while type(t) is Cons:
+            annots.append(t.head)
+            t = t.tail
+        if type(t) is not Var:
+            return None
+        annots.append(AnnTail(t.name))
+    if args is None:
         return None
     f = items[0].functor
     if items[0].neg:  # `~r` written in the list

@@ -5,12 +5,15 @@ import logging
 
 from ..semantics.circumstance import Event
 from ..semantics.reasoning_cycle import IAError, SuspendIntention, error_annots
-from ..semantics.unifier import unify
+from ..semantics.unifier import capply, unify
 from ..syntax.plans import Trigger
 from ..syntax.terms import Num, PlanTerm, Struct
 from . import internal_action
 
 log = logging.getLogger("jasonpy")
+_SUSPEND_IA = Struct("suspend_ia")
+_RESUME_IA = Struct("resume_ia")
+_DROP_BY_FAIL_GOAL = Struct("drop_by_fail_goal")
 
 
 def _goal_matches(pattern, lit) -> bool:
@@ -56,16 +59,24 @@ def desire(ag, args, u):
 
 def _drop_intention(ag, i) -> None:
     C = ag.C
-    C.drop_running(i)
-    if C.SI is i:
-        C.SI = None
-        i.stack.clear()
-    C.PA.pop(i.id, None)
-    for k in [k for k, v in C.PI.items() if v is i]:
-        del C.PI[k]
+    # Jason's Circumstance.dropIntention: one "dropped" per place the intention leaves
+    drops = sum(1 for e in C.E if e.intention is i)
     C.E = type(C.E)(e for e in C.E if e.intention is not i)
     if C.AE is not None and C.AE.intention is i:
         C.AE = None
+        drops += 1
+    drops += C.PA.pop(i.id, None) is not None
+    drops += C.drop_running(i)
+    if C.SI is i:
+        C.SI = None
+        i.stack.clear()
+    keys = [k for k, v in C.PI.items() if v is i]
+    for k in keys:
+        del C.PI[k]
+    drops += bool(keys)
+    if C.goals is not None:
+        for _ in range(drops):
+            C.goals.dropped(i)
 
 
 @internal_action(".drop_intention")
@@ -100,16 +111,31 @@ def drop_desire(ag, args, u):
     return drop_intention(ag, args, u)
 
 
+def _dropped(C, intentions) -> None:
+    if C.goals is not None:
+        for i in intentions:
+            if i is not None:
+                C.goals.dropped(i)
+
+
 @internal_action(".drop_all_desires")
 def drop_all_desires(ag, args, u):
     C = ag.C
+    drop_all_intentions(ag, args, u)
+    # Jason's clearEvents(true): every event's intention is told it is dropped, goal events go
+    _dropped(C, [e.intention for e in C.E])
     C.E = type(C.E)(e for e in C.E if not (e.trigger.kind == "!" and e.trigger.op == "+"))
-    return drop_all_intentions(ag, args, u)
+    return True
 
 
 @internal_action(".drop_all_intentions")
 def drop_all_intentions(ag, args, u):
     C = ag.C
+    # in Jason's order: running, pending intentions, pending actions, internal events
+    _dropped(C, list(C.I))
+    _dropped(C, list(C.PI.values()))
+    _dropped(C, [a.intention for a in C.PA.values()])
+    _dropped(C, [e.intention for e in C.E] + ([C.AE.intention] if C.AE is not None else []))
     C.I.clear()
     C.AI = None
     C.PI.clear()
@@ -123,13 +149,49 @@ def drop_all_intentions(ag, args, u):
 
 @internal_action(".drop_all_events")
 def drop_all_events(ag, args, u):
+    _dropped(ag.C, [e.intention for e in ag.C.E])
     ag.C.E.clear()
     return True
+
+
+def _finish_goal_in_events(ag, pat, fail: bool) -> None:
+    """The goal only an event so far (`!g` not yet planned, `!!g`): Jason's dropInEvent."""
+    C = ag.C
+    goals = C.goals
+    pending = list(C.PE.values())
+    for e in list(C.E) + ([C.AE] if C.AE is not None else []) + pending:
+        i = e.intention
+        if i is not None and _has_goal(i, pat):
+            continue  # the intention's own goal: done below, as for any intention
+        t = e.trigger
+        lit = capply(t.lit, i.peek().unif) if i is not None and i.stack else t.lit
+        if not (t.op == "+" and t.kind == "!" and unify(pat, lit, {})):
+            continue
+        if fail:
+            if goals is not None:
+                goals.changed(t.lit, "!", "failed", _DROP_BY_FAIL_GOAL)
+            e.trigger = Trigger("-", t.kind, t.lit)  # it stays in E, now a failure event
+            continue
+        removed = C.AE is e or e in C.E  # a suspended one (in PE) stays there, as in Jason
+        if C.AE is e:
+            C.AE = None
+        elif removed:
+            C.E.remove(e)
+        if goals is not None:
+            if i is not None and removed:  # Jason's removeEvent tells the listeners
+                goals.dropped(i)
+            goals.finished(t, "achieved")
+        if i is not None:
+            i.peek().remove_current()
+            ag.clr_int(i)
+            C.add_running(i)
 
 
 def _finish_goal(ag, pat, fail: bool):
     """Shared by .succeed_goal/.fail_goal: act on the first intention with a matching goal."""
     C = ag.C
+    _finish_goal_in_events(ag, pat, fail)
+    goals = C.goals
     for i in list(C.all_intentions()):
         ims = list(i)
         for depth, im in enumerate(ims):
@@ -139,17 +201,25 @@ def _finish_goal(ag, pat, fail: bool):
             if fail:
                 while i.peek() is not im:
                     i.pop()
-                ag.C.drop_running(i)
-                if C.SI is not i:
-                    ag.generate_goal_deletion(i, error_annots("fail_goal", ".fail_goal"))
-                else:
-                    ag.generate_goal_deletion(i, error_annots("fail_goal", ".fail_goal"))
+                was_running = ag.C.drop_running(i)
+                if goals is not None:
+                    goals.changed(im.trigger.lit, im.trigger.kind, "failed", _DROP_BY_FAIL_GOAL)
+                relevant = ag.generate_goal_deletion(i, error_annots("fail_goal", ".fail_goal"), notify=False)
+                if goals is not None:
+                    if not relevant:
+                        goals.finished(im.trigger, None)
+                    if was_running:  # Jason's dropRunningIntention: the goals below im end, dropped
+                        for below in reversed(i.stack[:-1]):
+                            if below.trigger.op == "+" and below.trigger.kind:
+                                goals.finished(below.trigger, "dropped")
+                if C.SI is i:
                     i.stack.clear()
-                    i.stack.extend([])
             else:
                 while i.peek() is not im:
                     i.pop()
                 i.pop()
+                if goals is not None:
+                    goals.finished(im.trigger, "achieved")
                 if i.stack and C.SI is not i:
                     # the running intention: its `!g` step goes when the action returns (Jason)
                     i.peek().remove_current()
@@ -178,14 +248,53 @@ def suspend(ag, args, u):
     if not args:
         i = C.SI
         C.PI[f"suspended-{i.id}"] = i
+        if C.goals is not None:
+            C.goals.top(i, "suspended", _SUSPEND_IA)
         i.peek().remove_current()
         raise SuspendIntention()
     pat = args[0]
+    for k, i in list(C.PI.items()):
+        # waiting (.wait, an ask): it stays where it is, and stays suspended once the wait ends
+        if not k.startswith("suspended-") and _has_goal(i, pat):
+            i.suspended_ia = True
+            if C.goals is not None:
+                C.goals.changed(pat, "!", "suspended", _SUSPEND_IA)
     for i in list(C.I):
-        if any(_im_goal(im) is not None and _goal_matches(pat, _im_goal(im)) for im in i):
+        if _has_goal(i, pat):
             C.drop_running(i)
             C.PI[f"suspended-{i.id}"] = i
+            if C.goals is not None:
+                C.goals.top(i, "suspended", _SUSPEND_IA)
+    _suspend_events(C, pat)
     return True
+
+
+def _event_is(e, pat) -> bool:
+    t = e.trigger
+    return t.op == "+" and t.kind == "!" and unify(pat, t.lit, {})
+
+
+def _suspend_events(C, pat) -> None:
+    """A goal still an event (not yet planned) waits in PE until .resume (Jason's addPendingEvent)."""
+    c = 0
+    for e in list(C.E) + ([C.AE] if C.AE is not None else []):
+        i = e.intention
+        if _event_is(e, pat) or (i is not None and _has_goal(i, pat)):
+            if C.AE is e:
+                C.AE = None
+            else:
+                C.E.remove(e)
+            C.PE[f"suspended-{e.trigger}{c}"] = e
+            c += 1
+            if i is not None:
+                i.suspended_ia = True
+            t = e.trigger
+            if C.goals is not None and t.op == "+" and t.kind:
+                C.goals.changed(t.lit, t.kind, "suspended", _SUSPEND_IA)
+
+
+def _has_goal(i, pat) -> bool:
+    return any(_im_goal(im) is not None and _goal_matches(pat, _im_goal(im)) for im in i)
 
 
 @internal_action(".resume")
@@ -193,10 +302,31 @@ def resume(ag, args, u):
     C = ag.C
     pat = args[0]
     for k, i in list(C.PI.items()):
-        if k.startswith("suspended-") and any(
-                _im_goal(im) is not None and _goal_matches(pat, _im_goal(im)) for im in i):
+        if k.startswith("suspended-") and _has_goal(i, pat):
+            i.suspended_ia = False
+            if C.goals is not None:
+                C.goals.top(i, "resumed", _RESUME_IA)
             del C.PI[k]
             C.add_running(i)
+            if C.goals is not None:
+                C.goals.top(i, "executing")
+        elif i.suspended_ia and _has_goal(i, pat):
+            i.suspended_ia = False  # still waiting: only no longer suspended
+            if C.goals is not None:
+                C.goals.top(i, "resumed", _RESUME_IA)
+                C.goals.top(i, "waiting", i.wait_reason)
+    for k, e in list(C.PE.items()):
+        i = e.intention
+        if k.startswith("suspended-") and (_event_is(e, pat) or (i is not None and _has_goal(i, pat))):
+            del C.PE[k]
+            if C.goals is not None:
+                if i is None:
+                    C.goals.changed(e.trigger.lit, e.trigger.kind, "resumed", _RESUME_IA)
+                else:
+                    C.goals.top(i, "resumed", _RESUME_IA)
+            C.add_event(e)
+            if i is not None:
+                i.suspended_ia = False
     return True
 
 
@@ -225,6 +355,12 @@ def wait(ag, args, u):
             return True
     key = f"wait-{i.id}-{ag.cycle}"
     C.PI[key] = i
+    if C.goals is not None:
+        # Jason's pending reason: wait(IntentionId)[what is waited for]
+        what = cond.trigger.lit if isinstance(cond, PlanTerm) and getattr(cond, "trigger", None) is not None \
+            else cond if cond is not None else Struct("time", (Num(int(round((timeout or 0) * 1000))),))
+        i.wait_reason = Struct("wait", (Num(i.id),), (what,))
+        C.goals.top(i, "waiting", i.wait_reason)
 
     def resume_now(k, ok=True):
         intention = C.PI.pop(k, None)
@@ -235,9 +371,17 @@ def wait(ag, args, u):
             u2 = dict(im.unif)
             if unify(elapsed, Num(int((ag.clock() - start) * 1000)), u2):
                 im.unif = u2
-        if ok:
+        if ok and intention.suspended_ia:
+            # Jason: back to PI under the suspension's key, until .resume
+            intention.peek().remove_current()
+            C.PI[f"suspended-{intention.id}"] = intention
+            if C.goals is not None:
+                C.goals.top(intention, "suspended", Struct(f"suspended-{intention.id}"))
+        elif ok:
             intention.peek().remove_current()
             C.add_running(intention)
+            if C.goals is not None:
+                C.goals.top(intention, "executing")
         else:
             ag.generate_goal_deletion(intention, error_annots("wait_timeout", "timeout in .wait"))
 

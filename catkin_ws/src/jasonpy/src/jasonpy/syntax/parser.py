@@ -10,7 +10,7 @@ from .lexer import AslSyntaxError, Token, error_at, tokenize
 from .plans import (ACHIEVE, ACHIEVE_NF, ACTION, ADD_BEL, ADD_BEL_BEGIN, ADD_BEL_END, ADD_BEL_NF,
                     BodyStep, CONSTRAINT, DEL_ADD_BEL, DEL_BEL, DEL_BEL_NF, FOR, IF, INTERNAL, Plan,
                     Program, Rule, TEST, Trigger, VAR_STEP, WHILE)
-from .terms import (AnnVar, Arith, Cons, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term, Var, merge_annots)
+from .terms import (AnnTail, AnnVar, Arith, Cons, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term, Var, merge_annots)
 
 _anon = itertools.count(1)
 _REL_OPS = ("==", "\\==", "=..", "=", "<=", ">=", "<", ">")
@@ -165,8 +165,6 @@ class Parser:
         t = self.next()
         if t.kind != "op" or t.text not in "+-^":
             raise self.err(t, f"expected a triggering event but found {self.describe(t)}")
-        if t.text == "^":
-            raise self.err(t, "meta events (^) are not supported")
         kind = ""
         if self.is_op("!"):
             self.next()
@@ -403,7 +401,7 @@ class Parser:
 
     def plan_term(self) -> Term:
         self.expect("{")
-        if self.is_op("@") or ((self.is_op("+") or self.is_op("-")) and
+        if self.is_op("@") or self.is_op("^") or ((self.is_op("+") or self.is_op("-")) and
                                not (self.peek(1).kind == "op" and self.glued()
                                     and self.peek(1).text in "<>+-")):
             if self.is_op("@"):
@@ -430,13 +428,29 @@ class Parser:
         """`[a, b(X)]` after a literal or a variable (sorted, duplicates merged)."""
         self.next()
         annots: Tuple[Term, ...] = ()
-        if not self.is_op("]"):
-            al = [self.and_expr()]
+        al = []
+        if not self.is_op("]") and not self.is_op("|"):
+            al.append(self.and_expr())
             while self.is_op(","):
                 self.next()
                 al.append(self.and_expr())
-            if self.is_op("|"):
-                raise self.err(self.peek(), "annotation tails are not supported")
+        if self.is_op("|"):
+            self.next()
+            if self.is_op("["):
+                # Jason's grammar takes a list as the tail too: `p[a|[b|T]]` is `p[a,b|T]`
+                t = self.and_expr()
+                while type(t) is Cons:
+                    al.append(t.head)
+                    t = t.tail
+                if type(t) is Var:
+                    al.append(AnnTail(t.name))
+            else:
+                t = self.next()
+                if t.kind != "var":
+                    raise self.err(t, f"the tail of annotations must be a variable or a list, not "
+                                      f"{self.describe(t)}")
+                al.append(AnnTail(f"_{next(_anon)}" if t.text == "_" else t.text))
+        if al:
             annots = merge_annots((), al)
         self.expect("]")
         return annots

@@ -59,6 +59,29 @@ class AnnVar(Term):
         return False
 
 
+class AnnTail(Term):
+    """The tail variable of an annotation list, `T` in `p[a|T]`: always the last annotation, it
+    stands for the annotations the other side has beyond the listed ones (Jason's Pred tail)."""
+    __slots__ = ("name",)
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+
+    def __eq__(self, other) -> bool:
+        return type(other) is AnnTail and other.name == self.name
+
+    def __hash__(self) -> int:
+        return hash(("|", self.name))
+
+    def __repr__(self) -> str:
+        return "|" + self.name
+
+    __str__ = __repr__
+
+    def is_ground(self) -> bool:
+        return False
+
+
 _fresh = itertools.count(1)
 
 
@@ -402,6 +425,9 @@ def _write(t: Term, out: list) -> None:
             out.append("[")
             first = True
             for a in t.annots:
+                if type(a) is AnnTail:
+                    out.append("|" + a.name)
+                    break
                 if not first:
                     out.append(",")
                 first = False
@@ -474,7 +500,8 @@ def _rank(t: Term) -> int:
         return 2
     if tt is Cons or t is NIL:
         return 3
-    return 4
+    # an annotation tail (`p[a|T]`) sorts after every annotation, so merges keep it last
+    return 4 if tt is not AnnTail else 9
 
 
 def compare(a: Term, b: Term) -> int:
