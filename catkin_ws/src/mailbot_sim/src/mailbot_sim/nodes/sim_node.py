@@ -34,6 +34,8 @@ Every other node runs with `/use_sim_time` true.
 
 :Subscribes:
     odom (nav_msgs/Odometry): create_driver's odometry, only with ~tf_via_odom.
+    sim/fault (std_msgs/String): a fault from now on, `{kind: cable|camera, lasts: SIM_SECONDS}`
+        (mailbot_sim.fault_hook): the serial cable pulled, or no camera frames; a bad one is logged.
     (The robot itself is commanded through its serial port, as the real one.)
 
 :Publishes:
@@ -66,6 +68,7 @@ from create_driver.virtual_create import BatteryModel, VirtualCreate, scaled_bat
 from mailbot_common.node_main import run_node, until_stopped
 from mailbot_perception.maps import MapError, default_map_path, load_map
 
+from mailbot_sim.fault_hook import FaultRequestError, FaultSchedule, parse_fault_request
 from mailbot_sim.hazards import parse_hazards
 from mailbot_sim.kinematics import OdomAlignment, Pose
 from mailbot_sim.sim import SimConfig, Simulation, next_tick
@@ -142,6 +145,9 @@ class SimNode:
             self.transform.child_frame_id = rospy.get_param("~odom_frame", "odom")
             rospy.Subscriber("odom", Odometry, self._on_odom, queue_size=1)
         self._next_tf = 0.0
+        self.faults = FaultSchedule()
+        self._fault_requests: list = []   # from the subscriber's thread, started by tick() in sim time
+        rospy.Subscriber("sim/fault", String, self._on_fault, queue_size=10)
 
         self.robot.start(physics=False)   # serial I/O on its own thread; physics from our step()
         dev_param = rospy.get_param("~dev_param", "create_driver/dev")
@@ -169,7 +175,26 @@ class SimNode:
         elif delay < -0.25:
             self._next_wall = time.monotonic()   # starved of CPU: let sim time run slower, not in bursts
 
+    def _on_fault(self, msg: String) -> None:
+        try:
+            self._fault_requests.append(parse_fault_request(msg.data))
+        except FaultRequestError as exc:
+            rospy.logerr(f"mailbot_sim: sim/fault refused: {exc}")
+
+    def _apply_faults(self) -> None:
+        while self._fault_requests:
+            request = self._fault_requests.pop(0)
+            self.faults.start(request, self.sim.time)
+            rospy.logwarn(f"mailbot_sim: fault at t={self.sim.time:.2f} s: {request.kind} for {request.lasts:g} s")
+        for kind, on in self.faults.changes(self.sim.time):
+            if kind == "cable":
+                (self.robot.pull_link if on else self.robot.restore_link)()
+            what = {("cable", True): "serial cable pulled", ("cable", False): "serial cable plugged back in",
+                    ("camera", True): "camera gone: no frames", ("camera", False): "camera back"}[kind, on]
+            rospy.logwarn(f"mailbot_sim: t={self.sim.time:.2f} s {what}")
+
     def tick(self) -> None:
+        self._apply_faults()
         out = self.sim.step(self.tick_sim)
         stamp = rospy.Time.from_sec(self.sim.time)
         self.clock_msg.clock = stamp
@@ -177,7 +202,7 @@ class SimNode:
         if out.line is not None:
             self.line_msg.data = bytes(out.line)
             self.line_pub.publish(self.line_msg)
-        if out.frame is not None:
+        if out.frame is not None and self.faults.camera_gives_frame(self.sim.time):
             self.image.header.stamp = stamp
             self.image.data = out.frame.tobytes()
             self.image_pub.publish(self.image)
