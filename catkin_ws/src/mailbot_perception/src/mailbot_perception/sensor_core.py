@@ -54,6 +54,7 @@ class SensorCore:
         self.frame_seq = 0                # identifies a frame: two may arrive at one ROS time
         self.decoded_seq = -1
         self.decoded_text: Optional[str] = None
+        self.camera_silent = False        # frames stopped coming: said once, and again when they are back
 
     # -- inputs: only stored, the tick does the work ----------------------------------------------
     def on_raw(self, values, now: float) -> None:
@@ -67,6 +68,9 @@ class SensorCore:
         self.raw, self.raw_time = reading, now
 
     def on_frame(self, grey: GreyFrame, now: float) -> None:
+        if self.camera_silent:
+            self.camera_silent = False
+            self.log("info", f"camera: frames again after {now - self.frame_time:.1f} s without")
         self.frame, self.frame_time = grey, now
         self.frame_seq += 1
 
@@ -80,7 +84,12 @@ class SensorCore:
         return line_literal(self.raw)
 
     def code_now(self, now: float) -> Optional[str]:
-        if self.decoder is None or self.frame is None or now - self.frame_time > self.frame_timeout:
+        if self.decoder is None or self.frame is None:
+            return None
+        if now - self.frame_time > self.frame_timeout:
+            if not self.camera_silent:
+                self.camera_silent = True
+                self.log("warn", f"camera: no frame for over {self.frame_timeout:g} s; no post points until it is back")
             return None
         if self.frame_seq != self.decoded_seq:
             self.decoded_seq = self.frame_seq

@@ -1,0 +1,118 @@
+"""Faults mid-mission on the whole graph of sim.launch; each mission still ends with the mail delivered.
+
+The robot collects at post1 and delivers to post4 (post1 -> post2 -> post3 -> post4). Each fault is
+done mid-edge, a few simulated seconds after the robot's first post point at a post, by a
+`FaultPlan` (test/support/mailbot_testing/mid_mission.py): the serial cable pulled (the simulator's
+pty closed and reopened), the camera gone, a node killed with SIGKILL and respawned by roslaunch,
+the battery translator stopped. The assertions are on what the nodes logged and on the milestones,
+never on how long anything took.
+"""
+import re
+import xmlrpc.client
+
+import pytest
+
+from mailbot_sim.mission import MissionSpec, run
+from mailbot_testing.mid_mission import FaultPlan
+
+pytestmark = pytest.mark.timeout(900)
+
+ROUTE = ["post1", "post2", "post3", "post4"]
+
+
+def mission_with(ros_master, rospy_node, plan_steps, **spec):
+    """Run post1 -> post4 with the plan's faults; returns (result, plan)."""
+    spec.setdefault("wall_timeout", 400.0)
+    plan = FaultPlan(rospy_node, ros_master.uri)
+    plan_steps(plan)
+    plan.start()
+    try:
+        result = run(MissionSpec(battery=0.9, start="post1", **spec), emit=lambda line: None,
+                     master_uri=ros_master.uri)
+    finally:
+        plan.stop()
+    _debug(result, plan)
+    assert not xmlrpc.client.ServerProxy(ros_master.uri).hasParam("/t", "/use_sim_time")[2]
+    assert plan.error is None, plan.error
+    for step in plan.steps:
+        assert step.done_at is not None, (f"{step.name} never happened", plan.posts_visited(), result.lines[-8:])
+    assert result.delivered, (f"not delivered: {result.reason}", [s.notes for s in plan.steps],
+                              plan.posts_visited(), result.lines[-10:], result.launch_log)
+    assert [m.what for m in result.summary.milestones] == ["gotMail", "delivered", "missionComplete"], result.lines
+    return result, plan
+
+
+def _debug(r, plan):  # TEMP
+    import os
+    if not os.environ.get("FAULT_DEBUG"):
+        return
+    for s in plan.steps:
+        print("STEP", s.name, s.fired_at, s.done_at, s.last_post_at_fire, s.notes)
+    print("POSTS", plan.post_points)
+    for n, m in plan.log:
+        if "hazards" not in m:
+            print("LOG", n, m[:200])
+    print("SIM", r.delivered, r.reason, r.sim_time, r.wall_time, r.summary.watchdog_overflows, r.summary.spiral_searches)
+    print("LINES", "\n".join(r.lines))
+    print("MILESTONES", [(m.what, m.args) for m in r.summary.milestones])
+
+
+def launch_log(result):
+    return result.launch_log.read_text(errors="replace")
+
+
+def logged_in_order(plan, *expected):
+    """True when (node, text) lines were logged in this order, each after the one before."""
+    at = 0
+    for node, text in expected:
+        while at < len(plan.log) and not (plan.log[at][0] == node and text in plan.log[at][1]):
+            at += 1
+        if at == len(plan.log):
+            return False
+        at += 1
+    return True
+
+
+MID_EDGE = 5.0   # sim s after the first post point at post2: its turn is over, post3 is 5 s away
+
+
+def test_the_serial_cable_pulled_for_3_s_mid_edge_the_driver_reconnects_and_the_mail_is_delivered(
+        ros_master, rospy_node):
+    r, plan = mission_with(ros_master, rospy_node, lambda plan: plan.at(
+        "post2", MID_EDGE, lambda p: (p.sim_fault("cable", 3.0), p.wait_sim(3.5)), "cable pulled"))
+    assert plan.steps[0].last_post_at_fire == "post2", plan.posts_visited()    # mid-edge post2 -> post3
+    # the driver noticed the port gone, said so, and connected again once it was back
+    assert logged_in_order(plan, ("/mailbot_sim", "serial cable pulled"), ("/create_driver", "read failed"),
+                           ("/mailbot_sim", "plugged back in"), ("/create_driver", "connected (attempt")), plan.log
+    assert plan.posts_visited() == ROUTE
+
+
+def test_the_camera_gone_for_5_s_mid_edge_and_the_mail_is_delivered(ros_master, rospy_node):
+    r, plan = mission_with(ros_master, rospy_node, lambda plan: plan.at(
+        "post2", MID_EDGE - 2.0, lambda p: (p.sim_fault("camera", 5.0), p.wait_sim(5.5)), "camera gone"))
+    assert logged_in_order(plan, ("/mailbot_sim", "camera gone"), ("/sensor_node", "camera: no frame"),
+                           ("/mailbot_sim", "camera back"), ("/sensor_node", "camera: frames again")), plan.log
+    assert plan.posts_visited() == ROUTE
+
+
+@pytest.mark.parametrize("node", ["/sensor_node", "/navigator", "/action_translator"])
+def test_a_node_killed_mid_edge_is_respawned_rejoins_the_mission_and_the_mail_is_delivered(
+        ros_master, rospy_node, node):
+    r, plan = mission_with(ros_master, rospy_node, lambda plan: plan.at(
+        "post2", MID_EDGE, lambda p: p.kill_and_await_respawn(node, p.steps[0]), f"{node} killed"))
+    notes = plan.steps[0].notes
+    assert notes[0].startswith(f"killed {node}") and notes[1].startswith(f"respawned {node}"), notes
+    old = int(notes[0].rsplit(" ", 1)[1])
+    text = launch_log(r)
+    # roslaunch's own account: the SIGKILLed process (exit code -9) died and was restarted
+    died = re.search(rf"\[({node[1:]}-\d+)\] process has died \[pid {old}, exit code -9", text)
+    assert died and f"[{died.group(1)}] restarting process" in text, text[-3000:]
+    assert plan.posts_visited() == ROUTE     # no post point missed, none wrong after the respawn
+
+
+def test_the_battery_translator_stopped_for_10_s_and_the_mail_is_delivered(ros_master, rospy_node):
+    r, plan = mission_with(ros_master, rospy_node, lambda plan: plan.at(
+        "post2", MID_EDGE - 2.0, lambda p: p.pause("/battery_translator", 10.0, p.steps[0]), "battery stopped"))
+    assert [n.split(" pid")[0] for n in plan.steps[0].notes] == ["stopped /battery_translator",
+                                                                 "continued /battery_translator"]
+    assert plan.posts_visited() == ROUTE
