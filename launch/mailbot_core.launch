@@ -26,6 +26,8 @@
   <node pkg="mailbot_perception" type="battery_translator" name="battery_translator" respawn="true"/>
   <node pkg="mailbot_perception" type="navigator" name="navigator" respawn="true">
     <param name="map" value="$(arg map)"/>
+    <!-- set once per launch: a respawned navigator goes on to the destination it had (it writes this) -->
+    <param name="resume" value=""/>
   </node>
   <node pkg="mailbot_perception" type="map_markers" name="map_markers" respawn="true">
     <param name="map" value="$(arg map)"/>

@@ -26,6 +26,8 @@
     <rosparam param="gpio_pins" subst_value="true">$(arg gpio_pins)</rosparam>
     <param name="camera" value="v4l2"/>
     <param name="device" value="$(arg camera_device)"/>
+    <!-- set once per launch: a respawned sensor_node goes on from the post it had seen (it writes this) -->
+    <param name="resume" value=""/>
   </node>
 
   <include if="$(arg rviz)" file="$(dirname)/rviz.launch"/>

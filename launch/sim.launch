@@ -61,6 +61,8 @@
     <param name="map" value="$(arg map)"/>
     <param name="line_backend" value="topic"/>
     <param name="camera" value="topic"/>
+    <!-- set once per launch: a respawned sensor_node goes on from the post it had seen (it writes this) -->
+    <param name="resume" value=""/>
   </node>
 
   <include if="$(arg rviz)" file="$(dirname)/rviz.launch"/>

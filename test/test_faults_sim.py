@@ -108,6 +108,7 @@ def test_a_node_killed_mid_edge_is_respawned_rejoins_the_mission_and_the_mail_is
     died = re.search(rf"\[({node[1:]}-\d+)\] process has died \[pid {old}, exit code -9", text)
     assert died and f"[{died.group(1)}] restarting process" in text, text[-3000:]
     assert plan.posts_visited() == ROUTE     # no post point missed, none wrong after the respawn
+    assert r.summary.spiral_searches == 0 and r.summary.watchdog_overflows == 0, r.summary
 
 
 def test_the_battery_translator_stopped_for_10_s_and_the_mail_is_delivered(ros_master, rospy_node):

@@ -2,6 +2,9 @@
 
 :ROS Parameters:
     ~map (str, maps/analogue.yaml): the map to plan on.
+    ~resume (str, ""): the destination, written by the node whenever it changes; a respawned node
+        goes on with it, where one that started from nothing would answer direction(unknown,unknown)
+        at the next post (the launch files set it to "" when they start, so that only a respawn resumes).
 :Subscribes:
     postPoint (std_msgs/String): ``postPoint(CURRENT,PREVIOUS)`` from sensor_node.
     setDestination (std_msgs/String): a post name, e.g. ``post4``; one that is not a post (or not a
@@ -29,6 +32,18 @@ class NavigatorNode:
         rospy.Subscriber("setDestination", String, self.on_destination, queue_size=10)
         rospy.Subscriber("postPoint", String, self.on_post_point, queue_size=10)
         rospy.loginfo(f"navigator: map '{self.nav.map.name}' with {len(self.nav.map.posts)} posts")
+        self._resume()
+
+    def _resume(self) -> None:
+        name = rospy.get_param("~resume", "")
+        if not name:
+            return
+        try:
+            self.nav.set_destination(str(name))
+        except UnknownPost as exc:
+            rospy.logwarn(f"navigator: ~resume not used: {exc}; no destination")
+            return
+        rospy.loginfo(f"navigator: resumed: destination {name}")
 
     def on_destination(self, msg: String) -> None:
         with self.lock:
@@ -38,6 +53,7 @@ class NavigatorNode:
                 rospy.logwarn(f"setDestination: {exc}; keeping {self.nav.destination or 'no destination'}")
                 return
         rospy.loginfo(f"destination: {name}")
+        rospy.set_param("~resume", name)
 
     def on_post_point(self, msg: String) -> None:
         try:

@@ -19,6 +19,9 @@ frame is decoded per tick: the newest one, and only if it is new (a repeated fra
         size), which is what keeps a 640x480 frame cheap; 0 searches at full size.
     ~frame_timeout (float, 0.5): s after which a frame is too old to say a code is in view.
     ~reopen_min, ~reopen_max (float, 0.5, 8.0): backoff between attempts to reopen a lost device.
+    ~resume (dict or "", ""): the post tracker's state, `{current: POST, previous: POST|unknown}`,
+        written by the node whenever it changes; a respawned node goes on from it (the launch files
+        set it to "" when they start, so that only a respawn resumes).
 :Subscribes:
     line_sensor/raw (std_msgs/UInt8MultiArray): [left, centre, right], 0 = line under it (topic backend).
     camera/image_raw (sensor_msgs/Image): mono8, bgr8 or rgb8 frames (topic camera).
@@ -58,6 +61,7 @@ class SensorNode:
                                log=lambda level, msg: _LOG[level](msg))
         self.lock = threading.Lock()
         self.v4l2_stamp = None
+        self._resume()
 
         self.perceptions = rospy.Publisher("perceptions", String, queue_size=10)
         self.post_point = rospy.Publisher("postPoint", String, queue_size=10)
@@ -82,6 +86,26 @@ class SensorNode:
             raise ValueError(f"~camera must be 'topic', 'v4l2' or 'none', not {camera!r}")
         rospy.loginfo(f"sensor_node: map '{self.map.name}', line {backend}, camera {camera}, {self.rate:g} Hz")
 
+    def _resume(self) -> None:
+        state = rospy.get_param("~resume", "")
+        if state in ("", None):
+            self.saved = None
+            return
+        try:
+            point = self.core.tracker.resume(state)
+        except ValueError as exc:
+            rospy.logwarn(f"sensor_node: ~resume not used: {exc}; starting with no post seen")
+            self.saved = None
+            return
+        self.saved = self.core.tracker.state()
+        rospy.loginfo(f"sensor_node: resumed: last post {point.current}, before it {point.previous}")
+
+    def _save(self) -> None:
+        state = self.core.tracker.state()
+        if state is not None and state != self.saved:
+            rospy.set_param("~resume", state)
+            self.saved = state
+
     # -- callbacks: only store, the tick does the work --------------------------------------------
     def on_raw(self, msg: UInt8MultiArray) -> None:
         with self.lock:
@@ -100,6 +124,7 @@ class SensorNode:
             self._grab_v4l2(now)
             line = line_literal(self.gpio.read()) if self.gpio is not None else None
             out = self.core.tick(now, line)
+        self._save()
         if out.post_point is not None:
             self.post_point.publish(String(out.post_point))
         if out.perceptions is not None:
