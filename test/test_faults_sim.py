@@ -95,18 +95,31 @@ def test_the_camera_gone_for_5_s_mid_edge_and_the_mail_is_delivered(ros_master, 
     assert plan.posts_visited() == ROUTE
 
 
-@pytest.mark.parametrize("node", ["/sensor_node", "/navigator", "/action_translator"])
+@pytest.mark.parametrize("node, resumed", [
+    ("/sensor_node", "resumed: last post post2, before it post1"),   # else postPoint(post3,unknown): straight on
+    ("/navigator", "resumed: destination post4"),                   # else direction(unknown,unknown) at post3
+    ("/action_translator", None),                                   # the agent's next action is all it needs
+])
 def test_a_node_killed_mid_edge_is_respawned_rejoins_the_mission_and_the_mail_is_delivered(
-        ros_master, rospy_node, node):
+        ros_master, rospy_node, node, resumed):
+    # Killed once the turn at post2 is over (the sensor node killed mid-turn would leave the turn
+    # without the line to end on), at x1.5: roslaunch brings a node back in 2-3 s wall here, before
+    # the robot is at post3 (about 7 sim s on).
     r, plan = mission_with(ros_master, rospy_node, lambda plan: plan.at(
-        "post2", MID_EDGE, lambda p: p.kill_and_await_respawn(node, p.steps[0]), f"{node} killed"))
-    notes = plan.steps[0].notes
+        "post2", 0.5, lambda p: p.kill_and_await_respawn(node, p.steps[0]), f"{node} killed",
+        after_log=("/action_translator", "turn(left) ended")), rate_factor=1.5)
+    step, notes = plan.steps[0], plan.steps[0].notes
+    at_post3 = next(t for t, p in plan.post_points if p == "post3")
+    assert step.done_at < at_post3, (f"the machine was too slow for this test: {node} was back at "
+                                     f"t={step.done_at:.1f} s, after the robot reached post3 at t={at_post3:.1f} s")
     assert notes[0].startswith(f"killed {node}") and notes[1].startswith(f"respawned {node}"), notes
     old = int(notes[0].rsplit(" ", 1)[1])
     text = launch_log(r)
     # roslaunch's own account: the SIGKILLed process (exit code -9) died and was restarted
     died = re.search(rf"\[({node[1:]}-\d+)\] process has died \[pid {old}, exit code -9", text)
     assert died and f"[{died.group(1)}] restarting process" in text, text[-3000:]
+    if resumed is not None:
+        assert len(plan.logged(node, resumed)) == 1, plan.logged(node, "")
     assert plan.posts_visited() == ROUTE     # no post point missed, none wrong after the respawn
     assert r.summary.spiral_searches == 0 and r.summary.watchdog_overflows == 0, r.summary
 

@@ -29,6 +29,7 @@ class Step:
     delay_s: float                   # ...of this many simulated seconds
     action: Callable[["FaultPlan"], None]
     name: str
+    after_log: Optional[Tuple[str, str]] = None  # (node, text): the countdown starts at this /rosout line instead
     fired_at: Optional[float] = None            # sim time the fault began
     last_post_at_fire: Optional[str] = None      # the robot's post point then (mid-edge: the one it left)
     done_at: Optional[float] = None              # sim time the step's action returned
@@ -82,8 +83,10 @@ class FaultPlan:
             return [p for _, p in self.post_points]
 
     # -- the steps ---------------------------------------------------------------------------------
-    def at(self, post: str, delay_s: float, action: Callable[["FaultPlan"], None], name: str) -> Step:
-        step = Step(post, delay_s, action, name)
+    def at(self, post: str, delay_s: float, action: Callable[["FaultPlan"], None], name: str,
+           after_log: Optional[Tuple[str, str]] = None) -> Step:
+        """After the first post point at `post` (and then the first `after_log` line), `delay_s` sim s."""
+        step = Step(post, delay_s, action, name, after_log)
         self.steps.append(step)
         return step
 
@@ -107,6 +110,11 @@ class FaultPlan:
             for step in self.steps:
                 seen = self._wait(lambda: self._first_at(step.post, seen))
                 start = self.post_points[seen - 1][0]
+                if step.after_log is not None:
+                    since = len(self.log)
+                    self._wait(lambda: any(n == step.after_log[0] and step.after_log[1] in m
+                                           for n, m in self.log[since:]))
+                    start = self.now
                 self._wait(lambda: self.now >= start + step.delay_s)
                 step.fired_at = self.now
                 step.last_post_at_fire = self.post_points[-1][1]
