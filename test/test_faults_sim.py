@@ -129,4 +129,7 @@ def test_the_battery_translator_stopped_for_10_s_and_the_mail_is_delivered(ros_m
         "post2", MID_EDGE - 2.0, lambda p: p.pause("/battery_translator", 10.0, p.steps[0]), "battery stopped"))
     assert [n.split(" pid")[0] for n in plan.steps[0].notes] == ["stopped /battery_translator",
                                                                  "continued /battery_translator"]
+    # continued, it says how long its readings (and the agent's battery perceptions) were missing
+    assert plan.logged("/battery_translator", "battery/charge_ratio: no message handled for"), \
+        plan.logged("/battery_translator", "")
     assert plan.posts_visited() == ROUTE
