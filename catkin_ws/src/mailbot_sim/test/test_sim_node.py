@@ -211,3 +211,42 @@ def test_bad_map_is_refused_with_file_and_line(nodes, rospy_node, wait, tmp_path
     assert wait(lambda: proc.poll() is not None, 15)
     assert proc.returncode != 0
     assert f"{bad}:4: edge #1: unknown post 'nowhere'" in proc.log_path.read_text()
+
+
+def test_sim_fault_pulls_the_cable_and_blanks_the_camera_for_their_sim_seconds_and_refuses_a_bad_one(
+        sim, rospy_node, wait, tmp_path):
+    import os
+    from rosgraph_msgs.msg import Clock
+    from sensor_msgs.msg import Image
+    from std_msgs.msg import String
+    ns, start = sim
+    link = tmp_path / "sim" / "create2"
+    image = Topic(rospy_node, f"{ns}/camera/image_raw", Image)
+    clock = Topic(rospy_node, "/clock", Clock)
+    fault = rospy_node.Publisher(f"{ns}/sim/fault", String, queue_size=10)
+    try:
+        proc = start(start="post2", rate_factor=2.0, link_dir=str(link.parent))
+        assert wait(lambda: fault.get_num_connections() > 0 and image.msgs, 10)
+        assert os.path.exists(link)
+        fault.publish(String("{kind: wheel, lasts: 1}"))
+        fault.publish(String("{kind: cable, lasts: 2}"))
+        assert wait(lambda: not os.path.exists(link), 10), proc.log_path.read_text()
+        assert wait(lambda: os.path.exists(link), 10), proc.log_path.read_text()
+        log = proc.log_path.read_text()
+        assert "sim/fault refused: kind 'wheel' is not one of cable, camera" in log
+        pulled = float(log.split(" s serial cable pulled")[0].rsplit("t=", 1)[1])
+        back = float(log.split(" s serial cable plugged back in")[0].rsplit("t=", 1)[1])
+        assert back - pulled == pytest.approx(2.0, abs=0.05)    # sim seconds, however slow the machine
+        asked = clock.last.clock.to_sec()
+        fault.publish(String("{kind: camera, lasts: 1.5}"))
+        assert wait(lambda: "camera back" in proc.log_path.read_text(), 10), proc.log_path.read_text()
+        assert wait(lambda: image.last.header.stamp.to_sec() > asked + 2.0, 10)
+        stamps = [m.header.stamp.to_sec() for m in list(image.msgs) if m.header.stamp.to_sec() >= asked - 0.3]
+        gaps = [b - a for a, b in zip(stamps, stamps[1:])]
+        assert max(gaps) == pytest.approx(1.6, abs=0.15), (asked, stamps)   # 1.5 s without frames at 10 Hz
+        assert sorted(gaps)[-2] < 0.15, gaps                    # and only that one gap
+        assert proc.poll() is None
+    finally:
+        fault.unregister()
+        image.close()
+        clock.close()
