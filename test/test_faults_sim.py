@@ -31,7 +31,6 @@ def mission_with(ros_master, rospy_node, plan_steps, **spec):
                      master_uri=ros_master.uri)
     finally:
         plan.stop()
-    _debug(result, plan)
     assert not xmlrpc.client.ServerProxy(ros_master.uri).hasParam("/t", "/use_sim_time")[2]
     assert plan.error is None, plan.error
     for step in plan.steps:
@@ -40,21 +39,6 @@ def mission_with(ros_master, rospy_node, plan_steps, **spec):
                               plan.posts_visited(), result.lines[-10:], result.launch_log)
     assert [m.what for m in result.summary.milestones] == ["gotMail", "delivered", "missionComplete"], result.lines
     return result, plan
-
-
-def _debug(r, plan):  # TEMP
-    import os
-    if not os.environ.get("FAULT_DEBUG"):
-        return
-    for s in plan.steps:
-        print("STEP", s.name, s.fired_at, s.done_at, s.last_post_at_fire, s.notes)
-    print("POSTS", plan.post_points)
-    for n, m in plan.log:
-        if "hazards" not in m:
-            print("LOG", n, m[:200])
-    print("SIM", r.delivered, r.reason, r.sim_time, r.wall_time, r.summary.watchdog_overflows, r.summary.spiral_searches)
-    print("LINES", "\n".join(r.lines))
-    print("MILESTONES", [(m.what, m.args) for m in r.summary.milestones])
 
 
 def launch_log(result):
