@@ -41,8 +41,14 @@ def mission_with(ros_master, rospy_node, plan_steps, **spec):
     return result, plan
 
 
-def launch_log(result):
-    return result.launch_log.read_text(errors="replace")
+def assert_respawned(result, step, node):
+    notes = step.notes
+    assert notes[0].startswith(f"killed {node}") and notes[1].startswith(f"respawned {node}"), notes
+    old = int(notes[0].rsplit(" ", 1)[1])
+    text = result.launch_log.read_text(errors="replace")
+    # roslaunch's own account: the SIGKILLed process (exit code -9) died and was restarted
+    died = re.search(rf"\[({node[1:]}-\d+)\] process has died \[pid {old}, exit code -9", text)
+    assert died and f"[{died.group(1)}] restarting process" in text, text[-3000:]
 
 
 def logged_in_order(plan, *expected):
@@ -82,7 +88,6 @@ def test_the_camera_gone_for_5_s_mid_edge_and_the_mail_is_delivered(ros_master, 
 @pytest.mark.parametrize("node, resumed", [
     ("/sensor_node", "resumed: last post post2, before it post1"),   # else postPoint(post3,unknown): straight on
     ("/navigator", "resumed: destination post4"),                   # else direction(unknown,unknown) at post3
-    ("/action_translator", None),                                   # the agent's next action is all it needs
 ])
 def test_a_node_killed_mid_edge_is_respawned_rejoins_the_mission_and_the_mail_is_delivered(
         ros_master, rospy_node, node, resumed):
@@ -92,18 +97,12 @@ def test_a_node_killed_mid_edge_is_respawned_rejoins_the_mission_and_the_mail_is
     r, plan = mission_with(ros_master, rospy_node, lambda plan: plan.at(
         "post2", 0.5, lambda p: p.kill_and_await_respawn(node, p.steps[0]), f"{node} killed",
         after_log=("/action_translator", "turn(left) ended")), rate_factor=1.5)
-    step, notes = plan.steps[0], plan.steps[0].notes
+    step = plan.steps[0]
     at_post3 = next(t for t, p in plan.post_points if p == "post3")
     assert step.done_at < at_post3, (f"the machine was too slow for this test: {node} was back at "
                                      f"t={step.done_at:.1f} s, after the robot reached post3 at t={at_post3:.1f} s")
-    assert notes[0].startswith(f"killed {node}") and notes[1].startswith(f"respawned {node}"), notes
-    old = int(notes[0].rsplit(" ", 1)[1])
-    text = launch_log(r)
-    # roslaunch's own account: the SIGKILLed process (exit code -9) died and was restarted
-    died = re.search(rf"\[({node[1:]}-\d+)\] process has died \[pid {old}, exit code -9", text)
-    assert died and f"[{died.group(1)}] restarting process" in text, text[-3000:]
-    if resumed is not None:
-        assert len(plan.logged(node, resumed)) == 1, plan.logged(node, "")
+    assert_respawned(r, step, node)
+    assert len(plan.logged(node, resumed)) == 1, plan.logged(node, "")
     assert plan.posts_visited() == ROUTE     # no post point missed, none wrong after the respawn
     assert r.summary.spiral_searches == 0 and r.summary.watchdog_overflows == 0, r.summary
 
@@ -117,3 +116,20 @@ def test_the_battery_translator_stopped_for_10_s_and_the_mail_is_delivered(ros_m
     assert plan.logged("/battery_translator", "battery/charge_ratio: no message handled for"), \
         plan.logged("/battery_translator", "")
     assert plan.posts_visited() == ROUTE
+
+
+def test_the_action_translator_killed_mid_turn_is_respawned_and_the_new_one_finishes_the_turn(
+        ros_master, rospy_node):
+    # The translator keeps no state worth saving: the agent asks for turn(right) again every cycle
+    # while direction(post4,right) holds, and the new translator turns on from where the robot is
+    # until the line is centred under it.
+    r, plan = mission_with(ros_master, rospy_node, lambda plan: plan.at(
+        "post3", 1.0, lambda p: p.kill_and_await_respawn("/action_translator", p.steps[0]), "translator killed"),
+        rate_factor=1.5)
+    step = plan.steps[0]
+    assert_respawned(r, step, "/action_translator")
+    ended = [i for i, (n, m) in enumerate(plan.log) if n == "/action_translator" and "turn(right) ended" in m]
+    assert len(ended) == 1 and ended[0] >= step.log_at_fire, "the kill was not mid-turn"
+    assert "line centred" in plan.log[ended[0]][1], plan.log[ended[0]]
+    assert plan.posts_visited() == ROUTE
+    assert r.summary.spiral_searches == 0 and r.summary.watchdog_overflows == 0, r.summary

@@ -33,6 +33,7 @@ class Step:
     fired_at: Optional[float] = None            # sim time the fault began
     last_post_at_fire: Optional[str] = None      # the robot's post point then (mid-edge: the one it left)
     done_at: Optional[float] = None              # sim time the step's action returned
+    log_at_fire: int = 0                          # how many /rosout lines had come when the fault began
     notes: List[str] = field(default_factory=list)
 
 
@@ -118,6 +119,7 @@ class FaultPlan:
                 self._wait(lambda: self.now >= start + step.delay_s)
                 step.fired_at = self.now
                 step.last_post_at_fire = self.post_points[-1][1]
+                step.log_at_fire = len(self.log)
                 step.action(self)
                 step.done_at = self.now
                 seen = len(self.post_points)
