@@ -233,6 +233,31 @@ def test_navigator_answers_post_points_on_both_maps(rospy_node, nodes, wait, map
     nodes.stop(proc)
 
 
+def test_a_navigator_started_again_goes_on_with_the_destination_the_killed_one_had(rospy_node, nodes, wait):
+    import signal
+    from std_msgs.msg import String
+    ns = _ns()
+    first = nodes.rosrun("mailbot_perception", "navigator", f"__ns:={ns}", map=str(REPO_MAPS / "analogue.yaml"))
+    out = Recorder(rospy_node, f"{ns}/perceptions", String)
+    points = rospy_node.Publisher(f"{ns}/postPoint", String, queue_size=10)
+    dest = rospy_node.Publisher(f"{ns}/setDestination", String, queue_size=10)
+    _connected(wait, points, dest)
+
+    def destined():   # asked until it took it: it keeps it in ~resume
+        dest.publish(String("post4"))
+        return rospy_node.get_param(f"{ns}/navigator/resume", "") == "post4"
+    assert wait(destined, 15, period=0.2)
+    first.send_signal(signal.SIGKILL)   # as a crash: nothing of its own is cleaned up
+    first.wait(10)
+    again = nodes.rosrun("mailbot_perception", "navigator", f"__ns:={ns}", map=str(REPO_MAPS / "analogue.yaml"))
+    assert wait(lambda: "resumed: destination post4" in again.log_path.read_text(), 20), again.log_path.read_text()
+    assert not out.msgs     # no post point was sent to the first one
+    # and no setDestination since: the first answer of the new navigator already goes to post4
+    _prime(points, String("postPoint(post3,post2)"), out, wait)
+    assert out.texts()[0] == "direction(post4,right)", out.texts()
+    out.close()
+
+
 def test_map_markers_draws_the_map_the_robot_and_its_route(rospy_node, nodes, wait):
     from nav_msgs.msg import Path
     from std_msgs.msg import String

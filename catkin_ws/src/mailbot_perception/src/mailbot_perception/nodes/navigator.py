@@ -28,22 +28,26 @@ class NavigatorNode:
     def __init__(self) -> None:
         self.nav = Navigator(load_map(rospy.get_param("~map", str(default_map_path()))))
         self.lock = threading.Lock()
+        resumed = self._resume()   # before the first post point can come
         self.pub = rospy.Publisher("perceptions", String, queue_size=10)
         rospy.Subscriber("setDestination", String, self.on_destination, queue_size=10)
         rospy.Subscriber("postPoint", String, self.on_post_point, queue_size=10)
         rospy.loginfo(f"navigator: map '{self.nav.map.name}' with {len(self.nav.map.posts)} posts")
-        self._resume()
+        if resumed:
+            # last: rosout is latched, so a subscriber that connects late still gets this line
+            rospy.loginfo(resumed)
 
-    def _resume(self) -> None:
+    def _resume(self) -> str:
+        """The destination of the navigator before this one, if any; what to log about it."""
         name = rospy.get_param("~resume", "")
         if not name:
-            return
+            return ""
         try:
             self.nav.set_destination(str(name))
         except UnknownPost as exc:
             rospy.logwarn(f"navigator: ~resume not used: {exc}; no destination")
-            return
-        rospy.loginfo(f"navigator: resumed: destination {name}")
+            return ""
+        return f"navigator: resumed: destination {name}"
 
     def on_destination(self, msg: String) -> None:
         with self.lock:

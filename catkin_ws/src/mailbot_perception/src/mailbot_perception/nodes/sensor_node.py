@@ -61,7 +61,6 @@ class SensorNode:
                                log=lambda level, msg: _LOG[level](msg))
         self.lock = threading.Lock()
         self.v4l2_stamp = None
-        self._resume()
 
         self.perceptions = rospy.Publisher("perceptions", String, queue_size=10)
         self.post_point = rospy.Publisher("postPoint", String, queue_size=10)
@@ -85,6 +84,8 @@ class SensorNode:
         elif camera != "none":
             raise ValueError(f"~camera must be 'topic', 'v4l2' or 'none', not {camera!r}")
         rospy.loginfo(f"sensor_node: map '{self.map.name}', line {backend}, camera {camera}, {self.rate:g} Hz")
+        # last in the constructor: rosout is latched, so a subscriber that connects late still gets this line
+        self._resume()
 
     def _resume(self) -> None:
         state = rospy.get_param("~resume", "")
