@@ -1,11 +1,12 @@
 """Faults mid-mission on the whole graph of sim.launch; each mission still ends with the mail delivered.
 
 The robot collects at post1 and delivers to post4 (post1 -> post2 -> post3 -> post4). Each fault is
-done mid-edge, a few simulated seconds after the robot's first post point at a post, by a
-`FaultPlan` (test/support/mailbot_testing/mid_mission.py): the serial cable pulled (the simulator's
-pty closed and reopened), the camera gone, a node killed with SIGKILL and respawned by roslaunch,
-the battery translator stopped. The assertions are on what the nodes logged and on the milestones,
-never on how long anything took.
+done by a `FaultPlan` (test/support/mailbot_testing/mid_mission.py) a few simulated seconds after
+the robot's first post point at a post (or after the turn there): mid-edge, the serial cable pulled
+(the simulator's pty closed and reopened), the camera gone, the sensor node or the navigator killed
+with SIGKILL and respawned by roslaunch, the battery translator stopped; mid-turn, the action
+translator killed. The assertions are on what the nodes and roslaunch logged, the post points and
+the milestones, never on how long anything took.
 """
 import re
 import xmlrpc.client
