@@ -109,13 +109,17 @@ def test_a_node_killed_mid_edge_is_respawned_rejoins_the_mission_and_the_mail_is
 
 
 def test_the_battery_translator_stopped_for_10_s_and_the_mail_is_delivered(ros_master, rospy_node):
+    # from the end of the turn at post2 on: the robot reaches post3 and turns there without it
     r, plan = mission_with(ros_master, rospy_node, lambda plan: plan.at(
-        "post2", MID_EDGE - 2.0, lambda p: p.pause("/battery_translator", 10.0, p.steps[0]), "battery stopped"))
+        "post2", 0.5, lambda p: p.pause("/battery_translator", 10.0, p.steps[0]), "battery stopped",
+        after_log=("/action_translator", "turn(left) ended")), rate_factor=1.5)
     assert [n.split(" pid")[0] for n in plan.steps[0].notes] == ["stopped /battery_translator",
                                                                  "continued /battery_translator"]
     # continued, it says how long its readings (and the agent's battery perceptions) were missing
     assert plan.logged("/battery_translator", "battery/charge_ratio: no message handled for"), \
         plan.logged("/battery_translator", "")
+    at_post3 = next(t for t, p in plan.post_points if p == "post3")
+    assert plan.steps[0].fired_at < at_post3 < plan.steps[0].done_at, (plan.steps[0], plan.post_points)
     assert plan.posts_visited() == ROUTE
 
 

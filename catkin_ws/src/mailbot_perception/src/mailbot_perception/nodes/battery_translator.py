@@ -26,7 +26,8 @@ class BatteryTranslator:
                                             full=float(rospy.get_param("~full", 0.99)))
         self.gap = GapWatch("battery/charge_ratio", float(rospy.get_param("~gap_warn", 2.0)))
         self.pub = rospy.Publisher("perceptions", String, queue_size=10)
-        self.sub = rospy.Subscriber("battery/charge_ratio", Float32, self.on_charge, queue_size=10)
+        # queue_size=1: after a pause only the newest reading is news, not the backlog (a burst of stale perceptions)
+        self.sub = rospy.Subscriber("battery/charge_ratio", Float32, self.on_charge, queue_size=1)
 
     def on_charge(self, msg: Float32) -> None:
         gap = self.gap.arrived(time.monotonic())
