@@ -46,7 +46,9 @@ class FaultPlan:
         self.steps: List[Step] = []
         self.cond = threading.Condition()
         self.now = 0.0
-        self.post_points: List[Tuple[float, str]] = []      # (sim time, current post)
+        self.post_points: List[Tuple[float, str]] = []      # (sim time, current post), each change
+        self.post_point_texts: List[Tuple[float, str]] = []  # (sim time, the message), every one
+        self.directions: List[Tuple[float, str]] = []        # (sim time, the navigator's direction(D,X))
         self.log: List[Tuple[str, str]] = []                 # (node, message) from /rosout
         self.error: Optional[BaseException] = None
         self._stop = threading.Event()
@@ -55,6 +57,7 @@ class FaultPlan:
         self._String = String
         self._subs = [rospy.Subscriber("/clock", Clock, self._on_clock, queue_size=10),
                       rospy.Subscriber("/postPoint", String, self._on_post_point, queue_size=100),
+                      rospy.Subscriber("/perceptions", String, self._on_perceptions, queue_size=1000),
                       rospy.Subscriber("/rosout", Log, self._on_log, queue_size=1000)]
 
     # -- what the plan hears -----------------------------------------------------------------------
@@ -66,9 +69,15 @@ class FaultPlan:
     def _on_post_point(self, msg) -> None:
         current = msg.data[len("postPoint("):].split(",", 1)[0]
         with self.cond:
+            self.post_point_texts.append((self.now, msg.data))
             if not self.post_points or self.post_points[-1][1] != current:
                 self.post_points.append((self.now, current))
             self.cond.notify_all()
+
+    def _on_perceptions(self, msg) -> None:
+        if msg.data.startswith("direction("):
+            with self.cond:
+                self.directions.append((self.now, msg.data))
 
     def _on_log(self, msg) -> None:
         with self.cond:
@@ -165,8 +174,19 @@ class FaultPlan:
             return None    # registered still, but its process is gone
         return pid if code == 1 else None
 
-    def kill_and_await_respawn(self, node: str, step: Step) -> None:
-        """SIGKILL the node; return once a new process has registered under its name."""
+    def connected_topics(self, node: str) -> set:
+        """The topics on which the node has a live connection (its XML-RPC getBusInfo)."""
+        try:
+            code, _, uri = self.master.lookupNode(CALLER, node)
+            code2, _, info = xmlrpc.client.ServerProxy(uri).getBusInfo(CALLER) if code == 1 else (0, "", [])
+        except (OSError, xmlrpc.client.Error):
+            return set()
+        # each entry: [id, destination, direction, transport, topic, connected, ...]
+        return {c[4] for c in info if len(c) > 5 and c[5]} if code2 == 1 else set()
+
+    def kill_and_await_respawn(self, node: str, step: Step, topics: Tuple[str, ...] = ()) -> None:
+        """SIGKILL the node; return once a new process has registered under its name and has a
+        connection on each of `topics` (it has rejoined the graph, not only started)."""
         old = self.pid_of(node)
         assert old is not None, f"{node} is not running"
         os.kill(old, signal.SIGKILL)
@@ -174,7 +194,7 @@ class FaultPlan:
         deadline = time.monotonic() + 120.0
         while not self._stop.is_set() and time.monotonic() < deadline:
             new = self._pid_quietly(node)
-            if new not in (None, old):
+            if new not in (None, old) and set(topics) <= self.connected_topics(node):
                 step.notes.append(f"respawned {node} pid {new}")
                 return
             time.sleep(0.2)
