@@ -5,6 +5,9 @@
     ~traffic (str, ""): the traffic manager (e.g. ``/traffic_manager``: its ``reserve`` service) asked
         before each direction for the next edge; empty: no traffic management (one robot).
     ~robot (str, the innermost namespace: /fleet/mailbot2 -> mailbot2): this robot's name for the traffic manager.
+    ~resume (str, ""): the destination, written by the node whenever it changes; a respawned node
+        goes on with it, where one that started from nothing would answer direction(unknown,unknown)
+        at the next post (the launch files set it to "" when they start, so that only a respawn resumes).
 :Subscribes:
     postPoint (std_msgs/String): ``postPoint(CURRENT,PREVIOUS)`` from sensor_node.
     setDestination (std_msgs/String): a post name, e.g. ``post4``; one that is not a post (or not a
@@ -57,11 +60,27 @@ class NavigatorNode:
         traffic = str(rospy.get_param("~traffic", ""))
         robot = str(rospy.get_param("~robot", rospy.get_namespace().strip("/").split("/")[-1] or "mailbot"))
         self.gate = TrafficGate(self.nav, TrafficClient(traffic, robot)) if traffic else None
+        resumed = self._resume()   # before the first post point can come
         self.pub = rospy.Publisher("perceptions", String, queue_size=10)
         rospy.Subscriber("setDestination", String, self.on_destination, queue_size=10)
         rospy.Subscriber("postPoint", String, self.on_post_point, queue_size=10)
         rospy.loginfo(f"navigator: map '{self.nav.map.name}' with {len(self.nav.map.posts)} posts"
                       + (f"; robot {robot} asks {traffic} for each edge" if traffic else ""))
+        if resumed:
+            # last: rosout is latched, so a subscriber that connects late still gets this line
+            rospy.loginfo(resumed)
+
+    def _resume(self) -> str:
+        """The destination of the navigator before this one, if any; what to log about it."""
+        name = rospy.get_param("~resume", "")
+        if not name:
+            return ""
+        try:
+            self.nav.set_destination(str(name))
+        except UnknownPost as exc:
+            rospy.logwarn(f"navigator: ~resume not used: {exc}; no destination")
+            return ""
+        return f"navigator: resumed: destination {name}"
 
     def on_destination(self, msg: String) -> None:
         with self.lock:
@@ -71,6 +90,7 @@ class NavigatorNode:
                 rospy.logwarn(f"setDestination: {exc}; keeping {self.nav.destination or 'no destination'}")
                 return
         rospy.loginfo(f"destination: {name}")
+        rospy.set_param("~resume", name)
 
     def on_post_point(self, msg: String) -> None:
         try:
