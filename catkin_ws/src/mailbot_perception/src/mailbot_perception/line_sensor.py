@@ -6,7 +6,8 @@ right. The interpretation is the paper's driver's. Backends give readings: the s
 """
 from __future__ import annotations
 
-from typing import Optional, Sequence, Tuple
+from collections import deque
+from typing import Deque, Optional, Sequence, Tuple
 
 from jasonpy import wire
 
@@ -45,6 +46,46 @@ def interpret(reading: Reading) -> str:
 
 def line_literal(reading: Reading) -> str:
     return str(wire.literal("line", interpret(reading)))
+
+
+class MajorityFilter:
+    """Each diode's majority over its last `window` readings.
+
+    Flicker is per-sample noise: one diode of one sample reads the wrong way. Taken alone, such a
+    sample turns a centred line into `lost` (the search begins) or into `left`/`right` (a correction
+    the robot did not need). Over three samples (0.15 s at the simulator's 20 Hz, 1.5 cm at
+    0.2 m/s) a single wrong sample is outvoted, at the cost of one sample's delay on a true change.
+    """
+
+    def __init__(self, window: int = 3) -> None:
+        if window < 1 or window % 2 == 0:
+            raise ValueError(f"line filter window must be an odd number >= 1 (a majority exists), got {window}")
+        self.window = window
+        self._recent: Deque[Reading] = deque(maxlen=window)
+
+    def add(self, reading: Reading) -> Reading:
+        """Take a reading; the filtered reading now."""
+        self._recent.append(reading)
+        return self.value()
+
+    def value(self) -> Reading:
+        n = len(self._recent)
+        if n == 0:
+            raise ValueError("no reading yet")
+        # with fewer than `window` readings (the first ones) the majority is over those there are;
+        # a tie (two readings) keeps the newest
+        return tuple(_vote([r[i] for r in self._recent]) for i in range(3))  # type: ignore[return-value]
+
+    def clear(self) -> None:
+        self._recent.clear()
+
+
+def _vote(values: Sequence[int]) -> int:
+    ones = sum(values)
+    zeros = len(values) - ones
+    if ones == zeros:
+        return values[-1]
+    return 1 if ones > zeros else 0
 
 
 class GpioUnavailable(RuntimeError):

@@ -18,7 +18,7 @@ import numpy as np
 
 from jasonpy import wire
 
-from .line_sensor import BadReading, Reading, line_literal, parse_reading
+from .line_sensor import BadReading, MajorityFilter, Reading, line_literal, parse_reading
 from .maps import Map
 from .post_tracker import PostTracker
 from .qr_camera import BadFrame, LogOnce, to_grey
@@ -39,7 +39,7 @@ class SensorTick:
 
 class SensorCore:
     def __init__(self, map_: Map, decoder=None, line_timeout: float = 0.5, frame_timeout: float = 0.5,
-                 log: Log = _no_log) -> None:
+                 log: Log = _no_log, line_window: int = 3) -> None:
         self.map = map_
         self.tracker = PostTracker(map_)
         self.decoder = decoder            # QrDecoder-like (decode(grey) -> .text, .ms), None: no camera
@@ -47,7 +47,8 @@ class SensorCore:
         self.frame_timeout = frame_timeout
         self.log = log
         self.once = LogOnce()
-        self.raw: Optional[Reading] = None
+        self.raw: Optional[Reading] = None   # the filtered reading (each diode's majority of the last few)
+        self.line_filter = MajorityFilter(line_window)
         self.raw_time = 0.0
         self.frame: Optional[GreyFrame] = None
         self.frame_time = 0.0
@@ -64,7 +65,9 @@ class SensorCore:
             if self.once.first(f"raw:{len(values)}:{bytes(values)[:3]!r}"):
                 self.log("warn", f"line_sensor/raw: {exc}; skipped (logged once)")
             return
-        self.raw, self.raw_time = reading, now
+        if self.raw is not None and now - self.raw_time > self.line_timeout:
+            self.line_filter.clear()   # readings from before a gap say nothing of the line now
+        self.raw, self.raw_time = self.line_filter.add(reading), now
 
     def on_frame(self, grey: GreyFrame, now: float) -> None:
         self.frame, self.frame_time = grey, now

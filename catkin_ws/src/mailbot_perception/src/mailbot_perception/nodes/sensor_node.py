@@ -11,6 +11,7 @@ frame is decoded per tick: the newest one, and only if it is new (a repeated fra
     ~gpio_pins (int[3], [17, 27, 22]): BCM pins of the left, centre and right diodes.
     ~gpio_line_level (int, 0): the pin level that means "line under the diode".
     ~line_timeout (float, 0.5): s after which a raw reading is too old to report (no line literal then).
+    ~line_window (int, 3): raw readings (topic backend) each diode's majority is taken over (1: unfiltered).
     ~camera (str, "topic"): "topic" (camera/image_raw), "v4l2" (~device) or "none".
     ~device (str, "0"): V4L2 device number or path (anything cv2.VideoCapture opens).
     ~width, ~height (int, 0): expected frame size; 0 accepts any size.
@@ -55,7 +56,8 @@ class SensorNode:
         # ROS time (simulated under /use_sim_time), so that timeouts mean what they do in lockstep
         self.core = SensorCore(self.map, decoder, float(rospy.get_param("~line_timeout", 0.5)),
                                float(rospy.get_param("~frame_timeout", 0.5)),
-                               log=lambda level, msg: _LOG[level](msg))
+                               log=lambda level, msg: _LOG[level](msg),
+                               line_window=int(rospy.get_param("~line_window", 3)))
         self.lock = threading.Lock()
         self.v4l2_stamp = None
 
