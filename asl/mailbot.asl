@@ -21,8 +21,13 @@ destination(DOCK) :- charging & dockStation(DOCK).
 destination(RECEIVER) :- (not charging) & mailMission(_,RECEIVER) & haveMail.
 destination(SENDER) :- (not charging) & mailMission(SENDER,_) & (not haveMail).
 
-// Added: cycles the line has been lost since it was last centred (followPath's creep plan).
+// Added: cycles the line has been lost since it was last centred (followPath's creep and search plans).
 tapeEnd(0).
+
+// Added: a search that has not found the line after this many plans (some 40-80 s of spiral, which
+// by then sweeps farther than any corridor is wide) gives the mission up and says so, rather than
+// wander on: mailUpdate(failed, lineLost) to the user and the dispatcher, which reassigns the mail.
+lostLimit(400).
 
 // ---- Listing 2. Collect and deliver mail plans
 +!collectAndDeliverMail(SENDER,RECEIVER)
@@ -197,9 +202,19 @@ tapeEnd(0).
 		!followPath.
 
 +!followPath
-	:	line(lost) &
+	:	line(lost) & tapeEnd(N) & lostLimit(L) & (N >= L) & (not postPoint(_,_))
+	<-	-+tapeEnd(0);
+		.abolish(mailMission(_,_));
+		drive(stop);
+		.broadcast(tell, mailUpdate(failed,lineLost));
+		.drop_all_intentions;   // the others (a battery plan waiting on this one)...
+		.drop_intention.        // ...and this one, which would go on to goTo the destination
+
++!followPath
+	:	line(lost) & tapeEnd(N) &
 		(not postPoint(_,_))
 	<-	.broadcast(tell, followPath(lost));
+		-+tapeEnd(N+1);
 		drive(spiral);
 		!followPath.
 

@@ -98,3 +98,23 @@ def test_mission_completes_from_other_start_posts(start):
     m.run()
     assert m.milestones()[-1] == "mailUpdate(missionComplete,post1,post4)"
     assert m.world.at_post == "post4"
+
+
+def test_a_line_lost_for_good_ends_in_a_failure_report_not_a_search_without_end():
+    m = Mission(battery=1.0)
+    m.step(["line(center)", "postPoint(post1,unknown)", "direction(post1,arrived)"])   # the mail collected
+    for _ in range(5):
+        m.step(["line(center)"])                                                       # off along the tape
+    searched = 0
+    for cycle in range(3000):
+        acts = m.step(["line(lost)"])                                                  # and it is gone
+        searched += acts.count("drive(spiral)")
+        if "mailUpdate(failed,lineLost)" in m.contents():
+            break
+    else:
+        pytest.fail(f"no failure reported after 3000 cycles of a lost line ({searched} spirals)")
+    assert searched == 400 - 3                  # it did search, for lostLimit(400) plans (3 of them creeps)
+    assert m.actions[-1] == "drive(stop)"       # and stands still
+    after = [a for _ in range(50) for a in m.step(["line(lost)"])]
+    assert after == [], after                   # nothing more: the mission was dropped, not wandered on
+    assert "mailUpdate(failed,lineLost)" == m.milestones()[-1]

@@ -3,7 +3,8 @@ import math
 
 import pytest
 
-from mailbot_perception.battery import BadCharge, BatteryThresholds, battery_literals
+from mailbot_perception.battery import BadCharge, BatteryThresholds, ChargeFilter, battery_literals
+from mailbot_sim.faults import GARBAGE_CHARGES
 
 
 @pytest.mark.parametrize("ratio, expected", [
@@ -34,3 +35,29 @@ def test_impossible_ratios_are_refused(bad):
 def test_inconsistent_thresholds_are_refused():
     with pytest.raises(ValueError, match="low < full"):
         BatteryThresholds(low=0.9, full=0.5)
+
+
+def test_the_garbage_a_tired_create_reports_makes_no_perception_and_the_good_readings_go_on():
+    f = ChargeFilter()
+    t = BatteryThresholds()
+    assert f.message(0.30, 0.0, t) == "battery(ok)"
+    reasons = []
+    for k, garbage in enumerate(GARBAGE_CHARGES):
+        with pytest.raises(BadCharge) as exc:
+            f.message(garbage, 0.1 * (k + 1), t)
+        reasons.append(str(exc.value))
+    # each says why: 0.0 is a possible ratio, but not 0.3 a tenth of a second earlier
+    assert "jump" in reasons[0] and "not in [0, 1]" in reasons[1] and "not a number" in reasons[4]
+    assert f.dropped == len(GARBAGE_CHARGES)
+    assert f.message(0.299, 0.7, t) == "battery(ok)"          # no battery(low) was ever made of 0.0
+    assert f.message(0.249, 0.8, t) == "battery(low)"         # the true low still is
+
+
+def test_a_new_charge_that_holds_steady_is_believed_and_a_quick_charge_is_followed():
+    f = ChargeFilter()
+    f.check(0.5, 0.0)
+    assert all(f.check(0.05, 0.1 * k) is not None for k in range(1, 50))   # a swapped pack? not yet...
+    assert f.check(0.05, 5.0) is None                                       # ...it held for 50 readings
+    # the simulator's quick battery charges by 0.04 a reading: every reading is believed
+    g = ChargeFilter()
+    assert [g.check(0.30 + 0.04 * k, 0.1 * k) for k in range(15)] == [None] * 15

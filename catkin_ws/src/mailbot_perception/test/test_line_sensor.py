@@ -3,7 +3,7 @@ import sys
 
 import pytest
 
-from mailbot_perception.line_sensor import (BadReading, GpioLineSensor, GpioUnavailable, interpret,
+from mailbot_perception.line_sensor import (BadReading, GpioLineSensor, GpioUnavailable, MajorityFilter, interpret,
                                             line_literal, parse_reading)
 
 
@@ -27,6 +27,33 @@ def test_raw_bytes_from_uint8multiarray_are_accepted():
 def test_bad_raw_readings_are_refused(raw, why):
     with pytest.raises(BadReading, match=why):
         parse_reading(raw)
+
+
+def test_the_majority_filter_outvotes_one_flickering_sample_and_follows_a_real_change():
+    f = MajorityFilter(3)
+    assert f.add((1, 0, 1)) == (1, 0, 1)
+    assert f.add((1, 1, 1)) == (1, 1, 1)      # two readings tie: the newest (no delay at the start)
+    f.clear()
+    for r in [(1, 0, 1)] * 2:
+        f.add(r)
+    assert interpret(f.add((1, 1, 1))) == "center"   # one centre diode flipped: not lost
+    assert interpret(f.add((1, 0, 0))) == "center"   # and the next flicker on another diode neither
+    assert interpret(f.add((1, 0, 0))) == "right"    # two in a row is the line moving: followed
+    assert interpret(f.add((1, 0, 0))) == "right"
+
+
+def test_the_majority_is_per_diode_not_per_reading():
+    f = MajorityFilter(3)
+    # no two readings agree, but each diode's majority does
+    for r in [(1, 0, 1), (0, 0, 1), (1, 1, 1)]:
+        out = f.add(r)
+    assert out == (1, 0, 1)
+
+
+@pytest.mark.parametrize("window", [0, 2, -1])
+def test_a_window_without_a_majority_is_refused(window):
+    with pytest.raises(ValueError, match="odd"):
+        MajorityFilter(window)
 
 
 def test_gpio_backend_without_the_library_is_a_clear_error(monkeypatch):

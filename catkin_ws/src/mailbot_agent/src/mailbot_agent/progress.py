@@ -63,6 +63,7 @@ _TEMPLATES = {
     ("cliffAhead", "backingOff"): (STEP, "cliff under the {0} sensor: backing off"),
     ("mailUpdate", "cliff"): (MILESTONE, "stopped at a cliff edge ({0} sensor): mission abandoned, "
                                          "the robot needs a person"),
+    ("mailUpdate", "failed"): (MILESTONE, "mission failed ({0}): given up, the mail is still to deliver"),
     ("mailUpdate", "lifted"): (MILESTONE, "lifted: everything stopped until set down"),
     ("mailUpdate", "setDown"): (MILESTONE, "set down: going on"),
     # asl/mailbot_feedback.asl's failure plans (action feedback)
@@ -131,6 +132,7 @@ class MissionWatch:
         self.sender, self.receiver = sender, receiver
         self.delivered = False
         self.complete = False
+        self.failed: Optional[str] = None   # the reason of a mailUpdate(failed, REASON): the mission ended undelivered
 
     def feed(self, progress: Progress) -> bool:
         """Take one progress item; True once the mission is complete."""
@@ -139,7 +141,14 @@ class MissionWatch:
                 self.delivered = True
             elif progress.what == "missionComplete" and progress.args == (self.sender, self.receiver):
                 self.delivered = self.complete = True
+            elif progress.what == "failed" and not self.complete:
+                self.failed = ", ".join(progress.args) or "no reason given"
         return self.complete
+
+    @property
+    def ended(self) -> bool:
+        """Complete, or given up by the robot."""
+        return self.complete or self.failed is not None
 
 
 def mission_messages(sender: str, receiver: str, dock: str, first_id: int = 1) -> Tuple[str, str]:

@@ -38,7 +38,7 @@ from mailbot_actions.translation import Dock, SetDestination, Speeds, Translator
 from mailbot_agent.progress import MILESTONE, MissionWatch, describe_message, mission_messages
 from mailbot_agent.savi import LatchedPerceptions, PerceptionQueue, SaviLoop, build_agent
 from mailbot_common.share import share_dir
-from mailbot_perception.battery import BadCharge, BatteryThresholds, battery_message
+from mailbot_perception.battery import BadCharge, BatteryThresholds, ChargeFilter
 from mailbot_perception.maps import Map, default_map_path, load_map
 from mailbot_perception.navigation import Navigator, UnknownPost
 from mailbot_perception.qr_camera import make_decoder
@@ -161,6 +161,8 @@ class Lockstep:
         self.sensor = SensorCore(self.map, decoder if decoder is not None else make_decoder(spec.decoder),
                                  log=self._leveled("sensor_node"))
         self.thresholds = BatteryThresholds()
+        self.charge_filter = ChargeFilter()       # battery_translator's
+        self.battery_dropped = 0
         self.navigator = Navigator(self.map)
         self.translator = Translator(spec.speeds, log=self._leveled("action_translator"))
         agent = build_agent(spec.asl, "0", ["user"], self._on_action, self._on_outbox,
@@ -229,6 +231,9 @@ class Lockstep:
             steps += 1
             self.now = round(steps * tick, 9)   # no drift over tens of thousands of steps
             self._step(tick)
+            if self.watch is not None and self.watch.failed is not None:
+                reason = f"mission failed: {self.watch.failed}"
+                break
             if self.watch is not None and self.watch.complete:
                 self.watch = None
                 self.completed += 1
@@ -276,8 +281,10 @@ class Lockstep:
         ratio = float(np.float32(self.faults.charge(latest.state.charge_ratio)))
         self.log.add(now, "battery/charge_ratio", ratio)
         try:
-            text = battery_message(ratio, self.thresholds)
-        except BadCharge:
+            text = self.charge_filter.message(ratio, now, self.thresholds)
+        except BadCharge as exc:
+            self.battery_dropped += 1
+            _log.debug("[%.2f] battery_translator: battery/charge_ratio: %s; no perception made", now, exc)
             return
         self._bus.append(("/battery_translator", text))
 

@@ -5,7 +5,8 @@ Interactive: ``rosrun mailbot_agent user_interface`` asks for the sender, receiv
 [--wait] [--timeout S]``. A post that is not on the map is refused, with the valid ones, before
 anything is sent. The messages go out only once the reasoner is subscribed to ``inbox``.
 
-Exit status: 0 sent (without --wait) or delivered; 1 timeout; 2 bad arguments or post;
+Exit status: 0 sent (without --wait) or delivered; 1 timeout, or the robot reported the mission failed
+(`mailUpdate(failed, REASON)`); 2 bad arguments or post;
 3 no reasoner subscribed to inbox within the timeout (default 30 s for that wait).
 
 :ROS Parameters:
@@ -92,8 +93,10 @@ class UserInterface:
             return
         if self.level and shown(progress, self.level):
             print(format_line(wall_stamp(), progress), flush=True)
-        if self.watch is not None and self.watch.feed(progress):
-            self.done.set()
+        if self.watch is not None:
+            self.watch.feed(progress)
+            if self.watch.ended:
+                self.done.set()
 
     def send(self, sender: str, receiver: str, dock: str, connect_timeout: float) -> bool:
         if not wall_wait(lambda: self.pub.get_num_connections() > 0, connect_timeout):
@@ -174,8 +177,12 @@ def _main(argv: Optional[List[str]]) -> None:
     if not (args.wait or interactive):
         return
     remaining = None if args.timeout is None else max(0.0, args.timeout - (time.monotonic() - started))
-    if wall_wait(ui.done.is_set, remaining) or ui.watch.delivered:
+    ended = wall_wait(ui.done.is_set, remaining)
+    if ui.watch.delivered:
         return
+    if ended and ui.watch.failed is not None:
+        print(f"user_interface: the robot gave the mission up: {ui.watch.failed}", file=sys.stderr)
+        raise SystemExit(1)
     if rospy.is_shutdown():
         raise SystemExit(130)
     print(f"user_interface: timed out after {args.timeout:g} s before the mail was delivered", file=sys.stderr)

@@ -6,27 +6,32 @@
 :Subscribes:
     battery/charge_ratio (std_msgs/Float32): charge as a ratio of capacity, from create_driver.
 :Publishes:
-    perceptions (std_msgs/String): one message per charge reading, e.g. ``battery(ok) battery(full)``.
+    perceptions (std_msgs/String): one message per believable charge reading, e.g. ``battery(ok) battery(full)``.
+
+A reading that cannot be true (not a number, outside [0, 1], a jump no battery makes:
+`mailbot_perception.battery.ChargeFilter`) makes no perception and is logged with the reason.
 """
 import rospy
 from std_msgs.msg import Float32, String
 
 from mailbot_common.node_main import run_node
-from mailbot_perception.battery import BadCharge, BatteryThresholds, battery_message
+from mailbot_perception.battery import BadCharge, BatteryThresholds, ChargeFilter
 
 
 class BatteryTranslator:
     def __init__(self) -> None:
         self.thresholds = BatteryThresholds(low=float(rospy.get_param("~low", 0.25)),
                                             full=float(rospy.get_param("~full", 0.99)))
+        self.filter = ChargeFilter()
         self.pub = rospy.Publisher("perceptions", String, queue_size=10)
         self.sub = rospy.Subscriber("battery/charge_ratio", Float32, self.on_charge, queue_size=10)
 
     def on_charge(self, msg: Float32) -> None:
         try:
-            text = battery_message(msg.data, self.thresholds)
+            text = self.filter.message(msg.data, rospy.get_time(), self.thresholds)
         except BadCharge as exc:
-            rospy.logwarn_throttle(10.0, f"battery/charge_ratio: {exc}; no perception made")
+            rospy.logwarn_throttle(10.0, f"battery/charge_ratio: {exc}; no perception made "
+                                         f"({self.filter.dropped} dropped so far)")
             return
         self.pub.publish(String(text))
 
