@@ -39,6 +39,7 @@ STAMPED = re.compile(r"^\[\d\d:\d\d:\d\d\.\d{3}\] (.*)$")
     ("mailUpdate(lifted)", MILESTONE, "lifted: everything stopped until set down"),
     ("mailUpdate(setDown)", MILESTONE, "set down: going on"),
     ("waitForWay(waiting,3)", DETAIL, "waiting for the way to clear (3 s)"),
+    ("mailUpdate(failed,lineLost)", MILESTONE, "mission failed (lineLost): given up, the mail is still to deliver"),
 ])
 def test_describe_known_contents(content, level, text):
     p = describe(parse_term(content))
@@ -78,6 +79,15 @@ def test_mission_watch_ends_only_on_this_mission():
     assert not w.feed(describe(parse_term("mailUpdate(delivered,post4)")))
     assert w.delivered and not w.complete
     assert w.feed(describe(parse_term("mailUpdate(missionComplete,post1,post4)")))
+
+
+def test_mission_watch_ends_on_a_reported_failure_undelivered():
+    w = MissionWatch("post1", "post4")
+    assert not w.ended
+    w.feed(describe(parse_term("mailUpdate(gotMail,post1)")))
+    assert not w.ended and w.failed is None
+    assert not w.feed(describe(parse_term("mailUpdate(failed,lineLost)")))
+    assert w.ended and w.failed == "lineLost" and not w.delivered and not w.complete
 
 
 def test_mission_messages_are_the_papers():
@@ -174,6 +184,20 @@ def test_timeout_exits_non_zero(nodes, rospy_node, wait):
         assert proc.wait(30) == 1     # --timeout ignored would wait for ever
         assert "timed out after 3 s" in proc.log_path.read_text()
         assert wait(lambda: len(box.got) == 2, 5) and box.got[1].startswith("<m2,user,achieve,")
+    finally:
+        box.close()
+
+
+def test_a_reported_failure_is_shown_and_exits_non_zero_at_once(nodes, rospy_node, wait):
+    box = Inbox(rospy_node, reply=["<mid1,0,tell,BROADCAST,mailUpdate(gotMail,post1)>",
+                                   "<mid2,0,tell,BROADCAST,mailUpdate(failed,lineLost)>"])
+    try:
+        # a --timeout long enough that ending by it would be told apart from ending on the report
+        proc = ui(nodes, "--sender", "post1", "--receiver", "post4", "--dock", "post5", "--wait", "--timeout", "120")
+        assert proc.wait(60) == 1, proc.log_path.read_text()
+        log = proc.log_path.read_text()
+        assert progress_lines(proc)[-1] == "mission failed (lineLost): given up, the mail is still to deliver"
+        assert "the robot gave the mission up: lineLost" in log and "timed out" not in log
     finally:
         box.close()
 
