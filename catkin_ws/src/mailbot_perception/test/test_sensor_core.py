@@ -1,4 +1,4 @@
-"""The sensor node's core under noise: line flicker outvoted, a missed QR frame bridged (no master)."""
+"""The sensor node's core under noise: line flicker outvoted, (no master)."""
 from mailbot_perception.maps import default_map_path, load_map
 from mailbot_perception.qr_camera import Decoded
 from mailbot_perception.sensor_core import SensorCore
@@ -45,26 +45,3 @@ def test_readings_from_before_a_gap_do_not_vote():
         core.on_raw(bytes((1, 1, 1)), 0.05 * k)
     core.on_raw(bytes((1, 0, 1)), 2.0)      # the sensor was silent for 2 s
     assert core.tick(2.0).perceptions == "line(center)"
-
-
-def test_a_missed_frame_keeps_the_post_and_the_post_left_behind_goes():
-    decoder = Frames()
-    core = core_with(decoder, post_hold=0.15)
-    said = []
-    # 10 Hz frames, the sensor ticking 0.03 s after each: seen, missed, seen, then none for good
-    for k, text in enumerate(["post2", None, "post2", None, None, None]):
-        decoder.text = text
-        core.on_frame(lambda: None, 0.1 * k)
-        said.append(core.tick(0.1 * k + 0.03).post_point)
-    assert said == ["postPoint(post2,unknown)"] * 4 + [None, None]
-
-
-def test_without_a_hold_a_missed_frame_loses_the_post():
-    decoder = Frames()
-    core = core_with(decoder, post_hold=0.0)
-    decoder.text = "post2"
-    core.on_frame(lambda: None, 0.0)
-    assert core.tick(0.03).post_point == "postPoint(post2,unknown)"
-    decoder.text = None
-    core.on_frame(lambda: None, 0.1)
-    assert core.tick(0.13).post_point is None

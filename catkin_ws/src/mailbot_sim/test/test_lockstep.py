@@ -190,3 +190,25 @@ def test_the_driver_undock_turn_of_pi_ends_turned_round_not_at_its_timeout():
     assert now[0] < 0.2 + 9.0                               # well before the 10 s undock timeout
     turned = abs(math.atan2(math.sin(robot.pose.theta), math.cos(robot.pose.theta)))
     assert turned == pytest.approx(math.pi, abs=0.1)
+
+
+def test_a_line_that_cannot_be_found_ends_in_a_reported_failure_within_a_bounded_time():
+    # started 60 cm off the tape: the search (lostLimit(400) plans) never meets it
+    r = run_trial(TrialSpec(missions=(("post1", "post3"),), start="post2", battery=0.9, sim_timeout=300.0,
+                            start_offset_m=0.6))
+    assert not r.delivered and r.failed_reported == 1 and r.reason == "mission failed: lineLost", r.line()
+    assert [e.what for e in r.events][-1] == "failed"
+    assert r.sim_time < 150.0            # ended by the report, long before the sim timeout
+    assert r.spiral_actions > 300        # after a real search
+
+
+def test_garbage_battery_readings_below_a_third_never_make_a_battery_low_the_battery_did_not_have():
+    # the true charge stays above the low threshold (0.25) for the whole short mission; the garbage
+    # includes 0.0, which unfiltered would be a battery(low) and send the robot to the dock
+    spec = TrialSpec(missions=(("post1", "post2"),), start="post1", battery=0.32, seed=3, sim_timeout=120.0,
+                     faults=Faults(garbage_battery=0.3, garbage_below=0.35))
+    lock = Lockstep(spec)
+    r = lock.run()
+    assert lock.faults.garbage_sent > 20 and lock.battery_dropped >= lock.faults.garbage_sent
+    assert r.delivered, r.line()
+    assert "batteryLow" not in [e.what for e in r.events] and "docked" not in [e.what for e in r.events]

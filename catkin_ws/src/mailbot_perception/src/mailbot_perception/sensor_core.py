@@ -1,9 +1,9 @@
 """The sensor node's tick without ROS: the newest line reading and camera frame -> one perceptions message.
 
 Each tick says ``line(X)`` (from a reading younger than `line_timeout`) and, while a post's code is in
-view (a frame younger than `frame_timeout`, or up to `post_hold` after the last frame that showed
-it), ``postPoint(CURRENT,PREVIOUS)``, so the agent perceives both in the same reasoning cycle.
-The line is each diode's majority over its last `line_window` raw readings (flicker is per sample). At most one frame is decoded per tick: the newest one, and only if
+view (a frame younger than `frame_timeout`), ``postPoint(CURRENT,PREVIOUS)``, so the agent perceives
+both in the same reasoning cycle. The line is each diode's majority over its last `line_window` raw
+readings (flicker is per sample). At most one frame is decoded per tick: the newest one, and only if
 it is new (a repeated frame reuses its answer). Frames are handed in as a function that gives the
 grey image, so a frame that is never decoded (replaced before the tick) is never converted.
 
@@ -40,7 +40,7 @@ class SensorTick:
 
 class SensorCore:
     def __init__(self, map_: Map, decoder=None, line_timeout: float = 0.5, frame_timeout: float = 0.5,
-                 log: Log = _no_log, line_window: int = 3, post_hold: float = 0.15) -> None:
+                 log: Log = _no_log, line_window: int = 3) -> None:
         self.map = map_
         self.tracker = PostTracker(map_)
         self.decoder = decoder            # QrDecoder-like (decode(grey) -> .text, .ms), None: no camera
@@ -56,12 +56,6 @@ class SensorCore:
         self.frame_seq = 0                # identifies a frame: two may arrive at one ROS time
         self.decoded_seq = -1
         self.decoded_text: Optional[str] = None
-        # a missed frame (glare, blur) among frames that show the code must not take the post away:
-        # the agent would read that as "between posts" and search or turn again. The last code is
-        # kept for `post_hold` s after the frame that showed it (0.25 s: 5 cm at full speed).
-        self.post_hold = post_hold
-        self.held_code: Optional[str] = None
-        self.held_time = 0.0
 
     # -- inputs: only stored, the tick does the work ----------------------------------------------
     def on_raw(self, values, now: float) -> None:
@@ -114,19 +108,10 @@ class SensorCore:
         line = line if line is not None else self.line_now(now)
         if line:
             literals.append(line)
-        post_point = self._post_point(self._held(self.code_now(now), now))
+        post_point = self._post_point(self.code_now(now))
         if post_point is not None:
             literals.append(post_point)
         return SensorTick(wire.line(literals) if literals else None, post_point)
-
-    def _held(self, code: Optional[str], now: float) -> Optional[str]:
-        """This tick's code, or the last post's while it is held over frames that showed none."""
-        if code is not None and self.map.post_for_qr(code) is not None:
-            self.held_code, self.held_time = code, self.frame_time
-            return code
-        if code is None and self.held_code is not None and now - self.held_time <= self.post_hold + 1e-9:
-            return self.held_code
-        return code
 
     def _post_point(self, code: Optional[str]) -> Optional[str]:
         if code is None:
