@@ -5,7 +5,7 @@ ENV := source ./env.bash
 WS := catkin_ws
 BUILD_LOG := .ros_home/catkin_make.log
 
-.PHONY: all setup build test demo bench report bags trials clean
+.PHONY: all setup build test demo bench report bags trials trials-docs clean
 
 all: test
 
@@ -37,8 +37,14 @@ report: build
 # two cores): make trials [MISSIONS=200] [JOBS=n] [OUT=dir] [TRIALS_ARGS="--seed 1 ..."]
 MISSIONS ?= 200
 trials: build
-	@$(ENV); python3 scripts/trials.py --missions $(MISSIONS) --grid-missions $$(( $(MISSIONS) / 4 )) \
+	@$(ENV); python3 scripts/trials.py --check --missions $(MISSIONS) --grid-missions $$(( $(MISSIONS) / 4 )) \
 	  --fault-missions $$(( $(MISSIONS) / 4 )) $(if $(JOBS),--jobs $(JOBS),) $(if $(OUT),--out "$(OUT)",) $(TRIALS_ARGS)
+
+# The committed evidence, docs/trials/: a seeded reduced matrix (the full one is `make trials`, about an
+# hour on two free cores). Prints each figure beside its target; exits 1 on a miss.
+trials-docs: build
+	@$(ENV); nice -n 10 python3 scripts/trials.py --check --missions 10 --grid-missions 2 --fault-missions 2 \
+	  --seed 0 --jobs $(or $(JOBS),1) --out docs/trials --quiet
 
 # Regenerate the golden bags of the replay tests (test/bags/*.bag) from simulator missions: make bags [BAGS="name ..."]
 bags: build
