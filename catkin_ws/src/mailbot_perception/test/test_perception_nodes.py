@@ -64,19 +64,22 @@ def test_battery_translator_turns_charge_into_perceptions(rospy_node, nodes, wai
     pub = rospy_node.Publisher(f"{ns}/battery/charge_ratio", Float32, queue_size=10)
     _connected(wait, pub)
     _prime(pub, Float32(0.5), out, wait)                  # answered battery(ok), maybe several times
-    for value in (0.1, 0.5, math.nan, -0.2, 1.0, 1.5, 0.25, 0.0):   # 0.0: the end, battery(low) again
+    # draining to low; then the garbage a tired Create reports (nan, -0.2, 1.5, and 0.9 and 0.0, possible
+    # ratios but not a moment after 0.24), then the true charge again (9 messages: the queues hold 10)
+    for value in (0.42, 0.33, 0.24, math.nan, -0.2, 1.5, 0.9, 0.0, 0.31):
         pub.publish(Float32(value))
-    assert wait(lambda: out.texts().count("battery(low)") == 2 and out.texts()[-1] == "battery(low)", 15), \
+    assert wait(lambda: out.texts().count("battery(low)") == 1 and out.texts()[-1] == "battery(ok)", 15), \
         out.texts()
     texts = out.texts()
     first = texts.index("battery(low)")
     assert set(texts[:first]) == {"battery(ok)"}
-    # one connection, in order: the refused values (nan, -0.2, 1.5) made nothing in between
-    assert texts[first:] == ["battery(low)", "battery(ok)", "battery(ok) battery(full)", "battery(ok)",
-                             "battery(low)"]
+    # one connection, in order: the refused values made nothing in between
+    assert texts[first:] == ["battery(low)", "battery(ok)"]
     out.close()
     nodes.stop(proc)
-    assert "not in [0, 1]" in proc.log_path.read_text()
+    log = proc.log_path.read_text()
+    assert "not a number" in log and "jump 240 -> 900" in log   # each kind of refusal logged (at most every 10 s)
+    assert "not in [0, 1]" in log
 
 
 # One step of a recorded drive on the analogue map: (raw line reading, what the camera sees, the

@@ -62,6 +62,7 @@ class ChargeFilter:
     steady for 50 readings (create_driver.battery_sanity's rules, on thousandths of the ratio).
     """
     sanity: BatterySanity = field(default_factory=_ratio_sanity)
+    last_kind: str = ""     # of the last refusal: "nan", "range" or "jump" (for a log throttled per kind)
 
     @property
     def dropped(self) -> int:
@@ -71,12 +72,15 @@ class ChargeFilter:
         """None when the reading is believable, else why it is not."""
         if not isinstance(ratio, (int, float)) or math.isnan(ratio) or math.isinf(ratio):
             self.sanity.dropped += 1
+            self.last_kind = "nan"
             return f"charge ratio {ratio!r} is not a number"
         if ratio < 0.0 or ratio > 1.0:
             self.sanity.dropped += 1
+            self.last_kind = "range"
             return f"charge ratio {ratio!r} is not in [0, 1]"
         if self.sanity.accept(round(ratio * _PER_MILLE), _PER_MILLE, now):
             return None
+        self.last_kind = "jump"
         return f"charge ratio {ratio:.3f}: {self.sanity.last_reason} (thousandths)"
 
     def message(self, ratio: float, now: float, thresholds: BatteryThresholds) -> str:

@@ -11,6 +11,8 @@
 A reading that cannot be true (not a number, outside [0, 1], a jump no battery makes:
 `mailbot_perception.battery.ChargeFilter`) makes no perception and is logged with the reason.
 """
+import time
+
 import rospy
 from std_msgs.msg import Float32, String
 
@@ -23,6 +25,7 @@ class BatteryTranslator:
         self.thresholds = BatteryThresholds(low=float(rospy.get_param("~low", 0.25)),
                                             full=float(rospy.get_param("~full", 0.99)))
         self.filter = ChargeFilter()
+        self.logged = {}   # kind of refusal -> when last logged (monotonic): each kind at most every 10 s
         self.pub = rospy.Publisher("perceptions", String, queue_size=10)
         self.sub = rospy.Subscriber("battery/charge_ratio", Float32, self.on_charge, queue_size=10)
 
@@ -30,8 +33,10 @@ class BatteryTranslator:
         try:
             text = self.filter.message(msg.data, rospy.get_time(), self.thresholds)
         except BadCharge as exc:
-            rospy.logwarn_throttle(10.0, f"battery/charge_ratio: {exc}; no perception made "
-                                         f"({self.filter.dropped} dropped so far)")
+            now = time.monotonic()
+            if now - self.logged.get(self.filter.last_kind, -1e9) >= 10.0:
+                self.logged[self.filter.last_kind] = now
+                rospy.logwarn(f"battery/charge_ratio: {exc}; no perception made ({self.filter.dropped} dropped so far)")
             return
         self.pub.publish(String(text))
 
