@@ -21,12 +21,15 @@ destination(DOCK) :- charging & dockStation(DOCK).
 destination(RECEIVER) :- (not charging) & mailMission(_,RECEIVER) & haveMail.
 destination(SENDER) :- (not charging) & mailMission(SENDER,_) & (not haveMail).
 
-// Added: cycles the line has been lost since it was last centred (followPath's creep and search plans).
+// Added: cycles the line has been lost since it was last centred (followPath's creep plan).
 tapeEnd(0).
 
-// Added: a search that has not found the line after this many plans (some 40-80 s of spiral, which
-// by then sweeps farther than any corridor is wide) gives the mission up and says so, rather than
-// wander on: mailUpdate(failed, lineLost) to the user and the dispatcher, which reassigns the mail.
+// Added: searches since the last post point, counted in plans. This many (some 80 s of spiral,
+// which by then sweeps farther than any corridor is wide) give the mission up, rather than wander
+// on: mailUpdate(failed, lineLost) to the user and the dispatcher, which reassigns the mail. Counted
+// from the post, not from the line last centred: off the tape, flicker now and then reads as a
+// centred line, and a count it reset would never end.
+searched(0).
 lostLimit(400).
 
 // ---- Listing 2. Collect and deliver mail plans
@@ -181,7 +184,8 @@ lostLimit(400).
 +!followPath
 	:	postPoint(A,B)
 	<-	.broadcast(tell, followPath(atPostPoint,A,B));
-		drive(stop).
+		drive(stop);
+		-+searched(0).
 
 +!followPath
 	:	line(center) &
@@ -202,8 +206,8 @@ lostLimit(400).
 		!followPath.
 
 +!followPath
-	:	line(lost) & tapeEnd(N) & lostLimit(L) & (N >= L) & (not postPoint(_,_))
-	<-	-+tapeEnd(0);
+	:	line(lost) & searched(N) & lostLimit(L) & (N >= L) & (not postPoint(_,_))
+	<-	-+searched(0);
 		.abolish(mailMission(_,_));
 		drive(stop);
 		.broadcast(tell, mailUpdate(failed,lineLost));
@@ -211,10 +215,10 @@ lostLimit(400).
 		.drop_intention.        // ...and this one, which would go on to goTo the destination
 
 +!followPath
-	:	line(lost) & tapeEnd(N) &
+	:	line(lost) & searched(N) &
 		(not postPoint(_,_))
 	<-	.broadcast(tell, followPath(lost));
-		-+tapeEnd(N+1);
+		-+searched(N+1);
 		drive(spiral);
 		!followPath.
 
