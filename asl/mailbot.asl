@@ -21,15 +21,12 @@ destination(DOCK) :- charging & dockStation(DOCK).
 destination(RECEIVER) :- (not charging) & mailMission(_,RECEIVER) & haveMail.
 destination(SENDER) :- (not charging) & mailMission(SENDER,_) & (not haveMail).
 
-// Added: cycles the line has been lost since it was last centred (followPath's creep plan).
+// Added: cycles the line has been lost since it was last centred (followPath's creep and search plans).
 tapeEnd(0).
 
-// Added: searches since the last post point, counted in plans. This many (some 80 s of spiral,
-// which by then sweeps farther than any corridor is wide) give the mission up, rather than wander
-// on: mailUpdate(failed, lineLost) to the user and the dispatcher, which reassigns the mail. Counted
-// from the post, not from the line last centred: off the tape, flicker now and then reads as a
-// centred line, and a count it reset would never end.
-searched(0).
+// Added: a search that has not found the line after this many plans (some 40-80 s of spiral, which
+// by then sweeps farther than any corridor is wide) gives the mission up and says so, rather than
+// wander on: mailUpdate(failed, lineLost) to the user and the dispatcher, which reassigns the mail.
 lostLimit(400).
 
 // ---- Listing 2. Collect and deliver mail plans
@@ -184,8 +181,7 @@ lostLimit(400).
 +!followPath
 	:	postPoint(A,B)
 	<-	.broadcast(tell, followPath(atPostPoint,A,B));
-		drive(stop);
-		-+searched(0).
+		drive(stop).
 
 +!followPath
 	:	line(center) &
@@ -206,8 +202,8 @@ lostLimit(400).
 		!followPath.
 
 +!followPath
-	:	line(lost) & searched(N) & lostLimit(L) & (N >= L) & (not postPoint(_,_))
-	<-	-+searched(0);
+	:	line(lost) & tapeEnd(N) & lostLimit(L) & (N >= L) & (not postPoint(_,_))
+	<-	-+tapeEnd(0);
 		.abolish(mailMission(_,_));
 		drive(stop);
 		.broadcast(tell, mailUpdate(failed,lineLost));
@@ -215,10 +211,10 @@ lostLimit(400).
 		.drop_intention.        // ...and this one, which would go on to goTo the destination
 
 +!followPath
-	:	line(lost) & searched(N) &
+	:	line(lost) & tapeEnd(N) &
 		(not postPoint(_,_))
 	<-	.broadcast(tell, followPath(lost));
-		-+searched(N+1);
+		-+tapeEnd(N+1);
 		drive(spiral);
 		!followPath.
 
