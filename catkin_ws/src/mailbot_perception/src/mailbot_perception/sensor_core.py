@@ -2,7 +2,8 @@
 
 Each tick says ``line(X)`` (from a reading younger than `line_timeout`) and, while a post's code is in
 view (a frame younger than `frame_timeout`), ``postPoint(CURRENT,PREVIOUS)``, so the agent perceives
-both in the same reasoning cycle. At most one frame is decoded per tick: the newest one, and only if
+both in the same reasoning cycle. The line is each diode's majority over its last `line_window` raw
+readings (flicker is per sample). At most one frame is decoded per tick: the newest one, and only if
 it is new (a repeated frame reuses its answer). Frames are handed in as a function that gives the
 grey image, so a frame that is never decoded (replaced before the tick) is never converted.
 
@@ -18,7 +19,7 @@ import numpy as np
 
 from jasonpy import wire
 
-from .line_sensor import BadReading, Reading, line_literal, parse_reading
+from .line_sensor import BadReading, MajorityFilter, Reading, line_literal, parse_reading
 from .maps import Map
 from .post_tracker import PostTracker
 from .qr_camera import BadFrame, LogOnce, to_grey
@@ -39,7 +40,7 @@ class SensorTick:
 
 class SensorCore:
     def __init__(self, map_: Map, decoder=None, line_timeout: float = 0.5, frame_timeout: float = 0.5,
-                 log: Log = _no_log) -> None:
+                 log: Log = _no_log, line_window: int = 3) -> None:
         self.map = map_
         self.tracker = PostTracker(map_)
         self.decoder = decoder            # QrDecoder-like (decode(grey) -> .text, .ms), None: no camera
@@ -47,7 +48,8 @@ class SensorCore:
         self.frame_timeout = frame_timeout
         self.log = log
         self.once = LogOnce()
-        self.raw: Optional[Reading] = None
+        self.raw: Optional[Reading] = None   # the filtered reading (each diode's majority of the last few)
+        self.line_filter = MajorityFilter(line_window)
         self.raw_time = 0.0
         self.frame: Optional[GreyFrame] = None
         self.frame_time = 0.0
@@ -65,7 +67,9 @@ class SensorCore:
             if self.once.first(f"raw:{len(values)}:{bytes(values)[:3]!r}"):
                 self.log("warn", f"line_sensor/raw: {exc}; skipped (logged once)")
             return
-        self.raw, self.raw_time = reading, now
+        if self.raw is not None and now - self.raw_time > self.line_timeout:
+            self.line_filter.clear()   # readings from before a gap say nothing of the line now
+        self.raw, self.raw_time = self.line_filter.add(reading), now
 
     def on_frame(self, grey: GreyFrame, now: float) -> None:
         if self.camera_silent:
