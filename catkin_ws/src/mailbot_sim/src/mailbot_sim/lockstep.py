@@ -26,7 +26,7 @@ import time
 from collections import deque
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Callable, Deque, Dict, List, Optional, Tuple
+from typing import Callable, Deque, Dict, List, Optional, Protocol, Tuple
 
 import numpy as np
 
@@ -96,6 +96,8 @@ class TrialSpec:
     speeds: Speeds = Speeds()
     rates: Rates = Rates()
     corridor_half_width: float = 0.4  # the centre farther than this from any tape is in a wall
+    agent_name: str = "0"             # the reasoner's ~agent_name (the robot's name under the mail service)
+    trusted: Tuple[str, ...] = ("user",)
 
 
 @dataclass(frozen=True)
@@ -137,12 +139,27 @@ class TrialResult:
                 f"({self.wall_time:.2f} s wall): {story}; {self.reason}")
 
 
-class Lockstep:
-    """One run of a TrialSpec; `run()` once."""
+class TrafficGate(Protocol):
+    """The traffic manager's core as the navigator consults it (issue 15): given the robot and the
+    navigator's `direction(D, Next)` perception, the perception to publish (`direction(D, wait)` when
+    the next edge is refused)."""
 
-    def __init__(self, spec: TrialSpec, decoder=None, emit: Optional[Callable[[str], None]] = None) -> None:
+    def direction(self, robot: str, perception: str, now: float) -> str: ...
+
+
+class Lockstep:
+    """One run of a TrialSpec; `run()` once.
+
+    `tap(topic, value)`, when set, sees what a node outside the robot would (the fleet's dispatcher):
+    `outbox` texts, `postPoint` texts and `battery/charge_ratio` floats. `traffic`, when set, is
+    consulted on every direction the navigator gives (None: no traffic management, as one robot)."""
+
+    def __init__(self, spec: TrialSpec, decoder=None, emit: Optional[Callable[[str], None]] = None,
+                 traffic: Optional[TrafficGate] = None) -> None:
         self.spec = spec
         self.emit = emit
+        self.tap: Optional[Callable[[str, object], None]] = None
+        self.traffic = traffic
         self.now = 0.0
         self.map: Map = load_map(str(spec.map))
         world = World(self.map)
@@ -163,7 +180,7 @@ class Lockstep:
         self.thresholds = BatteryThresholds()
         self.navigator = Navigator(self.map)
         self.translator = Translator(spec.speeds, log=self._leveled("action_translator"))
-        agent = build_agent(spec.asl, "0", ["user"], self._on_action, self._on_outbox,
+        agent = build_agent(spec.asl, spec.agent_name, list(spec.trusted), self._on_action, self._on_outbox,
                             warn=self._logger("reasoner"), info=self._logger("reasoner"), debug=lambda m: None)
         if spec.perception == "latched":
             queue: PerceptionQueue = LatchedPerceptions(spec.latch_max_age, clock)
@@ -275,6 +292,8 @@ class Lockstep:
         # the topic is a Float32: the translator sees the ratio rounded to single precision
         ratio = float(np.float32(self.faults.charge(latest.state.charge_ratio)))
         self.log.add(now, "battery/charge_ratio", ratio)
+        if self.tap is not None:
+            self.tap("battery/charge_ratio", ratio)
         try:
             text = battery_message(ratio, self.thresholds)
         except BadCharge:
@@ -287,6 +306,8 @@ class Lockstep:
             current = wire.parse_literal(out.post_point).args[0]
             if not self.post_points or self.post_points[-1] != str(current):
                 self.post_points.append(str(current))
+            if self.tap is not None:
+                self.tap("postPoint", out.post_point)
             self._bus.append(("/sensor_node", out.perceptions))   # published after postPoint...
             self._navigator(out.post_point)                       # ...which the navigator answers
         elif out.perceptions is not None:
@@ -297,6 +318,8 @@ class Lockstep:
             text = self.navigator.on_post_point(post_point).literal
         except (wire.WireError, UnknownPost):
             return
+        if self.traffic is not None:   # the one place a traffic manager is asked (None: single robot)
+            text = self.traffic.direction(self.spec.agent_name, text, self.now)
         self._bus.append(("/navigator", text))
 
     def _translator_tick(self, now: float) -> None:
@@ -338,6 +361,8 @@ class Lockstep:
     def _on_outbox(self, text: str) -> None:
         self.log.add(self.now, "outbox", text)
         self._digest.add(self.now, "outbox", text)
+        if self.tap is not None:
+            self.tap("outbox", text)
         try:
             progress = describe_message(text)
         except ValueError:
@@ -419,4 +444,4 @@ def run_trial(spec: TrialSpec, decoder=None, emit: Optional[Callable[[str], None
     return Lockstep(spec, decoder, emit).run()
 
 
-__all__ = ["Rates", "TrialSpec", "TrialResult", "Event", "Lockstep", "run_trial"]
+__all__ = ["Rates", "TrialSpec", "TrialResult", "Event", "Lockstep", "TrafficGate", "run_trial"]
