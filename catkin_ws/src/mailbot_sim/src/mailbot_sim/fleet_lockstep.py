@@ -324,5 +324,20 @@ def run_fleet(spec: FleetSpec, **kwargs) -> FleetResult:
     return FleetLockstep(spec, **kwargs).run()
 
 
+def trial_pair(seed: int, robots: int = 3, requests: int = 30, map_path: Path = TUNNELS,
+               mean_gap_s: float = 30.0, traffic_factory: Optional[Callable[[], TrafficGate]] = None
+               ) -> Tuple[FleetResult, FleetResult]:
+    """One fleet trial: the same robots and requests (drawn from the seed) served by the dispatcher's
+    least-cost choice and by the first-idle baseline; (least_cost, first_idle)."""
+    world_map = load_map(str(map_path))
+    spec = FleetSpec(robots=default_robots(world_map, robots), jobs=random_jobs(world_map, requests, seed, mean_gap_s),
+                     map=Path(map_path), seed=seed)
+    out = []
+    for policy in POLICIES:
+        traffic = traffic_factory() if traffic_factory is not None else None
+        out.append(run_fleet(replace(spec, policy=policy), traffic=traffic))
+    return out[0], out[1]
+
+
 __all__ = ["FleetRobot", "Job", "FleetSpec", "Outcome", "FleetResult", "FleetLockstep", "FirstIdleDispatcher",
-           "POLICIES", "TUNNELS", "random_jobs", "default_robots", "run_fleet"]
+           "POLICIES", "TUNNELS", "random_jobs", "default_robots", "run_fleet", "trial_pair"]
