@@ -109,3 +109,32 @@ def test_robots_started_on_top_of_each_other_are_a_collision_and_bad_fleets_are_
         FleetSimulation(MAP, [])
     with pytest.raises(ValueError, match="diameter"):
         Contacts(0.0)
+
+
+TUNNELS = load_map(str(default_map_path().parent / "tunnels.yaml"))
+
+
+def test_the_robots_param_gives_each_robot_a_free_dock_first_then_other_posts():
+    from mailbot_sim.fleet import parse_robots
+    assert [(r.name, r.start) for r in parse_robots(3, TUNNELS)] == [
+        ("mailbot1", "mailroom"), ("mailbot2", "t24"), ("mailbot3", "t46")]
+    given = parse_robots(2, TUNNELS, starts=["t00"], batteries=[0.5, 0.6])
+    assert [(r.start, r.battery) for r in given] == [("t00", 0.5), ("mailroom", 0.6)]
+    mixed = parse_robots(["a", {"name": "b", "start": "mailroom", "docked": True}], TUNNELS, battery=0.7)
+    assert [(r.name, r.start, r.battery, r.docked) for r in mixed] == [("a", "t24", 0.7, False),
+                                                                      ("b", "mailroom", 0.7, True)]
+
+
+@pytest.mark.parametrize("value, message", [
+    (0, "at least 1"), ("three", "a count or a list"), ([{"name": "Robot"}], r"~robots\[0\]: name 'Robot'"),
+    ([{"name": "a", "start": "nowhere"}], r"~robots\[0\] \(a\): start 'nowhere' is not a post"),
+    ([{"name": "a", "battery": 1.5}], r"\(a\): battery must be a charge ratio"),
+    (["a", "a"], "given twice"), ([{"name": "a", "start": "t00"}, {"name": "b", "start": "t00"}], "same post"),
+    ([{"name": "a", "colour": "red"}], "unknown key 'colour'"), (["a", 7], r"~robots\[1\]: a robot is a name"),
+])
+def test_a_bad_robots_param_is_refused_naming_the_entry(value, message):
+    from mailbot_sim.fleet import parse_robots
+    with pytest.raises(ValueError, match=message):
+        parse_robots(value, TUNNELS)
+    with pytest.raises(ValueError, match="~starts names 2 robots but ~robots is 1"):
+        parse_robots(1, TUNNELS, starts=["t00", "t01"])

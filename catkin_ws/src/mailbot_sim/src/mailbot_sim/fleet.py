@@ -73,6 +73,71 @@ class Contacts:
         return new
 
 
+@dataclass(frozen=True)
+class RobotEntry:
+    """One robot of the sim node's `~robots`: its name (namespace and agent), start post, battery."""
+    name: str
+    start: str
+    battery: float = 0.8
+    docked: bool = False
+
+
+def default_starts(world_map: Map) -> List[str]:
+    """Where robots start when not told: the map's docks first (one robot per dock), then its other posts."""
+    return list(world_map.docks) + [p for p in world_map.posts if p not in world_map.docks]
+
+
+def parse_robots(value, world_map: Map, battery: float = 0.8, starts: Sequence[str] = (),
+                 batteries: Sequence[float] = ()) -> List[RobotEntry]:
+    """The `~robots` parameter: a list of names or of {name, start, battery, docked} mappings, or a
+    count (robots mailbot1..N, robot k on `starts[k]` with `batteries[k]` when given, as a launch
+    file passes them); ValueError naming the entry and why for a bad one."""
+    if isinstance(value, bool) or not isinstance(value, (int, list, tuple)):
+        raise ValueError(f"~robots must be a count or a list of robots, not {value!r}")
+    if isinstance(value, int):
+        if value < 1:
+            raise ValueError(f"~robots must be at least 1, not {value}")
+        for what, given in (("~starts", starts), ("~batteries", batteries)):
+            if len(given) > value:
+                raise ValueError(f"{what} names {len(given)} robots but ~robots is {value}: {list(given)}")
+        value = [dict({"name": f"mailbot{k + 1}"}, **({"start": starts[k]} if k < len(starts) else {}),
+                      **({"battery": batteries[k]} if k < len(batteries) else {})) for k in range(value)]
+    elif starts or batteries:
+        raise ValueError("~starts and ~batteries go with a count of ~robots; give them in each robot's entry")
+    free = [p for p in default_starts(world_map) if p not in {e.get("start") for e in value if isinstance(e, dict)}]
+    out: List[RobotEntry] = []
+    for k, item in enumerate(value):
+        entry = {"name": item} if isinstance(item, str) else item
+        where = f"~robots[{k}]"
+        if not isinstance(entry, dict):
+            raise ValueError(f"{where}: a robot is a name or a mapping with name, start, battery, docked; not {item!r}")
+        unknown = sorted(set(entry) - {"name", "start", "battery", "docked"})
+        if unknown:
+            raise ValueError(f"{where}: unknown key {unknown[0]!r} (keys: name, start, battery, docked)")
+        name = entry.get("name")
+        if not isinstance(name, str) or not name.isidentifier() or not name[0].islower():
+            raise ValueError(f"{where}: name {name!r} must be a lower-case identifier (a namespace and an agent name)")
+        where = f"{where} ({name})"
+        start = entry.get("start") if "start" in entry else (free.pop(0) if free else None)
+        why = world_map.not_a_post(str(start)) if start is not None else "no post left to start on"
+        if why:
+            raise ValueError(f"{where}: start {why}")
+        charge = entry.get("battery", battery)
+        if isinstance(charge, bool) or not isinstance(charge, (int, float)) or not 0.0 <= charge <= 1.0:
+            raise ValueError(f"{where}: battery must be a charge ratio in [0, 1], not {charge!r}")
+        docked = entry.get("docked", False)
+        if not isinstance(docked, bool):
+            raise ValueError(f"{where}: docked must be true or false, not {docked!r}")
+        out.append(RobotEntry(name, str(start), float(charge), docked))
+    names = [r.name for r in out]
+    if not out or len(set(names)) != len(names):
+        raise ValueError(f"~robots: {'no robot given' if not out else f'robot names given twice: {names}'}")
+    posts = [r.start for r in out]
+    if len(set(posts)) != len(posts):
+        raise ValueError(f"~robots: two robots start on the same post (they would start in collision): {posts}")
+    return out
+
+
 def robot_seed(seed: int, index: int) -> int:
     """Robot `index`'s noise seed: robot 0 keeps the run's seed (a fleet of one is the single robot)."""
     return seed if index == 0 else seed * 1009 + index * 7919
@@ -110,4 +175,5 @@ class FleetSimulation:
         return out, self.contacts.update(self.time, self.poses())
 
 
-__all__ = ["ROBOT_DIAMETER", "Contact", "Contacts", "FleetSimulation", "robot_seed"]
+__all__ = ["ROBOT_DIAMETER", "Contact", "Contacts", "FleetSimulation", "RobotEntry", "default_starts", "parse_robots",
+           "robot_seed"]

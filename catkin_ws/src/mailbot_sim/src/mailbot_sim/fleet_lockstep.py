@@ -32,7 +32,7 @@ from mailbot_service.model import Priority, Request, ServiceError, State
 from mailbot_service.protocol import MessageIds, RobotLink, apply_outbox, inbox_text
 from mailbot_service.store import RequestStore
 
-from .fleet import Contact, Contacts, robot_seed
+from .fleet import Contact, Contacts, default_starts, robot_seed
 from .lockstep import Lockstep, TrafficGate, TrialSpec, default_program
 
 _log = logging.getLogger("mailbot_sim.fleet_lockstep")
@@ -314,7 +314,7 @@ def random_jobs(world_map: Map, count: int, seed: int, mean_gap_s: float = 30.0,
 
 def default_robots(world_map: Map, count: int) -> Tuple[FleetRobot, ...]:
     """`count` robots named mailbot1..N, started on the map's docks first, then on other posts."""
-    starts = list(world_map.docks) + [p for p in world_map.posts if p not in world_map.docks]
+    starts = default_starts(world_map)
     if count > len(starts):
         raise ValueError(f"{count} robots but the map has only {len(starts)} posts to start them on")
     return tuple(FleetRobot(f"mailbot{k + 1}", starts[k]) for k in range(count))

@@ -1,5 +1,6 @@
 """ROS wrapper of the simulator: a virtual Create 2 on a pty, line sensor, camera, tf and /clock.
 
+With `~robots`, it simulates several robots in one world (mailbot_sim.nodes.fleet_sim_node).
 Start it first (it owns /clock), then create_driver with `~dev` from the parameter it sets
 (or with `_dev:=<link_dir>/create2` when `~link_dir` is given: the driver retries until the port exists).
 Every other node runs with `/use_sim_time` true.
@@ -221,6 +222,14 @@ class SimNode:
         self.robot.close()
 
 
+def _build():
+    # with ~robots, several robots in one world (fleet_sim_node); without, the one robot as always
+    if rospy.has_param("~robots"):
+        from mailbot_sim.nodes.fleet_sim_node import FleetSimNode
+        return FleetSimNode()
+    return SimNode()
+
+
 def _spin(node: SimNode) -> None:
     try:
         node.run()
@@ -229,4 +238,4 @@ def _spin(node: SimNode) -> None:
 
 
 def main() -> None:
-    run_node("mailbot_sim", SimNode, _spin, refused=(MapError, ValueError, OSError))
+    run_node("mailbot_sim", _build, _spin, refused=(MapError, ValueError, OSError))
