@@ -23,7 +23,7 @@ test: build
 	@$(ENV); python3 -m pytest $(PYTEST_ARGS)
 
 demo: build
-	@$(ENV); python3 scripts/demo.py $(if $(RVIZ),--rviz,)
+	@$(ENV); python3 scripts/demo.py $(if $(RVIZ),--rviz,) $(if $(FLEET),--robots $(FLEET),)
 
 bench: build
 	@$(ENV); python3 bench/run.py $(BENCH)
