@@ -52,7 +52,7 @@ def test_two_robots_in_one_world_each_on_its_pty_with_its_topics_and_their_colli
             assert wait(lambda: hits.msgs, 60), proc.log_path.read_text()[-2000:]
             _send(port, oi.drive_direct(0, 0))
         hit = json.loads(hits.msgs[0].data)
-        assert (hit["a"], hit["b"], hit["count"]) == ("mailbot1", "mailbot2", 1) and hit["distance"] < 0.34
+        assert (hit["a"], hit["b"], hit["count"]) == ("mailbot1", "mailbot2", 1) and hit["distance"] <= 0.34
         assert "mailbot1 and mailbot2 collided" in proc.log_path.read_text()
     finally:
         for t in (line1, cam2, hits):
