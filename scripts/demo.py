@@ -51,6 +51,8 @@ def parse_args(argv):
     p.add_argument("--requests", type=int, default=10, help="random requests of the fleet demo (default 10)")
     p.add_argument("--seed", type=int, default=0, help="draws the fleet demo's requests (default 0)")
     p.add_argument("--traffic", action="store_true", help="fleet demo: run the traffic manager (issue 15)")
+    p.add_argument("--posts", nargs="+", default=None, metavar="POST",
+                   help="fleet demo: draw the requests among these posts only (default: every post of the map)")
     a = p.parse_args(argv)
     if not 1 <= a.robots <= 3:
         p.error(f"--robots must be 1, 2 or 3 (fleet_sim.launch), not {a.robots}")
@@ -65,8 +67,12 @@ def fleet_main(a: argparse.Namespace, world: Map) -> int:
     spec = FleetDemoSpec(robots=a.robots, requests=a.requests, map=Path(world.path), seed=a.seed,
                          rate_factor=a.rate_factor or 2.0, wall_timeout=a.timeout or 1800.0, out=out,
                          traffic=a.traffic)
+    bad = next((world.not_a_post(p) for p in a.posts or () if world.not_a_post(p)), None)
+    if bad or (a.posts is not None and len(set(a.posts)) < 2):
+        print(f"demo: --posts: {bad or 'give at least two different posts'}", file=sys.stderr)
+        return 2
     try:
-        passed, tally = run_fleet_demo(spec, sorted(world.posts))
+        passed, tally = run_fleet_demo(spec, sorted(set(a.posts or world.posts)))
     except KeyboardInterrupt as stop:
         print(f"demo: interrupted ({str(stop) or 'SIGINT'}); every process of the run is stopped", file=sys.stderr)
         return 130

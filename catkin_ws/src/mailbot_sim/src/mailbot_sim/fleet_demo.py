@@ -71,7 +71,7 @@ class Tracked:
         if self.state == "delivered" and not self.once:
             parts.append(f"NOT exactly once ({self.deliveries} deliveries said by the robots)")
         if self.state in ("failed", "cancelled") and self.states:
-            parts.append(f"({self.states[-1][2]})")
+            parts[-1] += f" ({self.states[-1][2]})"
         return ", ".join(parts)
 
 
