@@ -325,10 +325,14 @@ def run_fleet(spec: FleetSpec, **kwargs) -> FleetResult:
 
 
 def trial_pair(seed: int, robots: int = 3, requests: int = 30, map_path: Path = TUNNELS,
-               mean_gap_s: float = 30.0, traffic_factory: Optional[Callable[[], TrafficGate]] = None
+               mean_gap_s: float = 90.0, traffic_factory: Optional[Callable[[], TrafficGate]] = None
                ) -> Tuple[FleetResult, FleetResult]:
     """One fleet trial: the same robots and requests (drawn from the seed) served by the dispatcher's
-    least-cost choice and by the first-idle baseline; (least_cost, first_idle)."""
+    least-cost choice and by the first-idle baseline; (least_cost, first_idle).
+
+    Requests come every `mean_gap_s` on average: at 90 s, three robots on the tunnels map (about
+    150 s a trip) are half busy. Much faster, the queue only grows, a robot is taken as soon as it
+    is free whoever it is, and the two policies make the same choices (at 30 s: the same run)."""
     world_map = load_map(str(map_path))
     spec = FleetSpec(robots=default_robots(world_map, robots), jobs=random_jobs(world_map, requests, seed, mean_gap_s),
                      map=Path(map_path), seed=seed)
