@@ -52,3 +52,29 @@ def test_a_request_the_service_refuses_is_not_counted_and_the_run_still_ends():
     r = run_fleet(FleetSpec(robots=ROBOTS[:1], jobs=(Job(1.0, "t00", "nowhere"), Job(1.0, "mailroom", "t00")),
                             seed=1, sim_timeout=200.0))
     assert [o.receiver for o in r.outcomes] == ["t00"] and r.all_delivered_once, r.line()
+
+
+class RecordingGate:
+    """A traffic core that grants every edge: records what the navigator asked."""
+
+    def __init__(self):
+        self.asked = []
+
+    def direction(self, robot, perception, now):
+        self.asked.append((robot, perception, now))
+        return perception
+
+
+def test_the_traffic_hook_is_asked_for_every_direction_and_a_grant_changes_nothing():
+    from mailbot_sim.lockstep import Lockstep, TrialSpec
+    spec = TrialSpec(missions=(("post1", "post3"),), start="post2", battery=0.9, sim_timeout=200.0,
+                     agent_name="mailbot1", trusted=("user",))
+    gate = RecordingGate()
+    with_gate = Lockstep(spec, traffic=gate).run()
+    alone = Lockstep(spec).run()
+    assert with_gate.delivered, with_gate.line()
+    assert {robot for robot, _, _ in gate.asked} == {"mailbot1"}
+    # one question per direction the navigator gave: at least one per post on the way (post2, post1, post2, post3)
+    assert len(gate.asked) >= 4 and all(p.startswith("direction(") for _, p, _ in gate.asked)
+    assert [t for _, _, t in gate.asked] == sorted(t for _, _, t in gate.asked)
+    assert with_gate.trace_digest == alone.trace_digest
