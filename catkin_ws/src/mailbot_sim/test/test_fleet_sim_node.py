@@ -1,6 +1,7 @@
 """The sim node with `~robots`: several robots in one world on a real master, each its own Create 2
 on its own pty (driven here over that pty), its sensors under its namespace, one /clock."""
 import json
+import signal
 import time
 
 import pytest
@@ -54,6 +55,9 @@ def test_two_robots_in_one_world_each_on_its_pty_with_its_topics_and_their_colli
         hit = json.loads(hits.msgs[0].data)
         assert (hit["a"], hit["b"], hit["count"]) == ("mailbot1", "mailbot2", 1) and hit["distance"] <= 0.34
         assert "mailbot1 and mailbot2 collided" in proc.log_path.read_text()
+        proc.send_signal(signal.SIGINT)   # stops within seconds, its ptys closed
+        assert wait(lambda: proc.poll() is not None, 10) and proc.returncode == 0
+        assert not (tmp_path / "ptys" / "mailbot1" / "create2").exists()
     finally:
         for t in (line1, cam2, hits):
             t.close()
