@@ -82,6 +82,7 @@ class Tally:
         self.requests: Dict[int, Tracked] = {}
         self.stray_deliveries: List[str] = []
         self.collisions = 0
+        self.now = 0.0          # sim s, the newest /clock seen
         self.lock = threading.Lock()
 
     def asked(self, rid: int, sender: str, receiver: str, now: float) -> None:
@@ -184,7 +185,7 @@ def run_fleet_demo(spec: FleetDemoSpec, posts: Sequence[str], emit: Callable[[st
         rospy.init_node("fleet_demo", anonymous=True, disable_signals=True)
         _follow(spec, tally, emit)
         emit(f"fleet demo: {spec.robots} robots, {spec.requests} requests; output in {out}")
-        if not wait_for(lambda: _up(spec.robots) or launch.poll() is not None, 120.0):
+        if not wait_for(lambda: _up(spec.robots, tally) or launch.poll() is not None, 120.0):
             raise RuntimeError(f"the fleet did not come up within 120 s; see {log}")
         graph = descendants(launch.pid)
         _send(spec, pairs, tally, emit, launch)
@@ -204,9 +205,6 @@ def run_fleet_demo(spec: FleetDemoSpec, posts: Sequence[str], emit: Callable[[st
     return tally.passed(spec.requests), tally
 
 
-_now = [0.0]
-
-
 def _follow(spec: FleetDemoSpec, tally: Tally, emit: Callable[[str], None]) -> None:
     import rospy
     from rosgraph_msgs.msg import Clock
@@ -214,17 +212,17 @@ def _follow(spec: FleetDemoSpec, tally: Tally, emit: Callable[[str], None]) -> N
     from mailbot_service.msg import RequestStates
 
     def clock(msg) -> None:
-        _now[0] = msg.clock.to_sec()
+        tally.now = msg.clock.to_sec()
 
     def states(msg) -> None:
         for r in msg.requests:
-            line = tally.state(r.id, r.sender, r.receiver, r.state, r.robot, r.reason, _now[0])
+            line = tally.state(r.id, r.sender, r.receiver, r.state, r.robot, r.reason, tally.now)
             if line:
-                emit(f"[t={_now[0]:7.1f}s] {line}")
+                emit(f"[t={tally.now:7.1f}s] {line}")
 
     def collision(msg) -> None:
         tally.collisions += 1
-        emit(f"[t={_now[0]:7.1f}s] COLLISION {msg.data}")
+        emit(f"[t={tally.now:7.1f}s] COLLISION {msg.data}")
 
     rospy.Subscriber("/clock", Clock, clock, queue_size=1)
     rospy.Subscriber("/dispatcher/request_states", RequestStates, states, queue_size=100)
@@ -235,7 +233,7 @@ def _follow(spec: FleetDemoSpec, tally: Tally, emit: Callable[[str], None]) -> N
                          queue_size=100)
 
 
-def _up(robots: int) -> bool:
+def _up(robots: int, tally: Tally) -> bool:
     import rosgraph
     import rospy
     try:
@@ -248,7 +246,7 @@ def _up(robots: int) -> bool:
             master.lookupNode(f"/mailbot{k + 1}/reasoner")
         except rosgraph.MasterError:
             return False
-    return _now[0] > 0.0
+    return tally.now > 0.0
 
 
 def _send(spec: FleetDemoSpec, pairs, tally: Tally, emit, launch) -> None:
@@ -257,18 +255,18 @@ def _send(spec: FleetDemoSpec, pairs, tally: Tally, emit, launch) -> None:
     ask = rospy.ServiceProxy("/dispatcher/request", RequestSrv)
     for i, (sender, receiver) in enumerate(pairs):
         if i:
-            due = _now[0] + spec.gap_s
-            wait_for(lambda: _now[0] >= due or launch.poll() is not None, spec.wall_timeout)
+            due = tally.now + spec.gap_s
+            wait_for(lambda: tally.now >= due or launch.poll() is not None, spec.wall_timeout)
         if launch.poll() is not None:
             return
         reply = ask(sender=sender, receiver=receiver, requester="demo", urgent=False)
         if not reply.ok:
-            emit(f"[t={_now[0]:7.1f}s] request {sender} -> {receiver} refused: {reply.error}")
+            emit(f"[t={tally.now:7.1f}s] request {sender} -> {receiver} refused: {reply.error}")
             continue
-        tally.asked(reply.request.id, sender, receiver, _now[0])
+        tally.asked(reply.request.id, sender, receiver, tally.now)
         q = reply.request
-        line = tally.state(q.id, sender, receiver, q.state, q.robot, q.reason, _now[0])
-        emit(f"[t={_now[0]:7.1f}s] request {reply.request.id}: {sender} -> {receiver}"
+        line = tally.state(q.id, sender, receiver, q.state, q.robot, q.reason, tally.now)
+        emit(f"[t={tally.now:7.1f}s] request {reply.request.id}: {sender} -> {receiver}"
              + (f"; {line.split(': ', 1)[1]}" if line else ""))
 
 
