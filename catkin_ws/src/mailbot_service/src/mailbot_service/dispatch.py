@@ -270,14 +270,16 @@ class Dispatcher:
                        eta_pickup=now, eta_delivery=eta)
         return []
 
-    def mail_delivered(self, name: str, post: str, now: float) -> List[Send]:
+    def mail_delivered(self, name: str, post: str, now: float, sender: Optional[str] = None) -> List[Send]:
+        """`sender`, when the report names it (missionComplete), must be the held request's: the
+        missionComplete after a delivery may come once the robot holds its next request."""
         robot = self._robot(name)
         robot.last_seen = now
         if robot.foreign is not None and post == robot.foreign[1]:
             robot.foreign = None
             return self.dispatch(now)
         r = self._held(robot)
-        if r is None or post != r.destination:
+        if r is None or post != r.destination or (sender is not None and sender != r.sender):
             return []
         if r.returning:
             self._move(r, State.CANCELLED, f"{name} brought the mail back to {post}", now, eta_delivery=now)

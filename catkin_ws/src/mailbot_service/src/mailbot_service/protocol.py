@@ -100,7 +100,7 @@ def apply_outbox(d: Dispatcher, link: RobotLink, text: str, now: float) -> List[
         if p.what == "delivered" and len(p.args) == 1:
             return d.mail_delivered(link.name, p.args[0], now)
         if p.what == "missionComplete" and len(p.args) == 2:   # after `delivered`: a no-op unless that was missed
-            return d.mail_delivered(link.name, p.args[1], now)
+            return d.mail_delivered(link.name, p.args[1], now, sender=p.args[0])
         if p.what == "undocked":
             return d.charged(link.name, now)
         if p.what in ("failed", "missionFailed"):
