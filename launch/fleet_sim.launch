@@ -17,6 +17,10 @@
   <arg name="perception" default="latched"/>
   <arg name="db" default="" doc="the dispatcher's request store (default: $ROS_HOME/mailbot_service/requests.db)"/>
   <arg name="robot_timeout" default="60.0"/>
+  <!-- the simulated Create 2 uses about 0.0025 of a charge per metre (x2 margin here); the dispatcher's
+       default, 0.02, is the Figure 6 rig's, which on the tunnels map sends every robot to charge -->
+  <arg name="drain_per_cost" default="0.005"/>
+  <arg name="charge_factor" default="1.0" doc="scales the charging current"/>
   <arg name="dispatcher" default="true" doc="false: the robots and the sim only"/>
   <arg name="traffic" default="false"
        doc="true: start mailbot_service's traffic_manager and have every navigator ask it (issue 15's traffic manager)"/>
@@ -35,6 +39,7 @@
     <rosparam param="batteries" subst_value="true">$(arg batteries)</rosparam>
     <param name="battery" value="$(arg battery)"/>
     <param name="rate_factor" value="$(arg rate_factor)"/>
+    <param name="charge_factor" value="$(arg charge_factor)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="floor_texture" value="$(arg floor_texture)"/>
     <param name="link_dir" value="$(arg link_dir)"/>
@@ -80,5 +85,6 @@
     <arg name="robots" value="$(arg fleet)"/>
     <arg name="db" value="$(arg db)"/>
     <arg name="robot_timeout" value="$(arg robot_timeout)"/>
+    <arg name="drain_per_cost" value="$(arg drain_per_cost)"/>
   </include>
 </launch>

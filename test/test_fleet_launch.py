@@ -26,6 +26,8 @@ def test_each_robot_has_its_graph_in_its_namespace_and_the_dispatcher_knows_the_
     assert not [n for n in nodes if n.startswith(f"/mailbot{robots + 1}/")]
     params = yaml.safe_load(_roslaunch("--dump-params", f"robots:={robots}"))
     assert params["/dispatcher/robots"] == names and params["/mailbot_sim/robots"] == robots
+    # the battery check at the simulated Create's own drain (the node's 0.02 sends robots to charge)
+    assert params["/dispatcher/drain_per_cost"] == 0.005
     for name in names:
         assert params[f"/{name}/reasoner/agent_name"] == name
         assert params[f"/{name}/create_driver/dev"].endswith(f"/{name}/create2")

@@ -6,11 +6,13 @@
   <arg name="robots" default="[mailbot1]" doc="the fleet, a YAML list of robot (namespace and agent) names"/>
   <arg name="db" default="" doc="the request store (default: $ROS_HOME/mailbot_service/requests.db)"/>
   <arg name="robot_timeout" default="60.0"/>
+  <arg name="drain_per_cost" default="0.02" doc="charge ratio a robot uses per unit of A* cost (the battery check)"/>
 
   <node pkg="mailbot_service" type="dispatcher" name="dispatcher" respawn="true" output="screen">
     <param name="map" value="$(arg map)"/>
     <rosparam param="robots" subst_value="true">$(arg robots)</rosparam>
     <param if="$(eval arg('db') != '')" name="db" value="$(arg db)"/>
     <param name="robot_timeout" value="$(arg robot_timeout)"/>
+    <param name="drain_per_cost" value="$(arg drain_per_cost)"/>
   </node>
 </launch>
