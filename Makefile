@@ -22,9 +22,10 @@ build: setup
 test: build
 	@$(ENV); python3 -m pytest $(PYTEST_ARGS)
 
-# make demo WEB=1: the simulator, the dispatcher and the web server; prints the URL and a demo login
+# make demo WEB=1: the simulator, the dispatcher and the web server; prints the URL and a demo login.
+# make demo FLEET=3: three robots serving ten random requests (scripts/demo.py --robots 3 --requests 10).
 demo: build
-	@$(ENV); $(if $(WEB),python3 scripts/demo_web.py,python3 scripts/demo.py $(if $(RVIZ),--rviz,))
+	@$(ENV); $(if $(WEB),python3 scripts/demo_web.py,python3 scripts/demo.py $(if $(RVIZ),--rviz,) $(if $(FLEET),--robots $(FLEET),))
 
 bench: build
 	@$(ENV); python3 bench/run.py $(BENCH)
