@@ -55,12 +55,10 @@
     if (r.state === "delivered") tell(r, "delivered", what + ": delivered", "good");
     if (r.state === "failed") tell(r, "failed", what + ": failed (" + r.reason + ")", "bad");
   }
-  function checkLate() {
-    const now = Date.now() / 1000;
-    for (const r of requests.values()) {
-      const eta = r.state === "carrying" ? r.eta_delivery : r.eta_pickup;
-      if (!FINISHED.includes(r.state) && eta && now > eta + 60) tell(r, "late", "#" + r.id + " is late", "bad");
-    }
+  // the server judges lateness (on the dispatcher's clock, not this browser's): told once per request
+  function lateness(r) {
+    if (r.late && !FINISHED.includes(r.state) && (r.requester === me.name || operator))
+      tell(r, "late", "#" + r.id + " " + r.sender + " \u2192 " + r.receiver + ": late (" + r.late + ")", "bad");
   }
 
   // -- requests -----------------------------------------------------------------------------------
@@ -73,7 +71,7 @@
       const tr = el("tr");
       tr.dataset.request = r.id;
       tr.className = "state-" + r.state;
-      const cells = [String(r.id), r.sender, r.receiver, r.state + (r.returning ? " (back to sender)" : ""),
+      const cells = [String(r.id), r.sender, r.receiver, r.state + (r.returning ? " (back to sender)" : "") + (r.late ? " (late)" : ""),
                      r.robot || "-", clock(r.eta_pickup), clock(r.eta_delivery)];
       if (operator) cells.push(r.requester);
       cells.push(r.note || "");
@@ -99,6 +97,7 @@
     if (before && !r.note) r.note = before.note;
     requests.set(r.id, r);
     changed(r, before);
+    lateness(r);
     renderRequests();
   }
 
@@ -199,7 +198,7 @@
   // -- live --------------------------------------------------------------------------------------
   async function reload() {
     const [rs, bots] = await Promise.all([api("GET", "/api/requests"), api("GET", "/api/robots")]);
-    for (const r of rs) { const b = requests.get(r.id); requests.set(r.id, r); changed(r, b); }
+    for (const r of rs) { const b = requests.get(r.id); requests.set(r.id, r); changed(r, b); lateness(r); }
     putRobots(bots);
     renderRequests();
   }
@@ -213,5 +212,4 @@
     if (p && p.value === m.robot) document.getElementById("mind").textContent = m.text;
   });
   live.addEventListener("error", () => { document.body.dataset.live = "no"; });
-  setInterval(checkLate, 5000);
 })();

@@ -170,3 +170,61 @@ def test_adduser_adds_users_with_a_role_and_refuses_bad_ones(tmp_path):
     assert [(u.name, u.role.value) for u in store.users()] == [("carol", "staff"), ("olga", "operator")]
     assert store.check_password("carol", "s3cret-enough").name == "carol"
     assert store.token_user(token.stdout.strip()).name == "carol"
+
+
+def test_a_request_past_its_estimated_pick_up_is_late_once_and_only_its_requester_is_told(clocked_web, clock):
+    import asyncio
+    import json
+
+    from mailbot_web.late import LATE_AFTER_S
+    from mailbot_web.users import User
+    web = clocked_web
+    alice, bob = web.client("alice"), web.client("bob")
+    assert web.post(alice, "/api/requests", {"sender": "post1", "receiver": "post4"}).status_code == 201
+    web.dispatch.robot_event(lambda core, now: core.robot_seen("mailbot1", now, post="post3", battery=0.9))
+    for name in ("mailbot1", "mailbot2"):
+        web.dispatch.core.robots[name].reconciled = True
+    web.dispatch.robot_event(lambda core, now: core.dispatch(now))
+    r = alice.get("/api/requests/1").json()
+    assert r["state"] == "assigned" and r["eta_pickup"] > clock.now, r
+
+    async def watch():
+        loop = asyncio.get_running_loop()
+        a, b = web.hub.connect(User("alice", Role.STAFF), loop), web.hub.connect(User("bob", Role.STAFF), loop)
+        clock.now = r["eta_pickup"] + LATE_AFTER_S        # on the grace's edge: not yet
+        assert web.hub.check_late(clock.now) == []
+        assert alice.get("/api/requests").json()[0]["late"] == ""
+        clock.now += 1.0
+        listed = alice.get("/api/requests").json()[0]     # a page loaded now is told at once
+        assert listed["late"].startswith("pick-up was due at "), listed
+        assert web.hub.check_late(clock.now) == []        # told once, not at every check
+        await asyncio.sleep(0)
+        told = [json.loads(e.split("\n")[1][6:]) for e in drain(a)]
+        assert [(e["id"], e["late"] != "") for e in told] == [(1, True)]
+        assert drain(b) == []                             # not bob's request
+        assert bob.get("/api/requests").json() == []
+        web.post(alice, "/api/requests/1/cancel")         # finished: no longer late
+        assert web.hub.check_late(clock.now) == [] and alice.get("/api/requests/1").json()["late"] == ""
+    asyncio.run(watch())
+
+
+def drain(client):
+    out = []
+    while not client.queue.empty():
+        out.append(client.queue.get_nowait())
+    return out
+
+
+def test_lateness_is_judged_on_the_pick_up_then_on_the_delivery_estimate():
+    from mailbot_web.late import late_reason
+    from mailbot_web.views import RequestView
+
+    def view(state, pickup, delivery):
+        return RequestView(1, "post1", "post4", "alice", "normal", 0.0, 0.0, state, "mailbot1", 1, pickup, delivery,
+                           False, "")
+    assert late_reason(view("assigned", 100.0, 500.0), 161.0, 60.0).startswith("pick-up was due at")
+    assert late_reason(view("collecting", 100.0, 500.0), 159.0, 60.0) == ""
+    assert late_reason(view("carrying", 100.0, 500.0), 400.0, 60.0) == ""         # picked up: the delivery counts
+    assert late_reason(view("carrying", 100.0, 500.0), 561.0, 60.0).startswith("delivery was due at")
+    assert late_reason(view("queued", 0.0, 0.0), 1e12, 60.0) == ""                 # nothing estimated
+    assert late_reason(view("delivered", 100.0, 500.0), 1e12, 60.0) == ""

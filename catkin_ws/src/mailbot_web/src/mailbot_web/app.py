@@ -12,9 +12,10 @@ from __future__ import annotations
 import asyncio
 import hmac
 import secrets
-from dataclasses import dataclass
+import time
+from dataclasses import dataclass, field
 from pathlib import Path
-from typing import List, Optional
+from typing import Callable, List, Optional
 
 from fastapi import Depends, FastAPI, Form, HTTPException, Request
 from fastapi.responses import HTMLResponse, JSONResponse, RedirectResponse, Response, StreamingResponse
@@ -25,6 +26,7 @@ from mailbot_perception.maps import Map
 from mailbot_web import pages
 from mailbot_web.dispatch import Dispatch, ServiceError
 from mailbot_web.hub import LiveHub, sse
+from mailbot_web.late import LATE_AFTER_S
 from mailbot_web.mapsvg import map_svg
 from mailbot_web.ratelimit import RateLimit
 from mailbot_web.users import User, UserStore
@@ -74,6 +76,8 @@ class WebConfig:
     requests_limit: RateLimit
     login_limit: RateLimit
     secure_cookies: bool = False    # set behind TLS: the cookies then never travel in clear
+    clock: Callable[[], float] = field(default=time.time)   # the dispatcher's estimates' clock
+    late_after_s: float = LATE_AFTER_S
 
 
 def create_app(users: UserStore, dispatch: Dispatch, hub: LiveHub, world: Map, config: WebConfig) -> FastAPI:
@@ -191,6 +195,7 @@ def create_app(users: UserStore, dispatch: Dispatch, hub: LiveHub, world: Map, c
 
     @app.get("/api/requests", summary="your requests (operators: every request), oldest first")
     def list_requests(who: Caller = Depends(caller)) -> List[dict]:
+        hub.check_late(config.clock(), config.late_after_s)   # a page (re)loaded is told at once
         notes = users.notes()
         return [dict(r.json(), note=notes.get(r.id, r.note)) for r in hub.requests_for(who.user)]
 

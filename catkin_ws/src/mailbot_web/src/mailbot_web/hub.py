@@ -13,6 +13,7 @@ import threading
 from dataclasses import dataclass, field
 from typing import Dict, List, Optional, Set
 
+from mailbot_web.late import LATE_AFTER_S, late_reason
 from mailbot_web.users import User
 from mailbot_web.views import RequestView, RobotView
 
@@ -88,6 +89,7 @@ class LiveHub:
                 if old.updated > view.updated:
                     return      # an older answer than what the topic already brought
                 view.note = view.note or old.note
+                view.late = view.late or old.late    # until check_late judges the new estimates
                 if (old.state, old.reason, old.updated, old.robot) == (view.state, view.reason, view.updated, view.robot):
                     return
             self.requests[view.id] = view
@@ -101,6 +103,22 @@ class LiveHub:
             view.note = note
             data = view.json()
         self._broadcast("request", data, view.requester)
+
+    def check_late(self, now: float, grace_s: float = LATE_AFTER_S) -> List[int]:
+        """Mark the requests that became late (or are on time again) and tell their audience; the ids
+        that became late."""
+        became, changed = [], []
+        with self._lock:
+            for view in self.requests.values():
+                reason = late_reason(view, now, grace_s)
+                if reason != view.late:
+                    if reason and not view.late:
+                        became.append(view.id)
+                    view.late = reason
+                    changed.append((view.json(), view.requester))
+        for data, requester in changed:
+            self._broadcast("request", data, requester)
+        return became
 
     def put_robot(self, name: str, **fields) -> None:
         """Robot fields changed; sent to the clients by the next `flush_robots`, so a 30 Hz odometry

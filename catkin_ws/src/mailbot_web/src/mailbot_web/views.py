@@ -32,6 +32,7 @@ class RequestView:
     returning: bool
     reason: str
     note: str = ""
+    late: str = ""          # why it is late (mailbot_web.late), "" while on time
     history: List[dict] = field(default_factory=list)   # {state, reason, at}, oldest first
 
     @property
@@ -60,6 +61,7 @@ class RobotView:
     x: Optional[float] = None     # map frame, m; None until its pose is known
     y: Optional[float] = None
     yaw: float = 0.0
+    stamp: float = 0.0            # the pose's time on the graph's clock (sim time on the simulator)
     battery: Optional[float] = None   # charge ratio
     post: str = ""                # the last post it saw
     state: str = ""               # its last progress line (mailbot_agent.progress)

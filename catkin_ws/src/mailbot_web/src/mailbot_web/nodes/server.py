@@ -116,8 +116,8 @@ class WebNode:
         self.users = UserStore(users_db)
         self.hub = LiveHub(self.robots)
         self.dispatch = RosDispatch(dispatcher)
-        config = WebConfig(rate, RateLimit(10, 60.0), bool(rospy.get_param("~secure_cookies", False)))
-        self.app = create_app(self.users, self.dispatch, self.hub, world, config)
+        self.config = WebConfig(rate, RateLimit(10, 60.0), bool(rospy.get_param("~secure_cookies", False)))
+        self.app = create_app(self.users, self.dispatch, self.hub, world, self.config)
         self.tracks: Dict[str, MindTrack] = {r: MindTrack() for r in self.robots}
         self.mind_asked: Dict[str, float] = {}
         self.tf = tf2_ros.Buffer(cache_time=rospy.Duration(10))
@@ -198,12 +198,14 @@ class WebNode:
             t = self._pose(r)
             if t is not None:
                 v = t.transform.translation
-                self.hub.put_robot(r, x=round(v.x, 3), y=round(v.y, 3), yaw=round(_yaw(t.transform.rotation), 3))
+                self.hub.put_robot(r, x=round(v.x, 3), y=round(v.y, 3), yaw=round(_yaw(t.transform.rotation), 3),
+                                  stamp=t.header.stamp.to_sec())
             if self.tracks[r].mind is None and now - self.mind_asked.get(r, 0.0) > MIND_ASK_S:
                 self.mind_asked[r] = now
                 if self.mind_requests[r].get_num_connections() > 0:
                     self.mind_requests[r].publish(String(f"{rospy.get_name()}-{int(now)}"))
         self.hub.flush_robots()
+        self.hub.check_late(now, self.config.late_after_s)
         if not self.thread.is_alive():
             raise SystemExit("server: the web server stopped")
         time.sleep(self.pose_period)
