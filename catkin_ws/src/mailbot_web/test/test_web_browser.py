@@ -1,7 +1,9 @@
 """The web server node on a real master with the dispatcher and one simulated robot (/mailbot1),
 driven in Debian's chromium by Playwright: staff request post1 -> post4 on the map, watch the robot
 move and are told it is delivered; another staff user neither sees it nor may cancel it; an
-operator sees the robots and a mind. Screenshots of the desktop and phone layouts are kept in
+operator sees the robots and a mind. Then on a real two-robot fleet (launch/fleet_sim.launch
+robots:=2): an operator sees both robots move on the map (pose events counted per robot, their rate
+on the poses' own stamps), their battery, state, request and a mind. Screenshots of the desktop and phone layouts are kept in
 runs/test-output/mailbot_web/ and checked for the map's posts and the robot."""
 import os
 import shutil
@@ -108,7 +110,10 @@ window.Notification = RecordedNotification;
 
 
 def log_in(browser, url, name, viewport=DESKTOP):
-    context = browser.new_context(viewport=viewport)
+    return log_in_context(browser.new_context(viewport=viewport), url, name)
+
+
+def log_in_context(context, url, name):
     # events, not time, decide these tests: Playwright's 30 s default is too short on 2 loaded cores
     context.set_default_timeout(120_000)
     context.add_init_script(RECORD_NOTIFICATIONS)
@@ -123,10 +128,14 @@ def log_in(browser, url, name, viewport=DESKTOP):
     return page
 
 
-def colour_pixels(path: Path, rgb, tol=12) -> int:
+def colour_pixels(path: Path, rgb, tol=12, box=None) -> int:
+    """Pixels of that colour on the shot, or inside a box of it (a bounding_box: the page is not scrolled)."""
     import numpy as np
     from PIL import Image
     img = np.asarray(Image.open(path).convert("RGB")).astype(int)
+    if box is not None:
+        x0, y0 = max(0, int(box["x"]) - 1), max(0, int(box["y"]) - 1)
+        img = img[y0:int(box["y"] + box["height"]) + 2, x0:int(box["x"] + box["width"]) + 2]
     return int((np.abs(img - np.array(rgb)).max(axis=2) <= tol).sum())
 
 
@@ -146,14 +155,36 @@ def screenshot(page, name) -> Path:
     return path
 
 
-def check_map_shot(path: Path, page) -> None:
+def glyph_box(page, name: str) -> dict:
+    return page.locator(f'#map g.robot[data-robot="{name}"] circle').bounding_box()
+
+
+def union(a: dict, b: dict) -> dict:
+    x, y = min(a["x"], b["x"]), min(a["y"], b["y"])
+    return {"x": x, "y": y, "width": max(a["x"] + a["width"], b["x"] + b["width"]) - x,
+            "height": max(a["y"] + a["height"], b["y"] + b["height"]) - y}
+
+
+def fleet_shot(page, name: str, robots) -> Path:
+    """A screenshot, checked for each robot at its glyph's place: the robots move while it is taken,
+    so inside the union of their boxes before and after it."""
+    before = {r: glyph_box(page, r) for r in robots}
+    path = screenshot(page, name)
+    for r in robots:
+        box = union(before[r], glyph_box(page, r))
+        assert colour_pixels(path, ROBOT_RGB, box=box) >= 10, f"{path}: {r} not drawn at its place {box}"
+    return path
+
+
+def check_map_shot(path: Path, page, posts: int = 5, post_px: int = 20) -> None:
     """The posts, the tape and the robot are drawn, and the map fits the viewport's width."""
     assert colour_pixels(path, ROBOT_RGB) > 30, f"{path}: no robot drawn"
-    assert colour_pixels(path, POST_RGB) > 5 * 20, f"{path}: fewer posts than the map's 5"
-    assert colour_pixels(path, TAPE_RGB) > 200, f"{path}: no tape drawn"
     box = page.locator("#map").bounding_box()
+    # in the map only: the header's colour is the posts'
+    assert colour_pixels(path, POST_RGB, box=box) > posts * post_px, f"{path}: fewer posts drawn than the map's {posts}"
+    assert colour_pixels(path, TAPE_RGB, box=box) > 200, f"{path}: no tape drawn"
     assert box["x"] >= 0 and box["x"] + box["width"] <= page.viewport_size["width"] + 1, box
-    assert page.locator("#map g.post").count() == 5
+    assert page.locator("#map g.post").count() == posts
     assert page.evaluate("document.documentElement.scrollWidth") <= page.viewport_size["width"] + 1
 
 
@@ -257,3 +288,94 @@ def test_sigint_stops_the_server_with_a_live_stream_open_and_a_taken_port_is_ref
             assert server.wait(timeout=20) == 0
     assert "server: stopped by SIGINT" in server.log_path.read_text()
     assert not up(url)
+
+
+FLEET_LAUNCH = """<launch>
+  <include file="{repo}/launch/fleet_sim.launch">
+    <arg name="robots" value="2"/>
+    <arg name="floor_texture" value="false"/>
+    <arg name="db" value="{db}"/>
+  </include>
+  <include file="$(find mailbot_web)/launch/web.launch">
+    <arg name="port" value="{port}"/>
+  </include>
+</launch>
+"""
+
+# every robots event the page gets, per robot: [pose stamp, x, y, battery, state]
+RECORD_POSES = """
+window.poseEvents = {};
+const RealEventSource = window.EventSource;
+window.EventSource = class extends RealEventSource {
+  constructor(url, opts) {
+    super(url, opts);
+    this.addEventListener("robots", (e) => {
+      for (const r of JSON.parse(e.data)) {
+        if (r.x === null) continue;
+        (window.poseEvents[r.name] = window.poseEvents[r.name] || []).push([r.stamp, r.x, r.y, r.battery, r.state]);
+      }
+    });
+  }
+};
+"""
+POSE_EVENTS = 40
+FLEET = ("mailbot1", "mailbot2")
+FLEET_POST_PX = 4      # the tunnels' 39 posts are drawn smaller than the analogue's 5
+
+
+def test_an_operator_sees_a_two_robot_fleet_move_on_the_map_with_battery_state_request_and_mind(graph, tmp_path,
+                                                                                                 browser):
+    """launch/fleet_sim.launch robots:=2 (one sim, two robot graphs, the dispatcher) with web.launch beside it."""
+    from mailbot_perception.maps import load_map
+    repo = Path(__file__).resolve().parents[4]
+    posts = len(load_map(str(repo / "catkin_ws/src/mailbot_perception/maps/tunnels.yaml")).posts)
+    db, port = tmp_path / "requests.db", free_port()
+    url = f"http://127.0.0.1:{port}"
+    users = UserStore(tmp_path / "users.db")
+    for name, role in (("alice", Role.STAFF), ("olga", Role.OPERATOR)):
+        users.add_user(name, role, PASSWORD)
+    users.close()
+    launch = tmp_path / "fleet_web.launch"
+    launch.write_text(FLEET_LAUNCH.format(repo=repo, db=db, port=port))
+    fleet = graph.run("roslaunch", str(launch), name="fleet")
+    assert wait_for(lambda: up(url), 180), fleet.log_path.read_text()[-3000:]
+
+    context = browser.new_context(viewport=DESKTOP)
+    context.add_init_script(RECORD_POSES)
+    olga = log_in_context(context, url, "olga")
+    # one job near each robot's dock (mailbot1: mailroom, mailbot2: t24), so both move
+    for sender, receiver in (("t00", "t01"), ("t14", "t24")):
+        made = olga.evaluate("""([s, r]) => fetch('/api/requests', {method: 'POST', headers: {'Content-Type':
+            'application/json', 'X-CSRF-Token': document.getElementById('who').dataset.csrf},
+            body: JSON.stringify({sender: s, receiver: r})}).then(x => x.status)""", [sender, receiver])
+        assert made == 201
+    both = "['mailbot1', 'mailbot2']"
+    until(olga, f"{both}.every(n => document.querySelector('#map g.robot[data-robot=' + n + ']'))", 180)
+    until(olga, f"{both}.every(n => document.querySelector('#robots tr[data-robot=' + n + ']').innerText"
+                ".match(/#[12] t/))", 240)
+    # moving, both: POSE_EVENTS pose events each, then their rate on the poses' own clock (sim time)
+    until(olga, f"{both}.every(n => (window.poseEvents[n] || []).length >= {POSE_EVENTS} && "
+                f"new Set(window.poseEvents[n].map(e => e[1] + ',' + e[2])).size >= 5)", 300)
+    events = olga.evaluate("window.poseEvents")
+    for name in FLEET:
+        stamps = sorted({e[0] for e in events[name]})
+        assert len(stamps) >= POSE_EVENTS // 2, (name, len(stamps), len(events[name]))
+        rate = (len(stamps) - 1) / (stamps[-1] - stamps[0])
+        print(f"{name}: {rate:.2f} pose updates per sim second ({len(stamps)} stamps, {len(events[name])} events)")
+        assert rate >= 2.0, f"{name}: {rate:.2f} pose updates per second"
+        assert all(0.0 < e[3] <= 1.0 for e in events[name]), events[name][-1]
+    for name in FLEET:
+        cells = olga.locator(f'#robots tr[data-robot="{name}"] td').all_inner_texts()
+        assert cells[0] == name and cells[1].endswith(" %") and cells[3] != "-", cells
+        # at its pose: the glyph is where the last robots event put it (map frame, data-x/y)
+        glyph = olga.locator(f'#map g.robot[data-robot="{name}"]')
+        last = olga.evaluate(f"window.poseEvents['{name}'].slice(-1)[0]")
+        assert (float(glyph.get_attribute("data-x")), float(glyph.get_attribute("data-y"))) == (last[1], last[2])
+    assert olga.locator("#robots tbody tr").count() == 2
+    olga.select_option("#mind-robot", "mailbot2")
+    until(olga, "document.getElementById('mind').textContent.includes('agent mailbot2')", 120)
+    assert "beliefs (" in olga.inner_text("#mind")
+    check_map_shot(fleet_shot(olga, "fleet-operator-desktop.png", FLEET), olga, posts, FLEET_POST_PX)
+    phone = log_in(browser, url, "olga", PHONE)
+    until(phone, f"{both}.every(n => document.querySelector('#map g.robot[data-robot=' + n + ']'))", 60)
+    check_map_shot(fleet_shot(phone, "fleet-operator-phone.png", FLEET), phone, posts, FLEET_POST_PX)
