@@ -379,3 +379,47 @@ def test_an_operator_sees_a_two_robot_fleet_move_on_the_map_with_battery_state_r
     phone = log_in(browser, url, "olga", PHONE)
     until(phone, f"{both}.every(n => document.querySelector('#map g.robot[data-robot=' + n + ']'))", 60)
     check_map_shot(fleet_shot(phone, "fleet-operator-phone.png", FLEET), phone, posts, FLEET_POST_PX)
+
+
+@pytest.fixture
+def served_web(clocked_web, clock):
+    """The app under uvicorn in this process, over the dispatcher's core, on a clock the test moves."""
+    import threading
+
+    import uvicorn
+    web = clocked_web
+    port = free_port()
+    server = uvicorn.Server(uvicorn.Config(web.app, host="127.0.0.1", port=port, log_level="warning"))
+    thread = threading.Thread(target=server.run, daemon=True)
+    thread.start()
+    assert wait_for(lambda: up(f"http://127.0.0.1:{port}"), 30)
+    try:
+        yield web, clock, f"http://127.0.0.1:{port}"
+    finally:
+        server.should_exit = True
+        thread.join(10)
+
+
+def test_staff_are_told_on_the_page_and_by_a_notification_when_a_request_is_late(served_web, browser):
+    web, clock, url = served_web
+    alice, bob = log_in(browser, url, "alice"), log_in(browser, url, "bob")
+    alice.select_option("#sender", "post1")
+    alice.select_option("#receiver", "post4")
+    alice.click("#request-form button[type=submit]")
+    alice.wait_for_selector('#requests tr[data-request="1"]')
+    web.dispatch.robot_event(lambda core, now: core.robot_seen("mailbot1", now, post="post3", battery=0.9))
+    for name in ("mailbot1", "mailbot2"):
+        web.dispatch.core.robots[name].reconciled = True
+    web.dispatch.robot_event(lambda core, now: core.dispatch(now))
+    until(alice, "document.querySelector('#requests tr[data-request=\"1\"]').innerText.includes('assigned')", 30)
+    eta = web.hub.request(1).eta_pickup
+    clock.now = eta + 61.0
+    assert web.hub.check_late(clock.now) == [1]            # what the server node does at each step
+    until(alice, "window.mailbotNotices.some(n => n.includes(': late (pick-up was due at'))", 30)
+    assert "(late)" in alice.inner_text('#requests tr[data-request="1"]')
+    assert any(": late (pick-up was due at" in n for n in alice.evaluate("window.shownNotifications"))
+    late = log_in(browser, url, "alice")                  # a page opened later is told too, once
+    until(late, "window.mailbotNotices.length > 0", 30)
+    assert [n for n in late.evaluate("window.mailbotNotices") if ": late" in n] == [
+        n for n in alice.evaluate("window.mailbotNotices") if ": late" in n]
+    assert bob.evaluate("window.mailbotNotices") == [] and bob.evaluate("window.shownNotifications") == []
