@@ -120,6 +120,12 @@ def test_api_tokens_work_without_a_session_or_csrf_and_a_wrong_one_is_refused(we
     assert web.users.token_user(token).name == "alice"
     stored = sqlite3.connect(web.users.path).execute("SELECT token_hash FROM tokens").fetchall()
     assert len(stored) == 1 and token not in stored[0][0]
+    # a token is its user's, no more: bob's may neither read nor cancel alice's request
+    bobs = {"Authorization": "Bearer " + web.post(web.client("bob"), "/api/tokens", {}).json()["token"]}
+    assert api.get("/api/requests", headers=bobs).json() == []
+    assert api.get("/api/requests/1", headers=bobs).status_code == 403
+    assert api.post("/api/requests/1/cancel", headers=bobs).status_code == 403
+    assert api.post("/api/requests/1/cancel", headers=headers).json()["state"] == "cancelled"
 
 
 def test_the_map_is_drawn_with_its_tape_posts_and_docks(web):

@@ -201,6 +201,8 @@ def test_staff_request_watch_and_are_told_operators_see_robots_and_minds(graph, 
     assert wait_for(lambda: up(url), 120), fleet.log_path.read_text()[-3000:]
 
     alice = log_in(browser, url, "alice")
+    # the operator's page is open before the request: a short mission may be over before it would load
+    olga = log_in(browser, url, "olga")
     # the pick-up and the delivery chosen on the map
     alice.click('#map g.post[data-post="post1"]')
     alice.click('#map g.post[data-post="post4"]')
@@ -215,12 +217,16 @@ def test_staff_request_watch_and_are_told_operators_see_robots_and_minds(graph, 
     # the robot on the map, moving
     alice.wait_for_selector('#map g.robot[data-robot="mailbot1"]', timeout=120_000)
     robot = alice.locator('#map g.robot[data-robot="mailbot1"]')
-    positions = set()
+    positions, on_robot = set(), set()
+    olga_row = olga.locator('#robots tr[data-robot="mailbot1"]')
     deadline = time.monotonic() + 240
     while len(positions) < 5 and time.monotonic() < deadline:
         positions.add(robot.get_attribute("transform"))
+        if olga_row.count():
+            on_robot.add(olga_row.inner_text())    # the operator sees the request on its robot
         alice.wait_for_timeout(500)
     assert len(positions) >= 5, positions
+    assert any("#1 post1" in text for text in on_robot), on_robot
     check_map_shot(screenshot(alice, "staff-desktop.png"), alice)
     phone = log_in(browser, url, "alice", PHONE)
     phone.wait_for_selector('#map g.robot[data-robot="mailbot1"]', timeout=60_000)
@@ -235,12 +241,10 @@ def test_staff_request_watch_and_are_told_operators_see_robots_and_minds(graph, 
     assert status == 403
 
     # an operator: every robot of the fleet, the request on its robot, a mind
-    olga = log_in(browser, url, "olga")
     olga.wait_for_selector('#robots tr[data-robot="mailbot2"]')
     assert olga.locator("#robots tbody tr").count() == 2
     assert olga.locator('#map g.robot[data-robot="mailbot1"]').count() == 1
     assert olga.locator('#map g.robot[data-robot="mailbot2"]').count() == 0   # no graph, no pose: not drawn
-    until(olga, "document.querySelector('#robots tr[data-robot=mailbot1]').innerText.includes('#1 post1')", 60)
     olga.select_option("#mind-robot", "mailbot1")
     until(olga, "document.getElementById('mind').textContent.includes('beliefs (')", 60)
     assert "agent mailbot1" in olga.inner_text("#mind")

@@ -75,6 +75,9 @@ def test_hostile_text_in_every_field_is_stored_as_it_is_and_sent_back_as_data(we
         assert "<script>window" not in login_try.text
     for text in HOSTILE:
         assert web.post(alice, "/api/requests", {"sender": "post1", "receiver": "post4", "note": text}).status_code == 201
+        token = web.post(alice, "/api/tokens", {"label": text})
+        assert token.status_code == 201
+        assert web.users.token_user(token.json()["token"]).name == "alice"
     listed = alice.get("/api/requests").json()
     assert [r["note"] for r in listed] == HOSTILE
     assert listed[0]["requester"] == "alice"
@@ -82,6 +85,7 @@ def test_hostile_text_in_every_field_is_stored_as_it_is_and_sent_back_as_data(we
     users = sqlite3.connect(tmp_path / "users.db")
     assert {n for (n,) in users.execute("SELECT name FROM users")} == {"alice", "bob", "olga"}
     assert [n for (n,) in users.execute("SELECT note FROM notes ORDER BY request")] == HOSTILE
+    assert [n for (n,) in users.execute("SELECT label FROM tokens ORDER BY rowid")] == HOSTILE
     assert len(RequestStore(web.store.path).all()) == len(HOSTILE)
     # pages never carry it as markup: the page is a shell, the script sets text
     page = alice.get("/")
