@@ -24,8 +24,11 @@ test: build
 
 # make demo WEB=1: the simulator, the dispatcher and the web server; prints the URL and a demo login.
 # make demo FLEET=3: three robots serving ten random requests (scripts/demo.py --robots 3 --requests 10).
+# make demo FLEET=3 REQUESTS=30 CHAOS=1: issue 15's full fault run, the dispatcher and a reasoner killed
+# (kill -9) at points drawn from seed 1; exit 0 only if every request was delivered exactly once.
 demo: build
-	@$(ENV); $(if $(WEB),python3 scripts/demo_web.py,python3 scripts/demo.py $(if $(RVIZ),--rviz,) $(if $(FLEET),--robots $(FLEET),))
+	@$(ENV); $(if $(WEB),python3 scripts/demo_web.py,python3 scripts/demo.py $(if $(RVIZ),--rviz,) $(if $(FLEET),--robots $(FLEET),) \
+	  $(if $(REQUESTS),--requests $(REQUESTS),) $(if $(CHAOS),--chaos $(CHAOS),))
 
 bench: build
 	@$(ENV); python3 bench/run.py $(BENCH)

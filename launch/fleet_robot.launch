@@ -14,9 +14,10 @@
     <arg name="asl" value="$(arg asl)"/>
     <arg name="perception" value="$(arg perception)"/>
     <arg name="agent_name" value="$(arg name)"/>
+    <arg name="traffic" value="$(eval '/traffic_manager' if arg('traffic') else '')"/>
+    <!-- under the dispatcher: a restarted reasoner is sent its request again -->
+    <arg name="respawn_reasoner" value="true"/>
   </include>
-  <!-- the navigator's private ~traffic (mailbot_service's traffic manager); empty: no traffic management -->
-  <param if="$(arg traffic)" name="navigator/traffic" value="/traffic_manager"/>
 
   <node pkg="create_driver" type="create_driver" name="create_driver" respawn="true">
     <param name="dev" value="$(arg link_dir)/$(arg name)/create2"/>
@@ -29,5 +30,7 @@
     <param name="map" value="$(arg map)"/>
     <param name="line_backend" value="topic"/>
     <param name="camera" value="topic"/>
+    <!-- set once per launch: a respawned sensor_node goes on from the post it had seen (it writes this) -->
+    <param name="resume" value=""/>
   </node>
 </launch>

@@ -22,8 +22,10 @@
   <arg name="drain_per_cost" default="0.005"/>
   <arg name="charge_factor" default="1.0" doc="scales the charging current"/>
   <arg name="dispatcher" default="true" doc="false: the robots and the sim only"/>
-  <arg name="traffic" default="false"
-       doc="true: start mailbot_service's traffic_manager and have every navigator ask it (issue 15's traffic manager)"/>
+  <arg name="traffic" default="true"
+       doc="false: no traffic manager, the navigators drive onto any edge (robots may collide)"/>
+  <arg name="web" default="false" doc="true: mailbot_web's server too (launch/fleet.launch)"/>
+  <arg name="web_port" default="8080"/>
   <arg name="link_dir" default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/fleet-' + optenv('ROS_MASTER_URI', 'http://localhost:11311').rstrip('/').rsplit(':', 1)[-1])"/>
   <!-- roslaunch has no loop: the fleet's names, for the dispatcher, by count -->
   <arg if="$(eval int(arg('robots')) == 1)" name="fleet" value="[mailbot1]"/>
@@ -76,15 +78,16 @@
     </include>
   </group>
 
-  <!-- edge and post reservations for the single-lane tapes (mailbot_service, issue 15) -->
-  <node if="$(arg traffic)" pkg="mailbot_service" type="traffic_manager" name="traffic_manager" respawn="true">
-    <param name="map" value="$(arg map)"/>
-  </node>
-  <include if="$(arg dispatcher)" file="$(find mailbot_service)/launch/dispatcher.launch">
+  <!-- the server side, as on real robots: dispatcher, traffic manager, web server -->
+  <include file="$(dirname)/fleet.launch">
     <arg name="map" value="$(arg map)"/>
     <arg name="robots" value="$(arg fleet)"/>
     <arg name="db" value="$(arg db)"/>
     <arg name="robot_timeout" value="$(arg robot_timeout)"/>
     <arg name="drain_per_cost" value="$(arg drain_per_cost)"/>
+    <arg name="dispatcher" value="$(arg dispatcher)"/>
+    <arg name="traffic" value="$(arg traffic)"/>
+    <arg name="web" value="$(arg web)"/>
+    <arg name="web_port" value="$(arg web_port)"/>
   </include>
 </launch>

@@ -50,7 +50,11 @@ def parse_args(argv):
                    help="robots of the fleet demo (2 or 3; default 1: the single-robot demo above)")
     p.add_argument("--requests", type=int, default=10, help="random requests of the fleet demo (default 10)")
     p.add_argument("--seed", type=int, default=0, help="draws the fleet demo's requests (default 0)")
-    p.add_argument("--traffic", action="store_true", help="fleet demo: run the traffic manager (issue 15)")
+    p.add_argument("--no-traffic", dest="traffic", action="store_false",
+                   help="fleet demo: no traffic manager (robots may meet head-on on a tape)")
+    p.add_argument("--chaos", type=int, default=None, metavar="SEED",
+                   help="fleet demo: kill -9 the dispatcher and a busy robot's reasoner at points drawn from SEED "
+                        "(roslaunch respawns both); passes only if every request is still delivered exactly once")
     p.add_argument("--posts", nargs="+", default=None, metavar="POST",
                    help="fleet demo: draw the requests among these posts only (default: every post of the map)")
     a = p.parse_args(argv)
@@ -66,7 +70,7 @@ def fleet_main(a: argparse.Namespace, world: Map) -> int:
     out = a.out or REPO / "runs" / f"fleet-{time.strftime('%Y%m%d-%H%M%S')}"
     spec = FleetDemoSpec(robots=a.robots, requests=a.requests, map=Path(world.path), seed=a.seed,
                          rate_factor=a.rate_factor or 2.0, wall_timeout=a.timeout or 1800.0, out=out,
-                         traffic=a.traffic)
+                         traffic=a.traffic, chaos_seed=a.chaos)
     bad = next((world.not_a_post(p) for p in a.posts or () if world.not_a_post(p)), None)
     if bad or (a.posts is not None and len(set(a.posts)) < 2):
         print(f"demo: --posts: {bad or 'give at least two different posts'}", file=sys.stderr)

@@ -5,12 +5,14 @@ on each robot's outbox.
 
 `Tally` (no ROS) decides what the run shows and whether it passed: a request counts as delivered
 exactly once when it ended `delivered` and its robots said `mailUpdate(delivered, RECEIVER)` for it
-once. `run_fleet_demo` only wires processes and topics, as mission.run does for one robot.
+once. `run_fleet_demo` only wires processes and topics, as mission.run does for one robot; with a
+chaos seed it also kills the dispatcher and a busy robot's reasoner (fleet_chaos) on the way.
 """
 from __future__ import annotations
 
 import os
 import random
+import signal
 import subprocess
 import threading
 import time
@@ -21,6 +23,7 @@ from typing import Callable, Dict, List, Optional, Sequence, Tuple
 from mailbot_agent.progress import describe_message
 from mailbot_common.share import share_dir
 
+from .fleet_chaos import BUSY, ChaosPlan, chaos_plan
 from .processes import (ProcessEntry, descendants, free_port, ignore_stop_signals, master_is_up, set_handlers,
                         stop_leftovers, stop_process, terminate_as_interrupt, wait_for)
 
@@ -82,6 +85,7 @@ class Tally:
         self.requests: Dict[int, Tracked] = {}
         self.stray_deliveries: List[str] = []
         self.collisions = 0
+        self.chaos: Optional[ChaosPlan] = None   # the kills of the run, when it has any
         self.now = 0.0          # sim s, the newest /clock seen
         self.lock = threading.Lock()
 
@@ -129,15 +133,27 @@ class Tally:
         with self.lock:
             return bool(self.requests) and all(r.state in FINISHED for r in self.requests.values())
 
+    def changes(self) -> int:
+        """Request state changes seen so far (what the chaos plan counts)."""
+        with self.lock:
+            return sum(len(r.states) for r in self.requests.values())
+
+    def holding(self) -> Dict[str, str]:
+        """robot -> the state of the request it collects or carries."""
+        with self.lock:
+            return {r.robot: r.state for r in self.requests.values() if r.robot and r.state in BUSY}
+
     def delivered_once(self) -> int:
         return sum(1 for r in self.requests.values() if r.once)
 
     def passed(self, asked: int) -> bool:
-        return len(self.requests) == asked and self.delivered_once() == asked and not self.stray_deliveries
+        return len(self.requests) == asked and self.delivered_once() == asked and not self.stray_deliveries \
+            and (self.chaos is None or self.chaos.done)
 
     def lines(self, asked: int) -> List[str]:
         out = [r.summary() for r in sorted(self.requests.values(), key=lambda r: r.id)]
         out += [f"stray delivery: {s}" for s in self.stray_deliveries]
+        out += self.chaos.lines() if self.chaos else []
         out.append(f"robot-to-robot collisions: {self.collisions}")
         out.append(f"requests delivered: {self.delivered_once()}/{asked}")
         return out
@@ -153,7 +169,8 @@ class FleetDemoSpec:
     gap_s: float = 20.0                    # sim s between two requests
     wall_timeout: float = 1800.0
     out: Optional[Path] = None             # the run's directory (store, launch log)
-    traffic: bool = False
+    traffic: bool = True
+    chaos_seed: Optional[int] = None       # kill -9 the dispatcher and a reasoner at points drawn from it
 
 
 def run_fleet_demo(spec: FleetDemoSpec, posts: Sequence[str], emit: Callable[[str], None] = print) -> Tuple[bool, Tally]:
@@ -169,6 +186,8 @@ def run_fleet_demo(spec: FleetDemoSpec, posts: Sequence[str], emit: Callable[[st
            f"link_dir:={out / 'ptys'}"] + ([f"map:={spec.map}"] if spec.map else [])
     pairs = random_requests(posts, spec.requests, spec.seed)
     tally = Tally()
+    if spec.chaos_seed is not None:
+        tally.chaos = chaos_plan(spec.chaos_seed, spec.requests)
     launch: Optional[subprocess.Popen] = None
     graph: List[ProcessEntry] = []
     log = out / "fleet_sim.log"
@@ -188,8 +207,11 @@ def run_fleet_demo(spec: FleetDemoSpec, posts: Sequence[str], emit: Callable[[st
         if not wait_for(lambda: _up(spec.robots, tally) or launch.poll() is not None, 120.0):
             raise RuntimeError(f"the fleet did not come up within 120 s; see {log}")
         graph = descendants(launch.pid)
+        chaos = _start_chaos(tally, emit, launch)
         _send(spec, pairs, tally, emit, launch)
-        wait_for(lambda: tally.finished or launch.poll() is not None, spec.wall_timeout)
+        wait_for(lambda: (tally.finished and (tally.chaos is None or tally.chaos.done)) or launch.poll() is not None,
+                 spec.wall_timeout)
+        chaos.set()
         if launch.poll() is not None:
             emit(f"fleet demo: roslaunch exited with {launch.returncode}; see {log}")
         elif not tally.finished:
@@ -249,17 +271,75 @@ def _up(robots: int, tally: Tally) -> bool:
     return tally.now > 0.0
 
 
+def _node_pid(node: str) -> int:
+    """The pid of a ROS node as its own XML-RPC server says; 0 while it is down (or not yet up)."""
+    import xmlrpc.client
+    import rosgraph
+    try:
+        uri = rosgraph.Master("/fleet_demo").lookupNode(node)
+        code, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/fleet_demo")
+        return int(pid) if code == 1 else 0
+    except (rosgraph.MasterError, OSError, xmlrpc.client.Error):
+        return 0
+
+
+def _start_chaos(tally: Tally, emit, launch) -> threading.Event:
+    """A thread making the chaos plan's kills as their points come and noting each respawn."""
+    stop = threading.Event()
+    plan = tally.chaos
+    if plan is None:
+        return stop
+
+    def loop() -> None:
+        while not stop.wait(0.1) and launch.poll() is None:
+            kill = plan.due(tally.changes(), tally.holding())
+            pid = _node_pid(kill.node) if kill else 0
+            if kill and pid:
+                os.kill(pid, signal.SIGKILL)
+                kill.pid = pid
+                emit(f"[t={tally.now:7.1f}s] kill -9 {kill.node} (pid {pid}) after {tally.changes()} state changes")
+            for k in plan.kills:
+                back = _node_pid(k.node) if k.pid and not k.new_pid else 0
+                if back and back != k.pid:
+                    k.new_pid = back
+                    emit(f"[t={tally.now:7.1f}s] {k.node} respawned (pid {back})")
+
+    threading.Thread(target=loop, name="fleet-chaos", daemon=True).start()
+    return stop
+
+
+def _ask(ask, lister, sender: str, receiver: str, requester: str, launch):
+    """The request service's reply; a call the dispatcher died in is retried once it is back, unless
+    the request was stored before it died (found by its requester, unique per request)."""
+    import rospy
+    while True:
+        try:
+            return ask(sender=sender, receiver=receiver, requester=requester, urgent=False)
+        except (rospy.ServiceException, rospy.ROSException, OSError):
+            if launch.poll() is not None:
+                raise RuntimeError("roslaunch exited while a request was being sent")
+            rospy.wait_for_service("/dispatcher/request", timeout=120.0)
+            try:
+                stored = [r for r in lister(states=[]).requests if r.requester == requester]
+            except (rospy.ServiceException, OSError):
+                continue
+            if stored:
+                return type("Reply", (), {"ok": True, "error": "", "request": stored[0]})()
+
+
 def _send(spec: FleetDemoSpec, pairs, tally: Tally, emit, launch) -> None:
     import rospy
+    from mailbot_service.srv import List as ListSrv
     from mailbot_service.srv import Request as RequestSrv
     ask = rospy.ServiceProxy("/dispatcher/request", RequestSrv)
+    lister = rospy.ServiceProxy("/dispatcher/list", ListSrv)
     for i, (sender, receiver) in enumerate(pairs):
         if i:
             due = tally.now + spec.gap_s
             wait_for(lambda: tally.now >= due or launch.poll() is not None, spec.wall_timeout)
         if launch.poll() is not None:
             return
-        reply = ask(sender=sender, receiver=receiver, requester="demo", urgent=False)
+        reply = _ask(ask, lister, sender, receiver, f"demo-{i + 1}", launch)
         if not reply.ok:
             emit(f"[t={tally.now:7.1f}s] request {sender} -> {receiver} refused: {reply.error}")
             continue
