@@ -57,10 +57,13 @@ def test_web_true_starts_the_web_server_outside_the_robots_namespaces_for_the_wh
     assert params["/dispatcher/robots"] == ["mailbot1", "mailbot2", "mailbot3"]
 
 
-def test_every_robots_reasoner_is_respawned_under_the_dispatcher():
-    # roslaunch's --dump-params does not show respawn; the launch file's XML as roslaunch reads it does
+def test_every_robots_reasoner_is_respawned_under_the_dispatcher(monkeypatch):
+    # roslaunch's --dump-params does not show respawn; the launch file as roslaunch reads it does (its
+    # loader takes the launch's name:=value args from sys.argv)
+    import sys
     from roslaunch.config import load_config_default
-    config = load_config_default([str(LAUNCH)], None, args=["robots:=3"], verbose=False)
+    monkeypatch.setattr(sys, "argv", ["roslaunch", "robots:=3"])
+    config = load_config_default([str(LAUNCH)], None, verbose=False)
     reasoners = [n for n in config.nodes if n.type == "reasoner"]
     assert len(reasoners) == 3 and all(n.respawn and not n.required for n in reasoners)
     assert all(n.respawn for n in config.nodes if n.name == "dispatcher")
