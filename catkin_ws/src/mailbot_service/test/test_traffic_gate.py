@@ -86,3 +86,25 @@ def test_a_rerouted_robot_follows_the_way_round_to_its_destination():
     assert direction(r1, "e", "a").startswith("direction(c,")
     assert r1.nav.detour == ("a", "e", "d", "c")               # still on it at e: not re-planned
     assert direction(r2, "b") == "direction(e,forward)"
+
+
+def test_no_u_turn_at_a_junction_the_robot_goes_round_on_an_edge_it_was_granted():
+    # behind is turn(left), which stops at the first tape counter-clockwise: from t25 at t26 that is
+    # t36's, not t25's, so the gate must not send behind there (and must ask for the edge taken)
+    tunnels = load_map(maps_dir() / "tunnels.yaml")
+    nav = Navigator(tunnels)
+    nav.set_destination("t31")
+    assert nav.direction("t26", "t25").direction == "behind"      # the navigator alone would U-turn
+    calls = []
+    gate = gate_for(TrafficManager(tunnels), "a", "t31", calls)
+    answer = gate.on_post_point("postPoint(t26,t25)")
+    assert answer.direction in ("left", "right") and answer.route[1] != "t25"
+    assert calls[-1] == ("a", "t26", answer.route[1]) and answer.route[-1] == "t31"
+
+
+def test_a_u_turn_at_a_dead_end_is_kept(analogue):
+    end = next(p for p in analogue.posts if len(analogue.neighbours(p)) == 1)
+    back = analogue.neighbours(end)[0]
+    goal = next(p for p in analogue.posts if p not in (end, back))
+    gate = gate_for(TrafficManager(analogue), "a", goal)
+    assert gate.on_post_point(f"postPoint({end},{back})").direction == "behind"

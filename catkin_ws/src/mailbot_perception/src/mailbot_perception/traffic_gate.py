@@ -7,6 +7,11 @@ and that post. Granted, the direction goes out as without traffic; refused, the 
 route the manager chose instead (round a deadlock, or backing off to a free post) is followed. At the
 destination, or with none, the robot just holds the post it stands on.
 
+No U-turn where the post has other branches: the agent turns `behind` as turn(left), which stops at
+the first tape counter-clockwise, so at a junction the robot would leave on a branch it holds no
+grant for and meet whoever holds it (fleet demo, tunnels map: t26 from t25 went to t36). The gate
+goes round instead when the map allows; without traffic the navigator's way is unchanged.
+
 The question itself is a callable (the node's service client), so this core needs no ROS.
 """
 from __future__ import annotations
@@ -14,7 +19,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable, Optional, Tuple
 
-from .navigation import WAIT, Direction, Navigator, parse_post_point
+from .navigation import WAIT, Direction, Navigator, UnknownPost, parse_post_point, plan_route
 from .post_tracker import UNKNOWN
 
 
@@ -41,7 +46,7 @@ class TrafficGate:
     def on_post_point(self, text: str) -> Direction:
         """The direction to send for a `postPoint` message; WireError / UnknownPost as Navigator's."""
         current, previous = parse_post_point(text)
-        answer = self.nav.direction(current, previous)
+        answer = self._no_u_turn_at_a_junction(current, previous, self.nav.direction(current, previous))
         destination = "" if answer.destination == UNKNOWN else answer.destination
         if answer.direction == "arrived" or len(answer.route) < 2:
             self._ask(current, "", destination)
@@ -52,6 +57,18 @@ class TrafficGate:
         if grant.next != answer.route[1]:          # the manager sent it another way: follow that
             answer = self.nav.direction(current, previous)
         return answer
+
+    def _no_u_turn_at_a_junction(self, current: str, previous: str, answer: Direction) -> Direction:
+        """`answer`, or a way from `current` that does not go back to `previous` when `answer` turns
+        behind at a post with more than one tape (a dead end's U-turn finds its only tape)."""
+        if answer.direction != "behind" or len(self.nav.map.neighbours(current)) < 2:
+            return answer
+        try:
+            route = plan_route(self.nav.map, current, answer.destination, avoid=[previous])
+        except UnknownPost:      # the way back is the only one: turn behind all the same
+            return answer
+        self.nav.follow(route)
+        return self.nav.direction(current, previous)
 
     def _ask(self, at: str, nxt: str, destination: str) -> Optional[Grant]:
         """The grant for at -> nxt, asked only when it is not the one held; None when refused."""
