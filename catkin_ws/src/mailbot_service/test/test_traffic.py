@@ -117,7 +117,7 @@ def test_head_on_on_a_single_tape_backs_one_robot_off_the_others_way(analogue):
 
 def test_a_deadlock_on_a_ring_is_broken_by_a_route_the_other_way_round():
     tm = TrafficManager(square())
-    tm.reserve("r1", "a")
+    assert tm.reserve("r1", "d", "a", "c").granted                 # r1 on its way to a, not parked there
     assert not tm.reserve("r2", "b", "a", "d").granted
     answer = tm.reserve("r1", "a", "b", "c")
     assert answer.granted and answer.next == "d" and answer.route == ("a", "d", "c")
@@ -208,3 +208,24 @@ def test_robots_on_the_tunnels_all_arrive_and_never_meet(tunnels, robots):
         assert (seed, arrived, worst) == (seed, set(starts), 1)
         deadlocks += counts.deadlocks
     assert deadlocks > 0        # the seeds do make robots face each other
+
+
+def test_a_robot_parked_on_the_next_post_is_gone_round_not_waited_for_forever(tunnels):
+    tm = TrafficManager(tunnels)
+    tm.reserve("parked", "t36", "", "t36")              # delivered at t36 and stays there
+    answer = tm.reserve("carrier", "t26", "t36", "t35")
+    assert answer.granted and answer.next != "t36" and answer.route[0] == "t26" and answer.route[-1] == "t35"
+    assert "t36" not in answer.route and tm.counts.reroutes == 1 and tm.counts.deadlocks == 0
+    assert post_resource(answer.next) in tm.holding("carrier")
+
+
+def test_a_parked_robot_on_the_destination_itself_is_waited_for(tunnels):
+    tm = TrafficManager(tunnels)
+    tm.reserve("parked", "t36", "", "")
+    assert not tm.reserve("carrier", "t26", "t36", "t36").granted and tm.counts.reroutes == 0
+
+
+def test_a_robot_on_its_way_through_the_next_post_is_waited_for_not_gone_round(tunnels):
+    tm = TrafficManager(tunnels)
+    assert tm.reserve("passing", "t46", "t36", "t26").granted      # holds t36 on a grant: it moves on
+    assert not tm.reserve("carrier", "t26", "t36", "t35").granted and tm.counts.reroutes == 0

@@ -76,7 +76,7 @@ def test_a_rerouted_robot_follows_the_way_round_to_its_destination():
                   {"from": "d", "to": "e"}, {"from": "e", "to": "a"}], "docks": []})
     tm = TrafficManager(ring)
     r1, r2 = gate_for(tm, "r1", "c"), gate_for(tm, "r2", "e")
-    tm.reserve("r1", "a")                                      # r1 stands at a
+    assert tm.reserve("r1", "e", "a", "c").granted             # r1 on its way to a (not parked there)
     assert direction(r2, "b") == "direction(e,wait)"           # r2 at b for e by a: a is r1's
     # r1 at a for c by b, which r2 holds: a cycle, and r1 has a way round by e and d
     answer = direction(r1, "a")

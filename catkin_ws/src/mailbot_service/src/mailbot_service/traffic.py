@@ -109,6 +109,9 @@ class TrafficManager:
             self.pending.pop(robot, None)
             self.pending[robot] = _Pending(at, next, destination, needs)
         cycle = self._cycle_through(robot)
+        parked = self._round_parked(robot, self.pending[robot], blockers) if cycle is None else None
+        if parked is not None:
+            return parked
         if cycle is None:
             self.counts.waits += 1
             return Answer(False, reason=self._held_by(robot, needs))
@@ -231,6 +234,22 @@ class TrafficManager:
         self._cycles.discard(key)
         return Answer(True, nxt, tuple(detour),
                       f"deadlock {robot} -> {others} broken: {robot} {kind} {' -> '.join(detour)}")
+
+    def _round_parked(self, robot: str, p: _Pending, blockers: Set[str]) -> Optional[Answer]:
+        """A way round the next post when the robots holding it stand on it and asked for no way on (one
+        parked after a delivery, or on its dock): no wait-for cycle, but such a robot may stay for
+        good, and the robot waiting for it would starve (fleet demo: a carrier stuck before t36 for as
+        long as the robot that delivered there stood on it). None: wait (e.g. it is the destination)."""
+        if any(b in self.pending or b in self.grant or self.position.get(b) != p.next for b in blockers):
+            return None
+        detour = self._detour(robot, p)
+        if detour is None:
+            return None
+        self.counts.reroutes += 1
+        nxt = detour[1]
+        self._take(robot, p.at, nxt, (edge_resource(p.at, nxt), post_resource(nxt)))
+        return Answer(True, nxt, tuple(detour), f"{robot} reroute {' -> '.join(detour)} round "
+                                                 f"{', '.join(sorted(blockers))} standing on {p.next}")
 
     def _detour(self, robot: str, p: _Pending) -> Optional[List[str]]:
         if not p.destination or p.destination == p.next:
