@@ -17,5 +17,6 @@
   <exec_depend>mailbot_agent</exec_depend>       <!-- the outbox progress protocol -->
   <exec_depend>mailbot_perception</exec_depend>  <!-- the map and its A* for trip costs -->
   <test_depend>python3-pytest</test_depend>
-  <test_depend>mailbot_sim</test_depend>         <!-- the simulated robot of the end-to-end test -->
+  <!-- Its ROS tests run mailbot_sim's simulated robots; mailbot_sim depends on this package (the
+       fleet), so declaring that here as a test_depend would make a cycle in catkin's build order. -->
 </package>

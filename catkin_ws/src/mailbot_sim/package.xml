@@ -20,6 +20,8 @@
   <exec_depend>mailbot_agent</exec_depend>
   <exec_depend>mailbot_report</exec_depend>
   <exec_depend>mailbot_actions</exec_depend>  <!-- the lockstep runner wires the action translator core -->
+  <exec_depend>mailbot_service</exec_depend>  <!-- the fleet: the dispatcher core in lockstep, the demo's requests -->
+  <exec_depend>rosgraph</exec_depend>
   <exec_depend>jasonpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
