@@ -2,17 +2,19 @@
 """Fleet trials (issue 15) through the lockstep runner: 3 robots, 30 requests, the tunnels map, 20
 seeds (mailbot_sim.fleet_lockstep: each robot's node cores and the dispatcher's core under one
 simulated clock). Each seed's requests are served twice, by the dispatcher's least-cost choice and
-by a first-idle-robot baseline (the robot idle longest that covers the trip), and the figures are:
-every request delivered exactly once, zero robot-to-robot collisions, no request left unfinished
-(a deadlock never broken leaves its requests open at the sim timeout), and the mean wait from
-request to pick-up at least 20 % below the baseline's (both printed).
+by a first-idle-robot baseline (the robot idle longest that covers the trip), both under the traffic
+manager (each run its own core shared by its robots, through the navigator node's TrafficGate), and
+the figures, each beside its target, are: every request delivered exactly once (both policies),
+zero robot-to-robot collisions, zero deadlocks left unbroken (and none detected but not broken),
+no request left unfinished, and the mean wait from request to pick-up at least 20 % below the
+baseline's (both printed).
 
-    python3 bench/bench_fleet.py [--seeds 20] [--robots 3] [--requests 30] [--jobs N]
+    python3 bench/bench_fleet.py [--seeds 20] [--robots 3] [--requests 30] [--gap 90] [--jobs N]
+        [--no-traffic]
     make bench BENCH=bench_fleet
 
-Several minutes of CPU per seed: `--jobs` runs seeds in parallel (default: the cores). Without a
-traffic manager the robots share the single-lane tapes unguarded, so collisions are counted, not
-prevented: that figure misses until the traffic manager is wired in (`trial_pair(traffic_factory=)`).
+Several minutes of CPU per seed: `--jobs` runs seeds in parallel (default: the cores).
+`--no-traffic` runs the robots unguarded on the single-lane tapes (collisions are then counted).
 """
 from __future__ import annotations
 
@@ -29,9 +31,9 @@ from _report import Scorecard
 
 
 def _one(args):
-    seed, robots, requests, map_path = args
+    seed, robots, requests, map_path, gap, traffic = args
     t0 = time.perf_counter()
-    least, first = trial_pair(seed, robots, requests, Path(map_path))
+    least, first = trial_pair(seed, robots, requests, Path(map_path), mean_gap_s=gap, traffic=traffic)
     return seed, least, first, time.perf_counter() - t0
 
 
@@ -41,29 +43,46 @@ def main(argv=None) -> int:
     p.add_argument("--robots", type=int, default=3)
     p.add_argument("--requests", type=int, default=30)
     p.add_argument("--map", type=Path, default=TUNNELS)
+    p.add_argument("--gap", type=float, default=90.0, help="mean s between requests (trial_pair's mean_gap_s)")
     p.add_argument("--jobs", type=int, default=multiprocessing.cpu_count())
+    p.add_argument("--no-traffic", dest="traffic", action="store_false", help="no traffic manager")
     a = p.parse_args(argv)
     if min(a.seeds, a.robots, a.requests, a.jobs) < 1:
         p.error("--seeds, --robots, --requests and --jobs must be at least 1")
-    work = [(seed, a.robots, a.requests, str(a.map)) for seed in range(a.seeds)]
+    if not a.gap > 0:
+        p.error(f"--gap must be > 0 s, not {a.gap}")
+    work = [(seed, a.robots, a.requests, str(a.map), a.gap, a.traffic) for seed in range(a.seeds)]
+    t0 = time.perf_counter()
     results = []
     with multiprocessing.Pool(min(a.jobs, a.seeds)) as pool:
         for seed, least, first, wall in pool.imap_unordered(_one, work):
             print(f"seed {seed:2d} ({wall:.0f} s): {least.line()}\n         {first.line()}", flush=True)
             results.append((least, first))
+    wall = time.perf_counter() - t0
     card = Scorecard()
-    asked = sum(len(least.outcomes) for least, _ in results)
-    once = sum(least.delivered_once for least, _ in results)
-    stray = sum(least.stray_deliveries for least, _ in results)
-    card.expect("fleet_delivered_exactly_once", f"{once}/{asked}", once == asked and stray == 0, "all",
-                detail=f"{a.robots} robots, {a.requests} requests, {a.seeds} seeds, {a.map.stem}; "
-                       f"{stray} deliveries of no request")
-    collisions = sum(len(least.collisions) for least, _ in results)
-    card.at_most("fleet_collisions", collisions, 0, fmt="{:d}",
-                 detail="robot-to-robot contacts, least-cost runs; no traffic manager in the loop yet")
-    open_left = sum(1 for least, _ in results for o in least.outcomes if o.state not in ("delivered", "failed",
-                                                                                        "cancelled"))
-    card.at_most("fleet_requests_left_open", open_left, 0, fmt="{:d}",
+    runs = [r for pair in results for r in pair]
+    card.info("fleet_bench_wall_s", f"{wall:.0f}", f"{a.seeds} seeds x 2 policies, --jobs {a.jobs}, "
+                                                    f"mean gap {a.gap:g} s; traffic manager {'on' if a.traffic else 'OFF'}")
+    for policy, pick in (("least_cost", 0), ("first_idle", 1)):
+        mine = [pair[pick] for pair in results]
+        asked = sum(len(r.outcomes) for r in mine)
+        once = sum(r.delivered_once for r in mine)
+        stray = sum(r.stray_deliveries for r in mine)
+        card.expect(f"fleet_delivered_exactly_once_{policy}", f"{once}/{asked}", once == asked and stray == 0, "all",
+                    detail=f"{a.robots} robots, {a.requests} requests, {a.seeds} seeds, {a.map.stem}; "
+                           f"{stray} deliveries of no request")
+    collisions = sum(len(r.collisions) for r in runs)
+    card.at_most("fleet_collisions", collisions, 0, fmt="{:d}", target_fmt="{:d}",
+                 detail="robot-to-robot contacts, both policies")
+    detected = sum(r.traffic.deadlocks for r in runs if r.traffic is not None)
+    broken = sum(r.deadlocks_broken for r in runs)
+    card.info("fleet_deadlocks_detected", f"{detected}", "wait-for cycles the traffic manager saw, both policies")
+    card.info("fleet_deadlocks_broken", f"{broken}", "by a reroute or a back-off")
+    left = sum(r.deadlocks_left for r in runs)
+    card.at_most("fleet_deadlocks_unbroken", left, 0, fmt="{:d}", target_fmt="{:d}",
+                 detail="wait-for cycles still standing at the end of a run")
+    open_left = sum(1 for r in runs for o in r.outcomes if o.state not in ("delivered", "failed", "cancelled"))
+    card.at_most("fleet_requests_left_open", open_left, 0, fmt="{:d}", target_fmt="{:d}",
                  detail="still open at the sim timeout (an unbroken deadlock leaves its requests open)")
     waits = [least.mean_wait for least, _ in results if least.mean_wait is not None]
     base = [first.mean_wait for _, first in results if first.mean_wait is not None]

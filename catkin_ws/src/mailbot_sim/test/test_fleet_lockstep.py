@@ -6,8 +6,9 @@ import pytest
 
 from mailbot_perception.maps import load_map
 from mailbot_service.dispatch import Config
-from mailbot_sim.fleet_lockstep import (TUNNELS, FleetRobot, FleetSpec, Job, default_robots, random_jobs,
-                                        run_fleet)
+from mailbot_service.traffic import TrafficManager
+from mailbot_sim.fleet_lockstep import (TUNNELS, CoreClient, FleetRobot, FleetSpec, Job, default_robots,
+                                        random_jobs, run_fleet)
 
 TUNNELS_MAP = load_map(str(TUNNELS))
 # two robots far apart; the request is next to mailbot2, so the nearest robot and the first idle one differ
@@ -54,27 +55,55 @@ def test_a_request_the_service_refuses_is_not_counted_and_the_run_still_ends():
     assert [o.receiver for o in r.outcomes] == ["t00"] and r.all_delivered_once, r.line()
 
 
-class RecordingGate:
-    """A traffic core that grants every edge: records what the navigator asked."""
+class RecordingClient:
+    """The navigator's question answered by a real traffic manager core; records what was asked."""
 
-    def __init__(self):
+    def __init__(self, manager, robot):
+        self.client = CoreClient(manager, robot)
         self.asked = []
 
-    def direction(self, robot, perception, now):
-        self.asked.append((robot, perception, now))
-        return perception
+    def __call__(self, at, nxt, destination):
+        self.asked.append((at, nxt, destination))
+        return self.client(at, nxt, destination)
 
 
-def test_the_traffic_hook_is_asked_for_every_direction_and_a_grant_changes_nothing():
+def test_one_robot_through_the_traffic_gate_asks_for_every_edge_and_runs_as_without_it():
+    from mailbot_perception.maps import default_map_path
     from mailbot_sim.lockstep import Lockstep, TrialSpec
     spec = TrialSpec(missions=(("post1", "post3"),), start="post2", battery=0.9, sim_timeout=200.0,
                      agent_name="mailbot1", trusted=("user",))
-    gate = RecordingGate()
-    with_gate = Lockstep(spec, traffic=gate).run()
+    manager = TrafficManager(load_map(str(default_map_path())))
+    client = RecordingClient(manager, "mailbot1")
+    with_gate = Lockstep(spec, traffic=client).run()
     alone = Lockstep(spec).run()
     assert with_gate.delivered, with_gate.line()
-    assert {robot for robot, _, _ in gate.asked} == {"mailbot1"}
-    # one question per direction the navigator gave: at least one per post on the way (post2, post1, post2, post3)
-    assert len(gate.asked) >= 4 and all(p.startswith("direction(") for _, p, _ in gate.asked)
-    assert [t for _, _, t in gate.asked] == sorted(t for _, _, t in gate.asked)
+    # the edges it took, each asked once (the gate keeps a grant it holds), on the way post2, post1, post2, post3
+    edges = [(at, nxt) for at, nxt, _ in client.asked if nxt]
+    assert edges[:3] == [("post2", "post1"), ("post1", "post2"), ("post2", "post3")], client.asked
+    assert manager.counts.granted == len(edges) and manager.counts.waits == 0
     assert with_gate.trace_digest == alone.trace_digest
+
+
+# two robots at the two ends of the map, each sent (least cost: the nearer) along the same tapes the other way
+FACING = (Job(2.0, "t01", "t45"), Job(2.0, "t45", "t01"))
+
+
+@pytest.fixture(scope="module")
+def facing():
+    return {traffic: run_fleet(FleetSpec(robots=ROBOTS, jobs=FACING, seed=3, traffic=traffic, sim_timeout=500.0))
+            for traffic in (False, True)}
+
+
+def test_without_a_traffic_manager_robots_facing_each_other_on_one_tape_collide(facing):
+    r = facing[False]
+    assert len(r.collisions) >= 1 and r.traffic is None, r.line()
+    assert {(c.a, c.b) for c in r.collisions} == {("mailbot1", "mailbot2")}
+
+
+def test_one_traffic_manager_for_the_fleet_breaks_the_deadlock_and_nobody_collides(facing):
+    r = facing[True]
+    assert r.collisions == [], r.line()
+    assert r.all_delivered_once and r.reason == "every request finished", r.line()
+    assert [o.robot for o in r.outcomes] == ["mailbot1", "mailbot2"]
+    assert r.traffic.deadlocks >= 1 and r.deadlocks_broken == r.traffic.deadlocks and r.deadlocks_left == 0
+    assert r.traffic.waits > 0

@@ -9,7 +9,8 @@ call into the reasoner's cycle). The dispatcher ticks once a second of sim time 
 
 Measured: for each request when it was made, picked up (the first `carrying`) and delivered, how many
 times a robot said `mailUpdate(delivered, ...)` for it (exactly once is the target) and
-robot-to-robot collisions (`fleet.Contacts`). `policy="first_idle"` runs the baseline of the fleet
+robot-to-robot collisions (`fleet.Contacts`) and, with `traffic=True`, the traffic manager's
+deadlocks: detected, broken, and left unbroken at the end. `policy="first_idle"` runs the baseline of the fleet
 trials: the robot idle longest that covers the trip, whatever its distance.
 """
 from __future__ import annotations
@@ -27,13 +28,15 @@ from mailbot_agent.progress import describe_message
 from mailbot_perception.maps import Map, load_map, maps_dir
 from mailbot_perception.navigation import parse_post_point
 from mailbot_perception.qr_camera import make_decoder
+from mailbot_perception.traffic_gate import Grant
 from mailbot_service.dispatch import Config, Dispatcher, Robot, Send
 from mailbot_service.model import Priority, Request, ServiceError, State
 from mailbot_service.protocol import MessageIds, RobotLink, apply_outbox, inbox_text
 from mailbot_service.store import RequestStore
+from mailbot_service.traffic import Counts, TrafficError, TrafficManager
 
 from .fleet import Contact, Contacts, default_starts, robot_seed
-from .lockstep import Lockstep, TrafficGate, TrialSpec, default_program
+from .lockstep import Lockstep, TrialSpec, default_program
 
 _log = logging.getLogger("mailbot_sim.fleet_lockstep")
 
@@ -66,6 +69,7 @@ class FleetSpec:
     policy: str = "least_cost"
     seed: int = 0
     decoder: str = "zxing"
+    traffic: bool = False             # one traffic manager core for all the robots (the nodes' ~traffic)
     # the trial's robots drain as the real Create 2 does, about 0.0025 of a charge per metre driven
     # (x2 margin); the node's default (0.02) is for the paper's Figure 6, where the battery is rigged
     dispatcher: Config = Config(drain_per_cost=0.005, reserve=0.15, speed=0.2)
@@ -101,6 +105,12 @@ class FleetResult:
     sim_time: float
     wall_time: float
     reason: str
+    traffic: Optional[Counts] = None  # the traffic manager's counts (None: no traffic manager)
+    deadlocks_left: int = 0           # wait-for cycles still standing at the end (never broken)
+
+    @property
+    def deadlocks_broken(self) -> int:
+        return 0 if self.traffic is None else self.traffic.reroutes + self.traffic.backoffs
 
     @property
     def delivered_once(self) -> int:
@@ -119,7 +129,30 @@ class FleetResult:
         wait = f"{self.mean_wait:.1f} s" if self.mean_wait is not None else "none"
         return (f"{self.spec.policy} seed {self.spec.seed}: {self.delivered_once}/{len(self.outcomes)} delivered "
                 f"once, {len(self.collisions)} collisions, mean wait to pick-up {wait}, {self.sim_time:.0f} s sim "
-                f"({self.wall_time:.1f} s wall); {self.reason}")
+                f"({self.wall_time:.1f} s wall){self._traffic_line()}; {self.reason}")
+
+    def _traffic_line(self) -> str:
+        if self.traffic is None:
+            return ", no traffic manager"
+        return (f", {self.traffic.deadlocks} deadlocks ({self.deadlocks_broken} broken, {self.deadlocks_left} left), "
+                f"{self.traffic.waits} waits")
+
+
+class CoreClient:
+    """The navigator node's `TrafficClient` without ROS: the gate's question as a call of the shared
+    manager core, a refused request (TrafficError) answered as the node's service answers it."""
+
+    def __init__(self, manager: TrafficManager, robot: str) -> None:
+        self.manager = manager
+        self.robot = robot
+
+    def __call__(self, at: str, nxt: str, destination: str) -> Grant:
+        try:
+            a = self.manager.reserve(self.robot, at, nxt, destination)
+        except TrafficError as err:
+            _log.warning("navigator %s: traffic manager refused %s -> %s: %s", self.robot, at, nxt or "(stay)", err)
+            return Grant(False, reason=str(err))
+        return Grant(a.granted, a.next, a.route, a.reason)
 
 
 class FirstIdleDispatcher(Dispatcher):
@@ -153,10 +186,11 @@ class FirstIdleDispatcher(Dispatcher):
 
 
 class FleetLockstep:
-    """One run of a FleetSpec; `run()` once. `traffic`: the traffic manager's core, consulted by
-    every robot's navigator (None: none, robots may meet on a tape)."""
+    """One run of a FleetSpec; `run()` once. `traffic`: the traffic manager's core, shared by every
+    robot's navigator (each through its own TrafficGate); by default one on the spec's map when
+    `spec.traffic`, else none (robots may meet on a tape)."""
 
-    def __init__(self, spec: FleetSpec, db_path: Optional[Path] = None, traffic: Optional[TrafficGate] = None,
+    def __init__(self, spec: FleetSpec, db_path: Optional[Path] = None, traffic: Optional[TrafficManager] = None,
                  emit: Optional[Callable[[str], None]] = None, decoder=None) -> None:
         if spec.policy not in POLICIES:
             raise ValueError(f"policy must be one of {', '.join(POLICIES)}, not {spec.policy!r}")
@@ -176,12 +210,15 @@ class FleetLockstep:
         self.new_id = MessageIds(1)
         decoder = decoder if decoder is not None else make_decoder(spec.decoder)
         dock = self.map.docks[0] if self.map.docks else next(iter(self.map.posts))
+        if traffic is None and spec.traffic:
+            traffic = TrafficManager(self.map)
+        self.traffic = traffic
         self.members: Dict[str, Lockstep] = {}
         for k, r in enumerate(spec.robots):
             member = Lockstep(TrialSpec(missions=(), dock=dock, map=spec.map, asl=spec.asl, start=r.start,
                                         battery=r.battery, seed=robot_seed(spec.seed, k), agent_name=r.name,
                                         trusted=("user", "dispatcher"), decoder=spec.decoder),
-                              decoder=decoder, traffic=traffic)
+                              decoder=decoder, traffic=CoreClient(traffic, r.name) if traffic else None)
             member.tap = self._tap_for(r.name)
             self.members[r.name] = member
         self.contacts = Contacts(log=lambda m: self._say(f"COLLISION {m}"))
@@ -293,8 +330,17 @@ class FleetLockstep:
         self.store.close()
         if self._tmp is not None:
             self._tmp.cleanup()
+        counts = replace(self.traffic.counts) if self.traffic is not None else None
         return FleetResult(self.spec, outcomes, list(self.contacts.collisions), self.stray_deliveries,
-                           self.now, wall, reason)
+                           self.now, wall, reason, counts, self._deadlocks_left())
+
+    def _deadlocks_left(self) -> int:
+        """Distinct wait-for cycles among the robots still waiting when the run ended."""
+        if self.traffic is None:
+            return 0
+        cycles = {frozenset(c) for r in list(self.traffic.pending)
+                  if (c := self.traffic._cycle_through(r)) is not None}
+        return len(cycles)
 
 
 def random_jobs(world_map: Map, count: int, seed: int, mean_gap_s: float = 30.0, first_at: float = 2.0,
@@ -325,23 +371,20 @@ def run_fleet(spec: FleetSpec, **kwargs) -> FleetResult:
 
 
 def trial_pair(seed: int, robots: int = 3, requests: int = 30, map_path: Path = TUNNELS,
-               mean_gap_s: float = 90.0, traffic_factory: Optional[Callable[[], TrafficGate]] = None
-               ) -> Tuple[FleetResult, FleetResult]:
+               mean_gap_s: float = 90.0, traffic: bool = True) -> Tuple[FleetResult, FleetResult]:
     """One fleet trial: the same robots and requests (drawn from the seed) served by the dispatcher's
-    least-cost choice and by the first-idle baseline; (least_cost, first_idle).
+    least-cost choice and by the first-idle baseline, each run with its own traffic manager core
+    shared by its robots (`traffic=False`: none); (least_cost, first_idle).
 
     Requests come every `mean_gap_s` on average: at 90 s, three robots on the tunnels map (about
     150 s a trip) are half busy. Much faster, the queue only grows, a robot is taken as soon as it
     is free whoever it is, and the two policies make the same choices (at 30 s: the same run)."""
     world_map = load_map(str(map_path))
     spec = FleetSpec(robots=default_robots(world_map, robots), jobs=random_jobs(world_map, requests, seed, mean_gap_s),
-                     map=Path(map_path), seed=seed)
-    out = []
-    for policy in POLICIES:
-        traffic = traffic_factory() if traffic_factory is not None else None
-        out.append(run_fleet(replace(spec, policy=policy), traffic=traffic))
-    return out[0], out[1]
+                     map=Path(map_path), seed=seed, traffic=traffic)
+    least, first = (run_fleet(replace(spec, policy=policy)) for policy in POLICIES)
+    return least, first
 
 
-__all__ = ["FleetRobot", "Job", "FleetSpec", "Outcome", "FleetResult", "FleetLockstep", "FirstIdleDispatcher",
+__all__ = ["FleetRobot", "Job", "FleetSpec", "Outcome", "FleetResult", "FleetLockstep", "FirstIdleDispatcher", "CoreClient",
            "POLICIES", "TUNNELS", "random_jobs", "default_robots", "run_fleet", "trial_pair"]

@@ -26,7 +26,7 @@ import time
 from collections import deque
 from dataclasses import dataclass, field, replace
 from pathlib import Path
-from typing import Callable, Deque, Dict, List, Optional, Protocol, Tuple
+from typing import Callable, Deque, Dict, List, Optional, Tuple
 
 import numpy as np
 
@@ -43,6 +43,7 @@ from mailbot_perception.maps import Map, default_map_path, load_map
 from mailbot_perception.navigation import Navigator, UnknownPost
 from mailbot_perception.qr_camera import make_decoder
 from mailbot_perception.sensor_core import SensorCore
+from mailbot_perception.traffic_gate import Reserve, TrafficGate
 from mailbot_report.mission_log import MissionLog
 
 from .faults import Faults, FaultInjector
@@ -139,27 +140,20 @@ class TrialResult:
                 f"({self.wall_time:.2f} s wall): {story}; {self.reason}")
 
 
-class TrafficGate(Protocol):
-    """The traffic manager's core as the navigator consults it (issue 15): given the robot and the
-    navigator's `direction(D, Next)` perception, the perception to publish (`direction(D, wait)` when
-    the next edge is refused)."""
-
-    def direction(self, robot: str, perception: str, now: float) -> str: ...
-
-
 class Lockstep:
     """One run of a TrialSpec; `run()` once.
 
     `tap(topic, value)`, when set, sees what a node outside the robot would (the fleet's dispatcher):
-    `outbox` texts, `postPoint` texts and `battery/charge_ratio` floats. `traffic`, when set, is
-    consulted on every direction the navigator gives (None: no traffic management, as one robot)."""
+    `outbox` texts, `postPoint` texts and `battery/charge_ratio` floats. `traffic`, when set, is the
+    navigator node's `~traffic` question (`traffic_gate.Reserve`: the node's service client, here a
+    call of the manager's core): the navigator goes through the node's own TrafficGate with it
+    (None: no traffic management, as one robot)."""
 
     def __init__(self, spec: TrialSpec, decoder=None, emit: Optional[Callable[[str], None]] = None,
-                 traffic: Optional[TrafficGate] = None) -> None:
+                 traffic: Optional[Reserve] = None) -> None:
         self.spec = spec
         self.emit = emit
         self.tap: Optional[Callable[[str, object], None]] = None
-        self.traffic = traffic
         self.now = 0.0
         self.map: Map = load_map(str(spec.map))
         world = World(self.map)
@@ -181,6 +175,7 @@ class Lockstep:
         self.charge_filter = ChargeFilter()       # battery_translator's
         self.battery_dropped = 0
         self.navigator = Navigator(self.map)
+        self.gate = TrafficGate(self.navigator, traffic) if traffic is not None else None
         self.translator = Translator(spec.speeds, log=self._leveled("action_translator"))
         agent = build_agent(spec.asl, spec.agent_name, list(spec.trusted), self._on_action, self._on_outbox,
                             warn=self._logger("reasoner"), info=self._logger("reasoner"), debug=lambda m: None)
@@ -321,12 +316,12 @@ class Lockstep:
             self._bus.append(("/sensor_node", out.perceptions))
 
     def _navigator(self, post_point: str) -> None:
+        # as the navigator node: through the traffic gate when there is a manager (None: one robot)
+        answer_for = self.gate.on_post_point if self.gate is not None else self.navigator.on_post_point
         try:
-            text = self.navigator.on_post_point(post_point).literal
+            text = answer_for(post_point).literal
         except (wire.WireError, UnknownPost):
             return
-        if self.traffic is not None:   # the one place a traffic manager is asked (None: single robot)
-            text = self.traffic.direction(self.spec.agent_name, text, self.now)
         self._bus.append(("/navigator", text))
 
     def _translator_tick(self, now: float) -> None:
@@ -451,4 +446,4 @@ def run_trial(spec: TrialSpec, decoder=None, emit: Optional[Callable[[str], None
     return Lockstep(spec, decoder, emit).run()
 
 
-__all__ = ["Rates", "TrialSpec", "TrialResult", "Event", "Lockstep", "TrafficGate", "run_trial"]
+__all__ = ["Rates", "TrialSpec", "TrialResult", "Event", "Lockstep", "run_trial"]
