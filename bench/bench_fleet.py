@@ -32,9 +32,9 @@ from _report import Scorecard
 
 def _one(args):
     seed, robots, requests, map_path, gap, traffic = args
-    t0 = time.perf_counter()
+    t0, cpu0 = time.perf_counter(), time.process_time()
     least, first = trial_pair(seed, robots, requests, Path(map_path), mean_gap_s=gap, traffic=traffic)
-    return seed, least, first, time.perf_counter() - t0
+    return seed, least, first, time.perf_counter() - t0, time.process_time() - cpu0
 
 
 def main(argv=None) -> int:
@@ -53,16 +53,20 @@ def main(argv=None) -> int:
         p.error(f"--gap must be > 0 s, not {a.gap}")
     work = [(seed, a.robots, a.requests, str(a.map), a.gap, a.traffic) for seed in range(a.seeds)]
     t0 = time.perf_counter()
-    results = []
+    results, cpu_s = [], 0.0
     with multiprocessing.Pool(min(a.jobs, a.seeds)) as pool:
-        for seed, least, first, wall in pool.imap_unordered(_one, work):
-            print(f"seed {seed:2d} ({wall:.0f} s): {least.line()}\n         {first.line()}", flush=True)
+        for seed, least, first, wall, cpu in pool.imap_unordered(_one, work):
+            print(f"seed {seed:2d} ({wall:.0f} s wall, {cpu:.0f} s CPU): {least.line()}\n         {first.line()}",
+                  flush=True)
             results.append((least, first))
+            cpu_s += cpu
     wall = time.perf_counter() - t0
     card = Scorecard()
     runs = [r for pair in results for r in pair]
     card.info("fleet_bench_wall_s", f"{wall:.0f}", f"{a.seeds} seeds x 2 policies, --jobs {a.jobs}, "
                                                     f"mean gap {a.gap:g} s; traffic manager {'on' if a.traffic else 'OFF'}")
+    card.info("fleet_bench_cpu_s", f"{cpu_s:.0f}", f"{cpu_s / len(results):.0f} s per seed (the wall time on an "
+                                                  f"idle machine is about this over --jobs)")
     for policy, pick in (("least_cost", 0), ("first_idle", 1)):
         mine = [pair[pick] for pair in results]
         asked = sum(len(r.outcomes) for r in mine)
