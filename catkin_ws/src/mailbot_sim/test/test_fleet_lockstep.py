@@ -1,5 +1,5 @@
 """The fleet in lockstep: robots' cores and the dispatcher core under one clock, a small seeded slice
-of the fleet trials (the whole of them: scripts/fleet_trials.py, `make trials`)."""
+of the fleet trials (the whole of them: bench/bench_fleet.py, `make bench`)."""
 import dataclasses
 
 import pytest
@@ -65,6 +65,18 @@ class RecordingClient:
     def __call__(self, at, nxt, destination):
         self.asked.append((at, nxt, destination))
         return self.client(at, nxt, destination)
+
+
+def test_the_core_client_answers_as_the_service_and_a_refused_request_makes_the_robot_wait():
+    manager = TrafficManager(TUNNELS_MAP)
+    one, two = CoreClient(manager, "mailbot1"), CoreClient(manager, "mailbot2")
+    assert one("t00", "t01", "t45").granted
+    g = two("t11", "t01", "t45")            # t01 is mailbot1's: the service's answer, not an exception
+    assert not g.granted and "t01" in g.reason and "mailbot1" in g.reason
+    bad = two("t11", "t45", "t45")          # no such edge: refused with the core's message, nothing taken
+    assert not bad.granted and "no edge t11-t45" in bad.reason
+    assert manager.holding("mailbot1") == {("post", "t00"), ("post", "t01"), ("edge", "t00", "t01")}
+    assert manager.holding("mailbot2") == {("post", "t11")}
 
 
 def test_one_robot_through_the_traffic_gate_asks_for_every_edge_and_runs_as_without_it():
