@@ -171,9 +171,9 @@ class FirstIdleDispatcher(Dispatcher):
                 return decision
         return super().choose(r, idle)   # nobody covers it: the real core's charging rule
 
-    def mail_delivered(self, name: str, post: str, now: float) -> List[Send]:
+    def mail_delivered(self, name: str, post: str, now: float, sender: Optional[str] = None) -> List[Send]:
         self._mark(name, now)
-        return super().mail_delivered(name, post, now)
+        return super().mail_delivered(name, post, now, sender=sender)
 
     def mission_failed(self, name: str, reason: str, now: float, needs_person: bool = False) -> List[Send]:
         self._mark(name, now)
