@@ -6,7 +6,9 @@ Every process is started in its own session and stopped with `mailbot_sim.proces
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
+import threading
 import xmlrpc.client
 from pathlib import Path
 from typing import List, Optional
@@ -14,6 +16,15 @@ from typing import List, Optional
 from mailbot_sim.processes import free_port, master_is_up, stop_process, wait_for
 
 REPO_ROOT = Path(__file__).resolve().parents[3]
+
+
+def _dies_with_us(cmd: List[str]) -> List[str]:
+    """`cmd` under `setpriv --pdeathsig SIGTERM`: a pytest killed hard (a timeout's SIGKILL) runs no
+    teardown, and its roscore and nodes would live on; the kernel ends them with it instead. Only from
+    the main thread: the signal comes when the forking *thread* ends, and a helper thread ends early."""
+    if threading.current_thread() is not threading.main_thread() or not shutil.which("setpriv"):
+        return list(cmd)
+    return ["setpriv", "--pdeathsig", "SIGTERM", "--", *cmd]
 
 
 class RosMaster:
@@ -27,7 +38,7 @@ class RosMaster:
                         ROS_HOME=os.environ.get("ROS_HOME", str(REPO_ROOT / ".ros_home")))
         self.env.pop("ROS_IP", None)
         self._log = open(log_dir / f"roscore-{self.port}.log", "wb")
-        self.proc = subprocess.Popen(["roscore", "-p", str(self.port)], env=self.env,
+        self.proc = subprocess.Popen(_dies_with_us(["roscore", "-p", str(self.port)]), env=self.env,
                                      stdout=self._log, stderr=subprocess.STDOUT,
                                      start_new_session=True)
         self._wait_up()
@@ -67,7 +78,7 @@ class NodeLauncher:
         log = open(self.log_dir / f"{label}-{len(self.procs)}.log", "wb")
         # a value None takes the variable out (ROS_HOSTNAME, which would win over a test's ROS_IP)
         full_env = {k: v for k, v in dict(self.master.env, **(env or {})).items() if v is not None}
-        proc = subprocess.Popen(list(cmd), env=full_env, stdout=log, stderr=subprocess.STDOUT,
+        proc = subprocess.Popen(_dies_with_us(list(cmd)), env=full_env, stdout=log, stderr=subprocess.STDOUT,
                                 stdin=stdin, start_new_session=True)
         proc.log_path = Path(log.name)  # type: ignore[attr-defined]
         log.close()
