@@ -98,12 +98,22 @@ class PerceptionQueue:
         self._closed = False
         self._woken = False
 
-    def put(self, text: str, source: str = "") -> None:
-        """Queue one message; `source` (its publisher) matters only to LatchedPerceptions."""
+    def put(self, text: str, source: str = "", notify: bool = True) -> None:
+        """Queue one message; `source` (its publisher) matters only to LatchedPerceptions.
+
+        notify=False leaves a waiting `take`/`wait` asleep: the caller runs the cycle itself
+        (SaviLoop.offer), and a thread woken for nothing would compete with it for the GIL.
+        """
         with self._cond:
             now = self.clock()
             self._remember(source, now, text)
             self._items.append((now, text))
+            if notify:
+                self._cond.notify()
+
+    def notify(self) -> None:
+        """Wake a waiting `take`/`wait` for what is queued (after a put with notify=False)."""
+        with self._cond:
             self._cond.notify()
 
     def _remember(self, source: str, now: float, text: str) -> None:

@@ -128,9 +128,13 @@ class Reasoner:
                       f"({len(list(agent.pl))} plans), trusting {', '.join(self.trusted) or 'nobody'}")
 
     def _on_perception(self, msg: String) -> None:
-        self.queue.put(msg.data, msg._connection_header.get("callerid", ""))
-        if self.cycle_in_callback:
-            self.loop.offer()
+        source = msg._connection_header.get("callerid", "")
+        if not self.cycle_in_callback:
+            self.queue.put(msg.data, source)
+            return
+        self.queue.put(msg.data, source, notify=False)
+        if self.loop.offer() is None:   # a cycle was running, or cycles are slow: the loop's thread takes it
+            self.queue.notify()
 
     def _build_agent(self, accept_plans: bool):
         self.feedback = bool(rospy.get_param("~action_feedback", False))
