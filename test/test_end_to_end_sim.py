@@ -89,8 +89,9 @@ def test_a_mission_between_far_posts_of_the_tunnel_network(ros_master, rospy_nod
     assert sum(turns.values()) >= 1   # t02 -> t44 cannot be done without turning
 
 
-def test_line_flicker_and_missed_qr_frames_cause_spiral_searches_and_the_mission_still_delivers(
-        ros_master, rospy_node):
+def test_with_line_flicker_and_missed_qr_frames_the_mission_still_delivers_once(ros_master, rospy_node):
+    # Spiral searches are no longer asserted: since the line sensor's majority filter this noise
+    # rarely loses the line (the trials count searches; the goal is none).
     r = run_on_session_master(ros_master, rospy_node, battery=0.9, start="post1", line_flicker=0.005,
                               qr_miss=0.2, seed=3, sim_timeout=600)
-    assert r.summary.spiral_searches > 0
+    assert r.summary.deliveries == 1 and r.summary.missions_complete == 1, r.lines[-10:]
