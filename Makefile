@@ -5,7 +5,7 @@ ENV := source ./env.bash
 WS := catkin_ws
 BUILD_LOG := .ros_home/catkin_make.log
 
-.PHONY: all setup build test demo bench report bags trials trials-docs clean
+.PHONY: test-fleet all setup build test demo bench report bags trials trials-docs clean
 
 all: test
 
@@ -19,8 +19,14 @@ build: setup
 	  || { cat ../$(BUILD_LOG); echo "build: catkin_make failed (log above, also in $(BUILD_LOG))"; exit 1; }
 	@echo "build: ok"
 
+# The fleet's kill test (3 robots on the ROS graph, about 7 min) keeps make test under 25 min by
+# running on its own: make test-fleet.
+PYTEST_ARGS ?= --ignore=test/test_fleet_faults_sim.py
 test: build
 	@$(ENV); python3 -m pytest $(PYTEST_ARGS)
+
+test-fleet: build
+	@$(ENV); python3 -m pytest test/test_fleet_faults_sim.py
 
 # make demo WEB=1: the simulator, the dispatcher and the web server; prints the URL and a demo login.
 # make demo FLEET=3: three robots serving ten random requests (scripts/demo.py --robots 3 --requests 10).

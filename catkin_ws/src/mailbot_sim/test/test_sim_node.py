@@ -216,6 +216,7 @@ def test_bad_map_is_refused_with_file_and_line(nodes, rospy_node, wait, tmp_path
 def test_sim_fault_pulls_the_cable_and_blanks_the_camera_for_their_sim_seconds_and_refuses_a_bad_one(
         sim, rospy_node, wait, tmp_path):
     import os
+    import re
     from rosgraph_msgs.msg import Clock
     from sensor_msgs.msg import Image
     from std_msgs.msg import String
@@ -234,8 +235,11 @@ def test_sim_fault_pulls_the_cable_and_blanks_the_camera_for_their_sim_seconds_a
         assert wait(lambda: os.path.exists(link), 10), proc.log_path.read_text()
         log = proc.log_path.read_text()
         assert "sim/fault refused: kind 'wheel' is not one of cable, camera" in log
-        pulled = float(log.split(" s serial cable pulled")[0].rsplit("t=", 1)[1])
-        back = float(log.split(" s serial cable plugged back in")[0].rsplit("t=", 1)[1])
+        # by pattern: tf2's own warnings share the log and may come between two lines
+        pulled = re.search(r"t=(\d+\.\d+) s serial cable pulled", log)
+        back = re.search(r"t=(\d+\.\d+) s serial cable plugged back in", log)
+        assert pulled and back, log
+        pulled, back = float(pulled.group(1)), float(back.group(1))
         assert back - pulled == pytest.approx(2.0, abs=0.05)    # sim seconds, however slow the machine
         asked = clock.last.clock.to_sec()
         fault.publish(String("{kind: camera, lasts: 1.5}"))
