@@ -131,8 +131,10 @@ def _burst(nodes, wait, graph, asl):
     assert sum(r["messages"] for r in reports) == n
     assert len(reports) < n, "every message got its own cycle: this was not a burst"
     assert wait(lambda: len(graph.perf) >= len(reports), 5)
-    perf = [json.loads(p) for p in graph.perf]
-    assert len(perf) == len(reports)
+    # the keep-up cycles that follow (one event each, no perception) go on meanwhile: the cycles
+    # counted so far are compared, one performance message each, in the same order
+    perf = [json.loads(p) for p in graph.perf][:len(reports)]
+    assert [p["ms"] for p in perf] == [r["ms"] for r in reports]
     # reasoningPerformance says what each cycle took, and that messages waited for the slow agent
     assert [p["perceptions"] for p in perf] == [r["arrived"] for r in reports] == [r["messages"] for r in reports]
     assert sum(p["perceptions"] for p in perf) == n

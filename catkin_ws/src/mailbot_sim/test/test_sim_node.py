@@ -233,6 +233,8 @@ def test_sim_fault_pulls_the_cable_and_blanks_the_camera_for_their_sim_seconds_a
         fault.publish(String("{kind: cable, lasts: 2}"))
         assert wait(lambda: not os.path.exists(link), 10), proc.log_path.read_text()
         assert wait(lambda: os.path.exists(link), 10), proc.log_path.read_text()
+        # the link is back a moment before the line that says so is in the log
+        assert wait(lambda: "serial cable plugged back in" in proc.log_path.read_text(), 10), proc.log_path.read_text()
         log = proc.log_path.read_text()
         assert "sim/fault refused: kind 'wheel' is not one of cable, camera" in log
         # by pattern: tf2's own warnings share the log and may come between two lines
