@@ -3,7 +3,6 @@ on a master of the demo's own; it prints the URL and a demo login, that login wo
 robot, and Ctrl-C stops everything it started."""
 import re
 import signal
-import socket
 import subprocess
 import sys
 import time
@@ -11,23 +10,18 @@ from pathlib import Path
 
 import pytest
 
-from mailbot_testing.leftovers import marked_env, marked_processes
+from mailbot_sim.processes import free_port
+from mailbot_testing.leftovers import kill_marked, marked_env, marked_processes
 
 REPO = Path(__file__).resolve().parents[1]
 
 pytestmark = pytest.mark.timeout(600)
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 def test_make_demo_web_prints_a_url_and_a_login_that_work_and_ctrl_c_stops_everything(tmp_path):
     import httpx
     env, mark = marked_env()
-    port, ros_port = _free_port(), _free_port()
+    port, ros_port = free_port(), free_port()
     demo = subprocess.Popen([sys.executable, str(REPO / "scripts" / "demo_web.py"), "--port", str(port),
                              "--ros-port", str(ros_port), "--out", str(tmp_path)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
@@ -59,9 +53,4 @@ def test_make_demo_web_prints_a_url_and_a_login_that_work_and_ctrl_c_stops_every
     finally:
         if demo.poll() is None:
             demo.kill()
-        for p in marked_processes(mark):
-            try:
-                import os
-                os.kill(p.pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
+        kill_marked(mark)

@@ -4,6 +4,7 @@ session of its own; an orphan is re-parented to init)."""
 from __future__ import annotations
 
 import os
+import signal
 import uuid
 from dataclasses import dataclass
 from pathlib import Path
@@ -41,3 +42,12 @@ def marked_processes(mark: str) -> List[Marked]:
         if needle in environ.split(b"\0"):
             found.append(Marked(entry.pid, command.decode(errors="replace").strip()))
     return found
+
+
+def kill_marked(mark: str) -> None:
+    """SIGKILL what still runs with `mark` (a clean-up: what a test's stop left behind)."""
+    for p in marked_processes(mark):
+        try:
+            os.kill(p.pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass

@@ -10,10 +10,14 @@ import shutil
 import subprocess
 import threading
 import xmlrpc.client
+from contextlib import contextmanager
 from pathlib import Path
-from typing import List, Optional
+from typing import Iterator, List, Optional
+from xml.sax.saxutils import quoteattr
 
 from mailbot_sim.processes import free_port, master_is_up, stop_process, wait_for
+
+from .leftovers import kill_marked, marked_env
 
 REPO_ROOT = Path(__file__).resolve().parents[3]
 
@@ -109,8 +113,58 @@ def messages_received(rospy, node, topic):
     count that has grown is the event "the node got it", with no clock in it.
     """
     import rosgraph
-    import xmlrpc.client
     uri = rosgraph.Master(rospy.get_name()).lookupNode(node)
     code, _, (_, subscriptions, _) = xmlrpc.client.ServerProxy(uri).getBusStats(rospy.get_name())
     assert code == 1
     return sum(n for name, conns in subscriptions if name == topic for _, _, n, _, _ in conns)
+
+
+@contextmanager
+def own_graph(log_dir: Path) -> Iterator[NodeLauncher]:
+    """A master of the caller's own and a launcher of nodes against it, for graphs that set global
+    params (sim.launch's /use_sim_time) the session's master must not keep. Everything started is
+    marked (`launcher.mark`); what outlives the stop (roslaunch's nodes, in sessions of their own)
+    is killed, and os.environ is given back as it was."""
+    env, mark = marked_env()
+    saved = dict(os.environ)
+    os.environ.update(env)
+    master = RosMaster(log_dir)
+    launcher = NodeLauncher(master, log_dir)
+    launcher.mark = mark  # type: ignore[attr-defined]
+    try:
+        yield launcher
+    finally:
+        launcher.stop_all()
+        master.stop()
+        kill_marked(mark)
+        os.environ.clear()
+        os.environ.update(saved)
+
+
+def node_pid(master_uri: str, name: str) -> Optional[int]:
+    """The pid of the node the master knows as `name`; None when it knows none or the node is gone."""
+    code, _, uri = xmlrpc.client.ServerProxy(master_uri).lookupNode("/test", name)
+    if code != 1:
+        return None
+    try:
+        return xmlrpc.client.ServerProxy(uri).getPid("/test")[2]
+    except OSError:   # the node is gone, the master does not know yet
+        return None
+
+
+ROBOT_ARGS = {"agent_name": "mailbot1", "start": "post4", "battery": "0.95", "rate_factor": "3",
+              "floor_texture": "false"}
+
+
+def _args(values: dict, indent: str) -> str:
+    return "".join(f"\n{indent}<arg name={quoteattr(k)} value={quoteattr(str(v))}/>" for k, v in values.items())
+
+
+def one_robot_launch(dispatcher: Optional[dict] = None, extra: str = "", **robot: str) -> str:
+    """A launch file: mailbot1, the whole sim.launch graph in /mailbot1 (ROBOT_ARGS: at post4, nearly
+    charged, x3, a plain floor; `robot` adds or overrides sim.launch args), with dispatcher.launch
+    given these args (None: no dispatcher) and `extra` launch XML."""
+    server = "" if dispatcher is None else (f'\n  <include file="$(find mailbot_service)/launch/dispatcher.launch">'
+                                            f'{_args(dispatcher, "    ")}\n  </include>')
+    return (f'<launch>\n  <group ns="mailbot1">\n    <include file="$(find mailbot_agent)/launch/sim.launch">'
+            f'{_args(dict(ROBOT_ARGS, **robot), "      ")}\n    </include>\n  </group>{server}{extra}\n</launch>\n')

@@ -1,22 +1,11 @@
 """The dispatcher's decisions on a real store file and the project's real maps (A* costs from mailbot_perception)."""
 import pytest
 
-from mailbot_perception.maps import load_map, maps_dir
 from mailbot_service.dispatch import Config, Dispatcher, Send
 from mailbot_service.model import Priority, ServiceError, State
 from mailbot_service.store import RequestStore
 
 URGENT, NORMAL = Priority.URGENT, Priority.NORMAL
-
-
-@pytest.fixture
-def analogue():
-    return load_map(maps_dir() / "analogue.yaml")
-
-
-@pytest.fixture
-def tunnels():
-    return load_map(maps_dir() / "tunnels.yaml")
 
 
 @pytest.fixture

@@ -4,15 +4,13 @@ with a kill -9 of the dispatcher on the way."""
 import os
 import signal
 import subprocess
-import xmlrpc.client
 
 import pytest
 
 from mailbot_service.model import State
 from mailbot_service.store import RequestStore
 from mailbot_sim.processes import wait_for
-from mailbot_testing.leftovers import marked_env, marked_processes
-from mailbot_testing.ros_graph import NodeLauncher, RosMaster
+from mailbot_testing.ros_graph import node_pid, one_robot_launch, own_graph
 
 pytestmark = pytest.mark.timeout(600)
 
@@ -20,23 +18,8 @@ pytestmark = pytest.mark.timeout(600)
 @pytest.fixture
 def graph(tmp_path):
     """A master of this test's own (sim.launch sets /use_sim_time on it) and a launcher of nodes."""
-    env, mark = marked_env()
-    saved = dict(os.environ)
-    os.environ.update(env)
-    master = RosMaster(tmp_path)
-    launcher = NodeLauncher(master, tmp_path)
-    try:
+    with own_graph(tmp_path) as launcher:
         yield launcher
-    finally:
-        launcher.stop_all()
-        master.stop()
-        for p in marked_processes(mark):   # what roslaunch started in sessions of its own
-            try:
-                os.kill(p.pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
-        os.environ.clear()
-        os.environ.update(saved)
 
 
 def mail(graph, *args, timeout=60):
@@ -142,34 +125,6 @@ def test_no_dispatcher_is_exit_3(graph):
     assert out.returncode == 3 and "no dispatcher answers at /dispatcher/list" in out.stderr
 
 
-FLEET_LAUNCH = """<launch>
-  <group ns="mailbot1">
-    <include file="$(find mailbot_agent)/launch/sim.launch">
-      <arg name="agent_name" value="mailbot1"/>
-      <arg name="start" value="post4"/>
-      <arg name="battery" value="0.95"/>
-      <arg name="rate_factor" value="3"/>
-      <arg name="floor_texture" value="false"/>
-    </include>
-  </group>
-  <include file="$(find mailbot_service)/launch/dispatcher.launch">
-    <arg name="db" value="{db}"/>
-  </include>
-</launch>
-"""
-
-
-def dispatcher_pid(graph):
-    master = xmlrpc.client.ServerProxy(graph.master.uri)
-    code, _, uri = master.lookupNode("/test", "/dispatcher")
-    if code != 1:
-        return None
-    try:
-        return xmlrpc.client.ServerProxy(uri).getPid("/test")[2]
-    except OSError:   # the node is gone, the master does not know yet
-        return None
-
-
 def _state(db, rid):
     r = RequestStore(db).get(rid)
     return r.state if r else None
@@ -178,16 +133,16 @@ def _state(db, rid):
 def test_one_simulated_robot_delivers_a_request_with_a_dispatcher_killed_on_the_way(graph, tmp_path):
     launch = tmp_path / "fleet.launch"
     db = tmp_path / "requests.db"
-    launch.write_text(FLEET_LAUNCH.format(db=db))
+    launch.write_text(one_robot_launch(dispatcher={"db": db}))
     graph.run("roslaunch", str(launch), name="fleet")
     asked = mail(graph, "--timeout", "60", "request", "post1", "post4")
     assert asked.returncode == 0, asked.stderr
     # the robot takes it (it reports a post and its battery first)
     assert wait_for(lambda: _state(db, 1) in (State.COLLECTING, State.CARRYING, State.DELIVERED), 240), \
         RequestStore(db).get(1)
-    first = dispatcher_pid(graph)
+    first = node_pid(graph.master.uri, "/dispatcher")
     os.kill(first, signal.SIGKILL)   # no clean-up of any kind; roslaunch respawns it
-    assert wait_for(lambda: dispatcher_pid(graph) not in (None, first), 60)
+    assert wait_for(lambda: node_pid(graph.master.uri, "/dispatcher") not in (None, first), 60)
     assert wait_for(lambda: _state(db, 1) in (State.DELIVERED, State.FAILED, State.CANCELLED), 300), \
         RequestStore(db).get(1)
     done = RequestStore(db).get(1)
@@ -206,13 +161,10 @@ def test_one_simulated_robot_delivers_a_request_with_a_dispatcher_killed_on_the_
     assert "#2 post4 -> post1: delivered: mailbot1 delivered the mail to post1" in second.stdout
 
 
-ROBOT_ONLY_LAUNCH = FLEET_LAUNCH.split("  <include file=\"$(find mailbot_service)")[0] + "</launch>\n"
-
-
 def start_robot(graph, tmp_path):
     """mailbot1 on the simulator, with no dispatcher (the test starts its own); its store's path."""
     launch = tmp_path / "robot.launch"
-    launch.write_text(ROBOT_ONLY_LAUNCH)
+    launch.write_text(one_robot_launch())
     graph.run("roslaunch", str(launch), name="robot")
     return tmp_path / "requests.db"
 

@@ -5,8 +5,6 @@ mailbot2 is the whole sim.launch graph (the simulator as its hardware) in /mailb
 navigator in /mailbot3 whose post points come from a publisher on its own address, standing at post2.
 A request from post4 to post1 makes mailbot2 wait at post3 for mailbot3 (through the traffic manager
 on the server), and deliver once mailbot3 has left the tapes."""
-import os
-import signal
 import subprocess
 import xmlrpc.client
 from pathlib import Path
@@ -16,8 +14,7 @@ import pytest
 from mailbot_service.model import State
 from mailbot_service.store import RequestStore
 from mailbot_sim.processes import wait_for
-from mailbot_testing.leftovers import marked_env, marked_processes
-from mailbot_testing.ros_graph import NodeLauncher, RosMaster
+from mailbot_testing.ros_graph import own_graph
 
 pytestmark = pytest.mark.timeout(600)
 REPO = Path(__file__).resolve().parents[4]
@@ -27,23 +24,8 @@ SERVER, ROBOT2, ROBOT3 = "127.0.0.1", "127.0.0.2", "127.0.0.3"
 @pytest.fixture
 def graph(tmp_path):
     """A master of this test's own (sim.launch sets /use_sim_time on it) and a launcher of nodes."""
-    env, mark = marked_env()
-    saved = dict(os.environ)
-    os.environ.update(env)
-    master = RosMaster(tmp_path)
-    launcher = NodeLauncher(master, tmp_path)
-    try:
+    with own_graph(tmp_path) as launcher:
         yield launcher
-    finally:
-        launcher.stop_all()
-        master.stop()
-        for p in marked_processes(mark):   # what roslaunch started in sessions of its own
-            try:
-                os.kill(p.pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
-        os.environ.clear()
-        os.environ.update(saved)
 
 
 def on(graph, address):

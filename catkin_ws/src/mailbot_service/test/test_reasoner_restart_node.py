@@ -6,68 +6,23 @@ it, and when it reports again it is asked and goes on. One simulated robot, a re
 import os
 import signal
 import subprocess
-import xmlrpc.client
 
 import pytest
 
 from mailbot_service.model import State
 from mailbot_service.store import RequestStore
 from mailbot_sim.processes import wait_for
-from mailbot_testing.leftovers import marked_env, marked_processes
-from mailbot_testing.ros_graph import NodeLauncher, RosMaster
+from mailbot_testing.leftovers import marked_processes
+from mailbot_testing.ros_graph import node_pid, one_robot_launch, own_graph
 
 pytestmark = pytest.mark.timeout(600)
-
-LAUNCH = """<launch>
-  <group ns="mailbot1">
-    <include file="$(find mailbot_agent)/launch/sim.launch">
-      <arg name="agent_name" value="mailbot1"/>
-      <arg name="start" value="post4"/>
-      <arg name="battery" value="0.95"/>
-      <arg name="rate_factor" value="3"/>
-      <arg name="floor_texture" value="false"/>
-      <arg name="respawn_reasoner" value="true"/>
-    </include>
-  </group>
-  <include file="$(find mailbot_service)/launch/dispatcher.launch">
-    <arg name="db" value="{db}"/>
-    <arg name="robot_timeout" value="{timeout}"/>
-  </include>
-</launch>
-"""
 
 
 @pytest.fixture
 def graph(tmp_path):
     """A master of this test's own (sim.launch sets /use_sim_time on it) and a launcher of nodes."""
-    env, mark = marked_env()
-    saved = dict(os.environ)
-    os.environ.update(env)
-    master = RosMaster(tmp_path)
-    launcher = NodeLauncher(master, tmp_path)
-    try:
-        launcher.mark = mark
+    with own_graph(tmp_path) as launcher:
         yield launcher
-    finally:
-        launcher.stop_all()
-        master.stop()
-        for p in marked_processes(mark):   # what roslaunch started in sessions of its own
-            try:
-                os.kill(p.pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
-        os.environ.clear()
-        os.environ.update(saved)
-
-
-def node_pid(graph, name):
-    code, _, uri = xmlrpc.client.ServerProxy(graph.master.uri).lookupNode("/test", name)
-    if code != 1:
-        return None
-    try:
-        return xmlrpc.client.ServerProxy(uri).getPid("/test")[2]
-    except OSError:   # the node is gone, the master does not know yet
-        return None
 
 
 def _request(db, rid):
@@ -77,7 +32,7 @@ def _request(db, rid):
 def start_carrying(graph, tmp_path, db, timeout):
     """The robot and the dispatcher up, request 1 (post1 -> post4) asked for and its mail on board."""
     launch = tmp_path / "fleet.launch"
-    launch.write_text(LAUNCH.format(db=db, timeout=timeout))
+    launch.write_text(one_robot_launch(dispatcher={"db": db, "robot_timeout": timeout}, respawn_reasoner="true"))
     graph.run("roslaunch", str(launch), name="fleet")
     asked = subprocess.run(["rosrun", "mailbot_service", "mail", "--timeout", "60", "request", "post1", "post4"],
                            env=graph.master.env, capture_output=True, text=True, timeout=90)
@@ -129,10 +84,10 @@ def test_a_reasoner_killed_with_the_mail_on_board_is_sent_its_request_again_and_
     db = tmp_path / "requests.db"
     launch = tmp_path / "fleet.launch"
     start_carrying(graph, tmp_path, db, timeout=60.0)
-    first = node_pid(graph, "/mailbot1/reasoner")
+    first = node_pid(graph.master.uri, "/mailbot1/reasoner")
     assert first
     os.kill(first, signal.SIGKILL)       # no clean-up of any kind; roslaunch respawns it
-    assert wait_for(lambda: node_pid(graph, "/mailbot1/reasoner") not in (None, first), 60)
+    assert wait_for(lambda: node_pid(graph.master.uri, "/mailbot1/reasoner") not in (None, first), 60)
     assert wait_for(lambda: _request(db, 1).state in (State.DELIVERED, State.FAILED, State.CANCELLED), 300), \
         _request(db, 1)
     done = _request(db, 1)

@@ -3,19 +3,9 @@ import random
 
 import pytest
 
-from mailbot_perception.maps import load_map, maps_dir, parse_map
+from mailbot_perception.maps import parse_map
 from mailbot_perception.navigation import plan_route
 from mailbot_service.traffic import TrafficError, TrafficManager, edge_resource, post_resource
-
-
-@pytest.fixture
-def analogue():
-    return load_map(maps_dir() / "analogue.yaml")
-
-
-@pytest.fixture
-def tunnels():
-    return load_map(maps_dir() / "tunnels.yaml")
 
 
 def square():

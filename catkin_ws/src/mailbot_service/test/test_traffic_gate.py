@@ -1,6 +1,4 @@
 """Two robots' navigators (mailbot_perception.traffic_gate) asking one traffic manager, without ROS."""
-import pytest
-
 from mailbot_perception.maps import load_map, maps_dir, parse_map
 from mailbot_perception.navigation import Navigator
 from mailbot_perception.traffic_gate import Grant, TrafficGate
@@ -16,11 +14,6 @@ def gate_for(tm: TrafficManager, robot: str, destination: str, calls=None) -> Tr
     nav = Navigator(tm.map)
     nav.set_destination(destination)
     return TrafficGate(nav, reserve)
-
-
-@pytest.fixture
-def analogue():
-    return load_map(maps_dir() / "analogue.yaml")
 
 
 def direction(gate, current, previous="unknown"):

@@ -5,10 +5,8 @@ operator sees the robots and a mind. Then on a real two-robot fleet (launch/flee
 robots:=2): an operator sees both robots move on the map (pose events counted per robot, their rate
 on the poses' own stamps), their battery, state, request and a mind. Screenshots of the desktop and phone layouts are kept in
 runs/test-output/mailbot_web/ and checked for the map's posts and the robot."""
-import os
 import shutil
 import signal
-import socket
 import time
 import urllib.request
 from pathlib import Path
@@ -16,8 +14,8 @@ from pathlib import Path
 import pytest
 
 from mailbot_sim.processes import wait_for
-from mailbot_testing.leftovers import marked_env, marked_processes
-from mailbot_testing.ros_graph import NodeLauncher, RosMaster
+from mailbot_sim.processes import free_port
+from mailbot_testing.ros_graph import one_robot_launch, own_graph
 from mailbot_web.users import Role, UserStore
 
 pytestmark = pytest.mark.timeout(900)
@@ -30,53 +28,17 @@ ROBOT_RGB = (0xd6, 0x33, 0x6c)    # style.css: svg.map g.robot circle
 POST_RGB = (0x24, 0x34, 0x47)     # style.css: svg.map g.post circle
 TAPE_RGB = (0xe1, 0xb1, 0x2c)
 
-LAUNCH = """<launch>
-  <group ns="mailbot1">
-    <include file="$(find mailbot_agent)/launch/sim.launch">
-      <arg name="agent_name" value="mailbot1"/>
-      <arg name="start" value="post4"/>
-      <arg name="battery" value="0.95"/>
-      <arg name="rate_factor" value="3"/>
-      <arg name="floor_texture" value="false"/>
-    </include>
-  </group>
-  <include file="$(find mailbot_service)/launch/dispatcher.launch">
-    <arg name="db" value="{db}"/>
-    <arg name="robots" value="[mailbot1, mailbot2]"/>
-  </include>
+WEB_LAUNCH = """
   <include file="$(find mailbot_web)/launch/web.launch">
     <arg name="port" value="{port}"/>
     <arg name="base_frames" value="{{mailbot1: base_footprint}}"/>
-  </include>
-</launch>
-"""
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+  </include>"""
 
 
 @pytest.fixture
 def graph(tmp_path):
-    env, mark = marked_env()
-    saved = dict(os.environ)
-    os.environ.update(env)
-    master = RosMaster(tmp_path)
-    launcher = NodeLauncher(master, tmp_path)
-    try:
+    with own_graph(tmp_path) as launcher:
         yield launcher
-    finally:
-        launcher.stop_all()
-        master.stop()
-        for p in marked_processes(mark):
-            try:
-                os.kill(p.pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
-        os.environ.clear()
-        os.environ.update(saved)
 
 
 @pytest.fixture
@@ -196,7 +158,8 @@ def test_staff_request_watch_and_are_told_operators_see_robots_and_minds(graph, 
         users.add_user(name, role, PASSWORD)
     users.close()
     launch = tmp_path / "fleet.launch"
-    launch.write_text(LAUNCH.format(db=db, port=port))
+    launch.write_text(one_robot_launch(dispatcher={"db": db, "robots": "[mailbot1, mailbot2]"},
+                                        extra=WEB_LAUNCH.format(port=port)))
     fleet = graph.run("roslaunch", str(launch), name="fleet")
     assert wait_for(lambda: up(url), 120), fleet.log_path.read_text()[-3000:]
 

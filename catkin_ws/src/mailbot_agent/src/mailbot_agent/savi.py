@@ -154,17 +154,18 @@ class PerceptionQueue:
         """Wait, taking nothing, until a message is queued, the queue is closed or woken, or `timeout`
         passes; a wake is used up. Whether messages are queued."""
         with self._cond:
-            if not self._items and not self._closed and not self._woken:
-                self._cond.wait_for(lambda: self._items or self._closed or self._woken, timeout)
-            self._woken = False
+            self._wait_locked(timeout)
             return bool(self._items)
+
+    def _wait_locked(self, timeout: Optional[float]) -> None:
+        if not self._items and not self._closed and not self._woken:
+            self._cond.wait_for(lambda: self._items or self._closed or self._woken, timeout)
+        self._woken = False
 
     def take_batch(self, timeout: Optional[float] = None) -> Optional[Batch]:
         """As `take`, with how many messages arrived and how long the oldest of them waited."""
         with self._cond:
-            if not self._items and not self._closed and not self._woken:
-                self._cond.wait_for(lambda: self._items or self._closed or self._woken, timeout)
-            self._woken = False
+            self._wait_locked(timeout)
             if self._closed or not self._items:
                 return None
             now = self.clock()

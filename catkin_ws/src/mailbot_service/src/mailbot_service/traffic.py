@@ -191,6 +191,10 @@ class TrafficManager:
                  for r in needs if self.holders.get(r, set()) - {robot}]
         return f"{robot} waits: " + "; ".join(parts)
 
+    def standing_deadlocks(self) -> Set[FrozenSet[str]]:
+        """The distinct wait-for cycles among the robots waiting now (each as the set of its robots)."""
+        return {frozenset(c) for r in list(self.pending) if (c := self._cycle_through(r)) is not None}
+
     def _cycle_through(self, robot: str) -> Optional[List[str]]:
         """The robots of a wait-for cycle that starts and ends at `robot`, or None (depth first)."""
         path: List[str] = [robot]

@@ -338,9 +338,7 @@ class FleetLockstep:
         """Distinct wait-for cycles among the robots still waiting when the run ended."""
         if self.traffic is None:
             return 0
-        cycles = {frozenset(c) for r in list(self.traffic.pending)
-                  if (c := self.traffic._cycle_through(r)) is not None}
-        return len(cycles)
+        return len(self.traffic.standing_deadlocks())
 
 
 def random_jobs(world_map: Map, count: int, seed: int, mean_gap_s: float = 30.0, first_at: float = 2.0,

@@ -32,7 +32,6 @@ import json
 import math
 import os
 import tempfile
-import time
 from typing import Dict, List
 
 import rospy
@@ -45,13 +44,13 @@ from sensor_msgs.msg import Image
 from std_msgs.msg import String, UInt8MultiArray
 
 from create_driver.odometry import Pose2D
-from create_driver.virtual_create import BatteryModel, VirtualCreate, scaled_battery
-from mailbot_common.node_main import until_stopped
+from create_driver.virtual_create import VirtualCreate
 from mailbot_perception.maps import default_map_path, load_map
 
 from mailbot_sim.fleet import Contact, FleetSimulation, parse_robots, robot_seed
 from mailbot_sim.hazards import parse_hazards
 from mailbot_sim.kinematics import OdomAlignment, Pose
+from mailbot_sim.nodes.sim_params import PacedTicks, battery_model, rate_factor, sim_config
 from mailbot_sim.sim import SimConfig, next_tick
 from mailbot_sim.world import World
 
@@ -95,18 +94,8 @@ class FleetSimNode:
 
     def __init__(self) -> None:
         self.map = load_map(rospy.get_param("~map", str(default_map_path())))
-        line_hz = float(rospy.get_param("~line_hz", 20.0))
-        camera_hz = float(rospy.get_param("~camera_hz", 10.0))
-        self.config = SimConfig(line_period=1.0 / line_hz, camera_period=1.0 / camera_hz,
-                                line_flicker=float(rospy.get_param("~line_flicker", 0.0)),
-                                qr_miss=float(rospy.get_param("~qr_miss", 0.0)),
-                                dock_radius=float(rospy.get_param("~dock_radius", 0.3)),
-                                dock_time=float(rospy.get_param("~dock_time", 1.0)),
-                                seed=int(rospy.get_param("~seed", 0)),
-                                floor_texture=bool(rospy.get_param("~floor_texture", True)))
-        self.rate_factor = float(rospy.get_param("~rate_factor", 1.0))
-        if self.rate_factor <= 0:
-            raise ValueError(f"~rate_factor must be positive, not {self.rate_factor}")
+        self.config = sim_config()
+        self.rate_factor = rate_factor()
         robots = rospy.get_param("~robots")
         if isinstance(robots, str):
             robots = yaml.safe_load(robots)
@@ -120,7 +109,7 @@ class FleetSimNode:
             for k, e in enumerate(entries):
                 start = world.start_pose(e.start)
                 os.makedirs(os.path.join(link_dir, e.name), exist_ok=True)
-                vc = VirtualCreate(charge_ratio=e.battery, docked=e.docked, battery=self._battery_model(),
+                vc = VirtualCreate(charge_ratio=e.battery, docked=e.docked, battery=battery_model(),
                                    auto_dock_s=None, pose=Pose2D(start.x, start.y, start.yaw),
                                    link_dir=os.path.join(link_dir, e.name), seed=robot_seed(self.config.seed, k))
                 self.creates[e.name] = vc
@@ -138,10 +127,7 @@ class FleetSimNode:
         self.topics = {e.name: _RobotTopics(e.name, self.config, frame_id) for e in entries}
         self.tf = tf2_ros.TransformBroadcaster()
         self.tf_period = 1.0 / float(rospy.get_param("~tf_hz", 20.0))
-        clock_step = float(rospy.get_param("~clock_step", 0.01))
-        max_tick_hz = float(rospy.get_param("~max_tick_hz", 500.0))
-        self.tick_wall = max(clock_step / self.rate_factor, 1.0 / max_tick_hz)
-        self.tick_sim = self.tick_wall * self.rate_factor
+        self.ticks = PacedTicks(self.rate_factor)
         self.clock_pub = rospy.Publisher("/clock", Clock, queue_size=10)
         self.clock_msg = Clock()
         self._next_tf = 0.0
@@ -153,26 +139,11 @@ class FleetSimNode:
                           f"Create 2 on {vc.port} (link {link_dir}/{e.name}/create2)")
         rospy.loginfo(f"mailbot_sim: map {self.map.path}, {len(entries)} robots, x{self.rate_factor:g}")
 
-    @staticmethod
-    def _battery_model() -> BatteryModel:
-        return scaled_battery(float(rospy.get_param("~drain_factor", 1.0)), float(rospy.get_param("~charge_factor", 1.0)),
-                              float(rospy.get_param("~capacity_mah", BatteryModel().capacity_mah)))
-
     def run(self) -> None:
-        self._next_wall = time.monotonic()
-        until_stopped(self._paced_tick)
-
-    def _paced_tick(self) -> None:
-        self.tick()
-        self._next_wall += self.tick_wall
-        delay = self._next_wall - time.monotonic()
-        if delay > 0:
-            time.sleep(delay)
-        elif delay < -0.25:
-            self._next_wall = time.monotonic()   # starved of CPU: sim time runs slower, not in bursts
+        self.ticks.run(self.tick)
 
     def tick(self) -> None:
-        samples, contacts = self.fleet.step(self.tick_sim)
+        samples, contacts = self.fleet.step(self.ticks.tick_sim)
         stamp = rospy.Time.from_sec(self.fleet.time)
         self.clock_msg.clock = stamp
         self.clock_pub.publish(self.clock_msg)

@@ -53,7 +53,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import time
 
 import rospy
 import tf2_ros
@@ -65,14 +64,15 @@ import yaml
 from std_msgs.msg import String, UInt8MultiArray
 
 from create_driver.odometry import Pose2D
-from create_driver.virtual_create import BatteryModel, VirtualCreate, scaled_battery
-from mailbot_common.node_main import run_node, until_stopped
+from create_driver.virtual_create import VirtualCreate
+from mailbot_common.node_main import run_node
 from mailbot_perception.maps import MapError, default_map_path, load_map
 
 from mailbot_sim.fault_hook import FaultRequestError, FaultSchedule, parse_fault_request
 from mailbot_sim.hazards import parse_hazards
 from mailbot_sim.kinematics import OdomAlignment, Pose
-from mailbot_sim.sim import SimConfig, Simulation, next_tick
+from mailbot_sim.nodes.sim_params import PacedTicks, battery_model, rate_factor, sim_config
+from mailbot_sim.sim import Simulation, next_tick
 from mailbot_sim.world import World
 
 
@@ -91,25 +91,15 @@ class SimNode:
     def __init__(self) -> None:
         path = rospy.get_param("~map", str(default_map_path()))
         self.map = load_map(path)
-        line_hz = float(rospy.get_param("~line_hz", 20.0))
-        camera_hz = float(rospy.get_param("~camera_hz", 10.0))
-        self.config = SimConfig(line_period=1.0 / line_hz, camera_period=1.0 / camera_hz,
-                                line_flicker=float(rospy.get_param("~line_flicker", 0.0)),
-                                qr_miss=float(rospy.get_param("~qr_miss", 0.0)),
-                                dock_radius=float(rospy.get_param("~dock_radius", 0.3)),
-                                dock_time=float(rospy.get_param("~dock_time", 1.0)),
-                                seed=int(rospy.get_param("~seed", 0)),
-                                floor_texture=bool(rospy.get_param("~floor_texture", True)))
-        self.rate_factor = float(rospy.get_param("~rate_factor", 1.0))
-        if self.rate_factor <= 0:
-            raise ValueError(f"~rate_factor must be positive, not {self.rate_factor}")
+        self.config = sim_config()
+        self.rate_factor = rate_factor()
         start = _start_pose(World(self.map))
         link_dir = rospy.get_param("~link_dir", "") or None
         if link_dir:
             os.makedirs(link_dir, exist_ok=True)
         self.robot = VirtualCreate(charge_ratio=float(rospy.get_param("~battery", 0.8)),
                                    docked=bool(rospy.get_param("~docked", False)),
-                                   battery=self._battery_model(), auto_dock_s=None,
+                                   battery=battery_model(), auto_dock_s=None,
                                    pose=Pose2D(start.x, start.y, start.yaw),
                                    link_dir=link_dir,
                                    seed=self.config.seed)
@@ -122,10 +112,7 @@ class SimNode:
         self.frame_id = rospy.get_param("~frame_id", "map")
         self.base_frame = rospy.get_param("~base_frame", "base_footprint")
         self.tf_period = 1.0 / float(rospy.get_param("~tf_hz", 20.0))
-        clock_step = float(rospy.get_param("~clock_step", 0.01))
-        max_tick_hz = float(rospy.get_param("~max_tick_hz", 500.0))
-        self.tick_wall = max(clock_step / self.rate_factor, 1.0 / max_tick_hz)
-        self.tick_sim = self.tick_wall * self.rate_factor
+        self.ticks = PacedTicks(self.rate_factor)
 
         self.clock_pub = rospy.Publisher("/clock", Clock, queue_size=10)
         self.line_pub = rospy.Publisher("line_sensor/raw", UInt8MultiArray, queue_size=10)
@@ -158,23 +145,8 @@ class SimNode:
                       f"battery {self.robot.charge_ratio:.2f}, x{self.rate_factor:g}; "
                       f"Create 2 on {self.robot.port} (param {rospy.resolve_name(dev_param)})")
 
-    @staticmethod
-    def _battery_model() -> BatteryModel:
-        return scaled_battery(float(rospy.get_param("~drain_factor", 1.0)), float(rospy.get_param("~charge_factor", 1.0)),
-                              float(rospy.get_param("~capacity_mah", BatteryModel().capacity_mah)))
-
     def run(self) -> None:
-        self._next_wall = time.monotonic()
-        until_stopped(self._paced_tick)
-
-    def _paced_tick(self) -> None:
-        self.tick()
-        self._next_wall += self.tick_wall
-        delay = self._next_wall - time.monotonic()
-        if delay > 0:
-            time.sleep(delay)
-        elif delay < -0.25:
-            self._next_wall = time.monotonic()   # starved of CPU: let sim time run slower, not in bursts
+        self.ticks.run(self.tick)
 
     def _on_fault(self, msg: String) -> None:
         try:
@@ -196,7 +168,7 @@ class SimNode:
 
     def tick(self) -> None:
         self._apply_faults()
-        out = self.sim.step(self.tick_sim)
+        out = self.sim.step(self.ticks.tick_sim)
         stamp = rospy.Time.from_sec(self.sim.time)
         self.clock_msg.clock = stamp
         self.clock_pub.publish(self.clock_msg)
