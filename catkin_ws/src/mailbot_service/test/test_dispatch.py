@@ -371,3 +371,45 @@ def test_with_reasoners_tracked_no_mission_goes_to_a_robot_whose_reasoner_is_not
     sends = d.reasoner_seen("mailbot1", "http://localhost:4001/", 3.0) or d.dispatch(3.0)
     assert d.store.reasoners() == {"mailbot1": "http://localhost:4001/"}   # committed before the mission
     assert achieves(sends) == ["collectAndDeliverMail(post1,post4)"]
+
+
+def test_an_idle_robot_asked_to_give_way_is_sent_aside_and_takes_no_mission_until_it_arrived(db, tunnels):
+    d = make(db, tunnels, robots=("mailbot1", "mailbot2"))
+    d.robot_seen("mailbot1", 1.0, post="t00", battery=0.9)
+    d.robot_seen("mailbot2", 1.0, post="t03", battery=0.9)
+    sends = d.give_way("mailbot1", "t10", "mailbot2", 2.0)
+    assert sends == [Send("mailbot1", "achieve", "goTo(t10,1)")]
+    assert d.give_way("mailbot1", "t10", "mailbot2", 2.5) == []     # already on its way
+    # a request next to it goes to the other robot while it moves
+    _, sends = d.request("t01", "t02", "alice", NORMAL, 3.0)
+    assert achieves(sends) == ["collectAndDeliverMail(t01,t02)"] and sends[-1].robot == "mailbot2"
+    d.robot_seen("mailbot1", 4.0, post="t10")
+    assert d.arrived("mailbot1", "t20", 4.5) == [] and not d.robots["mailbot1"].available   # not its aside post
+    d.arrived("mailbot1", "t10", 5.0)
+    _, sends = d.request("t11", "t12", "bob", NORMAL, 6.0)
+    assert achieves(sends, "mailbot1") == ["collectAndDeliverMail(t11,t12)"]
+
+
+def test_a_busy_robot_is_not_sent_aside_and_an_ask_is_dropped_once_it_moved(db, tunnels):
+    d = make(db, tunnels, robots=("mailbot1",))
+    d.robot_seen("mailbot1", 1.0, post="t00", battery=0.9)
+    d.request("t00", "t02", "alice", NORMAL, 2.0)                 # it holds a request: it moves by itself
+    assert d.give_way("mailbot1", "t10", "mailbot2", 3.0) == []
+    d.mail_collected("mailbot1", "t00", 3.5)
+    d.robot_seen("mailbot1", 4.0, post="t01")
+    d.mail_delivered("mailbot1", "t02", 5.0)
+    assert achieves(d.dispatch(6.0)) == [] and d.robots["mailbot1"].give_way is None
+    with pytest.raises(ServiceError, match="give way: robot 'mailbot1' asked to move to 'nowhere' is not a post"):
+        d.give_way("mailbot1", "nowhere", "mailbot2", 7.0)
+
+
+def test_a_robot_that_never_arrives_aside_is_given_missions_again_after_the_timeout(db, tunnels):
+    d = make(db, tunnels, robots=("mailbot1",), aside_timeout=100.0)
+    d.robot_seen("mailbot1", 1.0, post="t00", battery=0.9)
+    d.give_way("mailbot1", "t10", "mailbot2", 2.0)
+    _, sends = d.request("t01", "t02", "alice", NORMAL, 3.0)
+    assert achieves(sends) == []
+    d.robot_seen("mailbot1", 50.0, battery=0.9)
+    assert achieves(d.tick(60.0)) == []
+    d.robot_seen("mailbot1", 100.0, battery=0.9)
+    assert achieves(d.tick(110.0)) == ["collectAndDeliverMail(t01,t02)"]

@@ -148,3 +148,14 @@ def test_the_mission_complete_of_a_delivery_does_not_deliver_the_next_request_to
     apply_outbox(d, link, "<mid4,mailbot1,tell,BROADCAST,mailUpdate(gotMail,post2)>", 6.0)
     apply_outbox(d, link, "<mid5,mailbot1,tell,BROADCAST,mailUpdate(missionComplete,post2,post4)>", 7.0)
     assert d.store.get(second.id).state is State.DELIVERED
+
+
+def test_a_robot_sent_aside_is_free_again_once_its_goto_reports_arrived(d):
+    assert d.give_way("mailbot1", "post2", "mailbot2", 2.0) == [Send("mailbot1", "achieve", "goTo(post2,1)")]
+    link = RobotLink("mailbot1")
+    _, sends = d.request("post1", "post4", "u", Priority.NORMAL, 3.0)
+    assert sends == []
+    apply_outbox(d, link, "<mid1,mailbot1,tell,BROADCAST,goTo(setDestination,post2)>", 4.0)
+    assert not d.robots["mailbot1"].available
+    sends = apply_outbox(d, link, "<mid2,mailbot1,tell,BROADCAST,goTo(arrived,post2)>", 5.0)
+    assert Send("mailbot1", "achieve", "collectAndDeliverMail(post1,post4)") in sends

@@ -219,3 +219,42 @@ def test_a_robot_on_its_way_through_the_next_post_is_waited_for_not_gone_round(t
     tm = TrafficManager(tunnels)
     assert tm.reserve("passing", "t46", "t36", "t26").granted      # holds t36 on a grant: it moves on
     assert not tm.reserve("carrier", "t26", "t36", "t35").granted and tm.counts.reroutes == 0
+
+
+def test_a_robot_parked_at_a_dead_end_approach_is_asked_once_to_give_way_off_the_waiters_way(tunnels):
+    # the fleet demo's stall: mailbot1 delivered at t00, the only way to the mailroom (a dead end)
+    tm = TrafficManager(tunnels)
+    tm.reserve("mailbot1", "t00", "", "")
+    answer = tm.reserve("mailbot2", "t01", "t00", "mailroom")
+    assert not answer.granted and "asked mailbot1 to give way to t10" in answer.reason
+    [ask] = tm.take_give_ways()
+    assert (ask.robot, ask.to, ask.waiter) == ("mailbot1", "t10", "mailbot2")
+    assert ask.to not in plan_route(tunnels, "t01", "mailroom")
+    tm.reserve("mailbot2", "t01", "t00", "mailroom")           # asking again asks nobody again
+    assert tm.take_give_ways() == [] and tm.counts.give_ways == 1
+    # it goes: the waiter has the way once it left t00
+    assert tm.reserve("mailbot1", "t00", "t10", "t10").granted
+    assert not tm.reserve("mailbot2", "t01", "t00", "mailroom").granted
+    tm.reserve("mailbot1", "t10", "", "t10")
+    assert ("post", "t00") in tm.holding("mailbot2") and tm.asked_to_give_way == {}
+
+
+def test_the_aside_post_is_reached_without_crossing_the_waiters_way_or_another_robot(tunnels):
+    tm = TrafficManager(tunnels)
+    tm.reserve("third", "t10", "", "")                        # t10, the nearest aside, is taken
+    tm.reserve("mailbot1", "t00", "", "")
+    tm.reserve("mailbot2", "t01", "t00", "mailroom")
+    # from t00 every other way passes t01 (the waiter), t10 (taken) or mailroom (the destination)
+    assert tm.take_give_ways() == []
+    assert "no free post to move it to" in tm.reserve("mailbot2", "t01", "t00", "mailroom").reason
+
+
+def test_no_give_way_is_asked_of_a_robot_that_is_about_to_move_or_when_a_way_round_exists(tunnels):
+    tm = TrafficManager(tunnels)
+    assert tm.reserve("passing", "t10", "t00", "t01").granted       # on a grant through t00
+    tm.reserve("mailbot2", "t01", "t00", "mailroom")
+    assert tm.take_give_ways() == []
+    tm = TrafficManager(tunnels)
+    tm.reserve("parked", "t36", "", "")
+    assert tm.reserve("carrier", "t26", "t36", "t35").granted      # round it instead
+    assert tm.take_give_ways() == []

@@ -119,3 +119,14 @@ def test_one_traffic_manager_for_the_fleet_breaks_the_deadlock_and_nobody_collid
     assert [o.robot for o in r.outcomes] == ["mailbot1", "mailbot2"]
     assert r.traffic.deadlocks >= 1 and r.deadlocks_broken == r.traffic.deadlocks and r.deadlocks_left == 0
     assert r.traffic.waits > 0
+
+
+def test_a_robot_parked_on_the_only_way_to_the_mailroom_gives_way_and_both_requests_are_delivered():
+    # the fleet demo's stall (CI, stop 19): mailbot1 delivers to t00 and stays there; mailbot2 (the
+    # first idle) must pass t00 to reach the mailroom, a dead end, so there is no way round it
+    robots = (FleetRobot("mailbot1", "mailroom"), FleetRobot("mailbot2", "t24"))
+    jobs = (Job(2.0, "mailroom", "t00"), Job(60.0, "t10", "mailroom"))
+    r = run_fleet(FleetSpec(robots=robots, jobs=jobs, policy="first_idle", seed=2, traffic=True, sim_timeout=400.0))
+    assert r.all_delivered_once and r.reason == "every request finished", r.line()
+    assert [o.robot for o in r.outcomes] == ["mailbot1", "mailbot2"]
+    assert r.traffic.give_ways == 1 and r.collisions == [], r.line()

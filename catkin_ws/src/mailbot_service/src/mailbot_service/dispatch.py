@@ -48,6 +48,7 @@ class Config:
     # Give missions only to robots whose reasoner process (URI) is in the store: after a restart of
     # the dispatcher, that is what tells a mission the robot finished from one it forgot (the node).
     track_reasoners: bool = False
+    aside_timeout: float = 300.0    # s a robot sent off another's way may take before it may have missions again
 
     def __post_init__(self) -> None:
         for name in ("robot_timeout", "drain_per_cost", "speed"):
@@ -75,13 +76,16 @@ class Robot:
     # anything, so a mission it no longer has is one it finished; None while not known.
     same_reasoner: Optional[bool] = None
     needs_person: Optional[str] = None     # why it stopped for good (a cliff edge): no missions until it is back
-
+    # the traffic manager asked it to give way: (post to move to, post it was parked on), until it is sent
+    give_way: Optional[Tuple[str, str]] = None
+    moving_aside: Optional[str] = None     # the post it was sent to off another robot's way, until it arrives
+    aside_since: float = 0.0
 
     @property
     def available(self) -> bool:
         return (not self.lost and self.reconciled and self.request is None and self.charging_at is None
                 and self.foreign is None and self.needs_person is None and self.post is not None
-                and self.battery is not None)
+                and self.battery is not None and self.moving_aside is None)
 
 
 class Dispatcher:
@@ -209,7 +213,7 @@ class Dispatcher:
         """Its reasoner started again (a new process): it has lost its beliefs, so ask it before going on."""
         robot = self._robot(name)
         robot.last_seen = now
-        robot.foreign = robot.needs_person = None
+        robot.foreign = robot.needs_person = robot.moving_aside = robot.give_way = None
         if robot.request is not None:
             robot.reconciled = False
 
@@ -305,6 +309,9 @@ class Dispatcher:
             robot.needs_person = reason
         r = self._held(robot)
         if r is None:
+            if robot.moving_aside is not None:   # its goTo off another's way failed: it is idle again
+                robot.moving_aside = None
+                return self.dispatch(now)
             return []
         if needs_person and r.state is State.CARRYING:
             self._move(r, State.CARRYING, f"{name}: {reason}; the mail is on board: waiting for a person", now)
@@ -345,13 +352,49 @@ class Dispatcher:
         robot.charging_at, robot.last_seen = None, now
         return self.dispatch(now)
 
+    def give_way(self, name: str, to: str, waiter: str, now: float) -> List[Send]:
+        """The traffic manager asks robot `name`, parked on the way of `waiter`, to move to post `to`.
+        It is sent there (`achieve goTo(to,1)`) once it is idle, if it still stands where it was asked;
+        it takes no mission until it reports it arrived (or aside_timeout passed)."""
+        robot = self._robot(name)
+        why = self.map.not_a_post(to)
+        if why:
+            raise ServiceError(f"give way: robot '{name}' asked to move to {why}")
+        if robot.post is not None and robot.moving_aside is None:
+            robot.give_way = (to, robot.post)
+        return self.dispatch(now)
+
+    def arrived(self, name: str, post: str, now: float) -> List[Send]:
+        """The robot's goTo reached `post` (its progress report goTo(arrived,POST))."""
+        robot = self._robot(name)
+        robot.last_seen = now
+        if robot.moving_aside == post:
+            robot.moving_aside = None
+            return self.dispatch(now)
+        return []
+
+    def _send_aside(self, now: float) -> List[Send]:
+        sends = []
+        for robot in self.robots.values():
+            if robot.give_way is None:
+                continue
+            to, parked_on = robot.give_way
+            if robot.post != parked_on or robot.request is not None:
+                robot.give_way = None      # it moved, or took a mission, which moves it anyway
+            elif robot.available:
+                robot.give_way, robot.moving_aside, robot.aside_since = None, to, now
+                sends.append(Send(robot.name, "achieve", str(wire.literal("goTo", to, 1))))
+        return sends
+
     def tick(self, now: float) -> List[Send]:
         """Marks robots silent for robot_timeout lost; their requests without the mail on board are reassigned."""
         for robot in self.robots.values():
+            if robot.moving_aside is not None and now - robot.aside_since > self.config.aside_timeout:
+                robot.moving_aside = None
             if robot.lost or now - robot.last_seen <= self.config.robot_timeout:
                 continue
             robot.lost = True
-            robot.charging_at = None
+            robot.charging_at = robot.moving_aside = robot.give_way = None
             r = self._held(robot)
             if r is None:
                 continue
@@ -376,7 +419,7 @@ class Dispatcher:
         while True:
             step = self.decide_once(now)
             if step is None:
-                return sends
+                return sends + self._send_aside(now)
             sends += step
 
     def decide_once(self, now: float) -> Optional[List[Send]]:

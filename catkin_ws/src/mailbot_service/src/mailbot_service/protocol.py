@@ -94,6 +94,8 @@ def apply_outbox(d: Dispatcher, link: RobotLink, text: str, now: float) -> List[
         return d.mission_started(link.name, p.args[0], p.args[1], now)
     if p.goal == "batteryLow" and p.what in ("idle", "duringMission") and len(p.args) == 1:
         return d.charging(link.name, p.args[0], now)
+    if p.goal == "goTo" and p.what == "arrived" and len(p.args) == 1:
+        return d.arrived(link.name, p.args[0], now)
     if p.goal == "mailUpdate":
         if p.what == "gotMail" and len(p.args) == 1:
             return d.mail_collected(link.name, p.args[0], now)

@@ -11,6 +11,12 @@ closes the cycle is moved out of it, by a route to its destination that avoids t
 (the navigator's own A*, `plan_route(avoid=...)`), or else by backing off to a free neighbouring
 post. When it can do neither, it waits and another robot of the cycle is moved when it asks again.
 
+A robot parked on a post (it delivered there, or stands on its dock) asks for nothing, so it is in no
+cycle, yet it may stay for good. A robot waiting for that post is sent round it when it can be;
+when it cannot (the post leads to a dead end, as a mailroom off a corridor), the manager asks the
+parked robot to give way: `take_give_ways()` hands out (robot, post to go to, for whom), the nearest
+free post off the waiter's way, and the dispatcher sends it there if it is idle.
+
 Nothing here knows ROS: the `traffic_manager` node is a shell around `TrafficManager`.
 """
 from __future__ import annotations
@@ -63,6 +69,15 @@ class _Pending:
     needs: Tuple[Resource, ...]
 
 
+@dataclass(frozen=True)
+class GiveWay:
+    """Robot `robot`, parked on the way of `waiter`, is asked to move to `to` (a free post off that way)."""
+    robot: str
+    to: str
+    waiter: str
+    reason: str
+
+
 @dataclass
 class Counts:
     granted: int = 0
@@ -71,6 +86,7 @@ class Counts:
     reroutes: int = 0
     backoffs: int = 0
     unbroken: int = 0           # answers to a robot in a cycle it could not leave (another one must)
+    give_ways: int = 0          # parked robots asked to move off a waiting robot's way
 
 
 @dataclass
@@ -83,6 +99,8 @@ class TrafficManager:
     pending: Dict[str, _Pending] = field(default_factory=dict)          # insertion order: who asked first
     counts: Counts = field(default_factory=Counts)
     _cycles: Set[FrozenSet[str]] = field(default_factory=set)
+    asked_to_give_way: Dict[str, GiveWay] = field(default_factory=dict)   # parked robot -> the ask standing
+    _new_give_ways: List[GiveWay] = field(default_factory=list)
 
     # ---- the two requests
     def reserve(self, robot: str, at: str, next: str = "", destination: str = "") -> Answer:
@@ -114,7 +132,7 @@ class TrafficManager:
             return parked
         if cycle is None:
             self.counts.waits += 1
-            return Answer(False, reason=self._held_by(robot, needs))
+            return Answer(False, reason=self._held_by(robot, needs) + self._ask_parked(robot, self.pending[robot], blockers))
         return self._break(robot, cycle)
 
     def release(self, robot: str) -> None:
@@ -122,6 +140,7 @@ class TrafficManager:
         self.pending.pop(robot, None)
         self.grant.pop(robot, None)
         self.position.pop(robot, None)
+        self.asked_to_give_way.pop(robot, None)
         self._free(robot, set(self.held.pop(robot, set())))
 
     # ---- what it knows
@@ -131,6 +150,12 @@ class TrafficManager:
     def waits_for(self, robot: str) -> Set[str]:
         p = self.pending.get(robot)
         return self._blockers(robot, p.needs) if p else set()
+
+    def take_give_ways(self) -> List[GiveWay]:
+        """The asks to give way made since the last call (each once; `asked_to_give_way` keeps those
+        standing until the robot moves)."""
+        out, self._new_give_ways = self._new_give_ways, []
+        return out
 
     # ---- inside
     def _check(self, robot: str, at: str, next: str, destination: str) -> None:
@@ -146,6 +171,7 @@ class TrafficManager:
         if self.position.get(robot) == at:
             return
         self.position[robot] = at
+        self.asked_to_give_way.pop(robot, None)
         self.pending.pop(robot, None)
         self.grant.pop(robot, None)
         # standing there, it holds the post even if someone else reserved it: the other waits (no contact)
@@ -239,12 +265,15 @@ class TrafficManager:
         return Answer(True, nxt, tuple(detour),
                       f"deadlock {robot} -> {others} broken: {robot} {kind} {' -> '.join(detour)}")
 
+    def _parked(self, blockers: Set[str], post: str) -> bool:
+        return all(b not in self.pending and b not in self.grant and self.position.get(b) == post for b in blockers)
+
     def _round_parked(self, robot: str, p: _Pending, blockers: Set[str]) -> Optional[Answer]:
         """A way round the next post when the robots holding it stand on it and asked for no way on (one
         parked after a delivery, or on its dock): no wait-for cycle, but such a robot may stay for
         good, and the robot waiting for it would starve (fleet demo: a carrier stuck before t36 for as
         long as the robot that delivered there stood on it). None: wait (e.g. it is the destination)."""
-        if any(b in self.pending or b in self.grant or self.position.get(b) != p.next for b in blockers):
+        if not self._parked(blockers, p.next):
             return None
         detour = self._detour(robot, p)
         if detour is None:
@@ -254,6 +283,42 @@ class TrafficManager:
         self._take(robot, p.at, nxt, (edge_resource(p.at, nxt), post_resource(nxt)))
         return Answer(True, nxt, tuple(detour), f"{robot} reroute {' -> '.join(detour)} round "
                                                  f"{', '.join(sorted(blockers))} standing on {p.next}")
+
+    def _ask_parked(self, robot: str, p: _Pending, blockers: Set[str]) -> str:
+        """When no way round a parked robot exists: ask it to move to the nearest free post off this
+        robot's way (once per parked robot until it moves). The text is added to the waiting reason."""
+        if not self._parked(blockers, p.next) or len(blockers) != 1:
+            return ""
+        parked = next(iter(blockers))
+        ask = self.asked_to_give_way.get(parked)
+        if ask is None:
+            to = self._aside(parked, p.next, set(self._way(p)) | {p.at})
+            if to is None:
+                return " (it is parked; no free post to move it to)"
+            ask = GiveWay(parked, to, robot, f"{parked} parked on {p.next}, on the way of {robot} "
+                                                f"({' -> '.join(self._way(p))}): move to {to}")
+            self.asked_to_give_way[parked] = ask
+            self._new_give_ways.append(ask)
+            self.counts.give_ways += 1
+        return f" (asked {parked} to give way to {ask.to})"
+
+    def _aside(self, robot: str, at: str, way: Set[str]) -> Optional[str]:
+        """The nearest post (A* cost) reachable from `at` without entering `way` or a post another
+        robot holds, itself off `way`; None when there is none."""
+        taken = {r[1] for r, hs in self.holders.items() if r[0] == "post" and hs - {robot}}
+        avoid = (way | taken) - {at}
+        best: Optional[Tuple[float, str]] = None
+        for post in self.map.posts:
+            if post in avoid or post == at:
+                continue
+            try:
+                route = plan_route(self.map, at, post, avoid=avoid)
+            except UnknownPost:
+                continue
+            cost = sum(self.map.edge(a, b).cost for a, b in zip(route, route[1:]))
+            if best is None or (cost, post) < best:
+                best = (cost, post)
+        return None if best is None else best[1]
 
     def _detour(self, robot: str, p: _Pending) -> Optional[List[str]]:
         if not p.destination or p.destination == p.next:

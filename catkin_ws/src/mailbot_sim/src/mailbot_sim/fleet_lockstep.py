@@ -135,7 +135,7 @@ class FleetResult:
         if self.traffic is None:
             return ", no traffic manager"
         return (f", {self.traffic.deadlocks} deadlocks ({self.deadlocks_broken} broken, {self.deadlocks_left} left), "
-                f"{self.traffic.waits} waits")
+                f"{self.traffic.waits} waits, {self.traffic.give_ways} give-ways")
 
 
 class CoreClient:
@@ -263,6 +263,15 @@ class FleetLockstep:
         counts[rid] = counts.get(rid, 0) + 1
         self._say(f"{name}: {p.text} (request {rid})")
 
+    def _give_ways(self) -> None:
+        """The traffic manager's asks to move a parked robot, to the dispatcher (the nodes' ~give_way)."""
+        if self.traffic is None:
+            return
+        for ask in self.traffic.take_give_ways():
+            if ask.robot in self.dispatcher.robots:
+                self._say(f"traffic manager: {ask.reason}")
+                self.outgoing += self.dispatcher.give_way(ask.robot, ask.to, ask.waiter, self.now)
+
     def _deliver(self) -> None:
         sends, self.outgoing = self.outgoing, []
         for s in sends:
@@ -290,6 +299,7 @@ class FleetLockstep:
                     member.now = self.now
                     member._step(self.spec.tick)
                 self.contacts.update(self.now, {n: m.sim.pose for n, m in self.members.items()})
+                self._give_ways()
                 if self.now + 1e-9 >= next_tick:
                     next_tick += self.spec.tick_s
                     self.outgoing += self.dispatcher.tick(self.now)

@@ -13,9 +13,12 @@ fatal line naming the file and why; it never starts over with an empty queue.
     ~reserve (float, 0.15): charge ratio that must be left after a trip and the way to the nearest dock.
     ~speed (float, 0.25): A* cost units per second, for the estimated times of pick-up and delivery.
     ~max_attempts (int, 3): assignments of one request before it is failed.
+    ~traffic (str, /traffic_manager): the traffic manager whose give-way asks it follows ("": none).
 :Subscribes:
     /R/outbox (std_msgs/String): the robot's progress broadcasts and answers to the dispatcher's askOne.
     /R/battery/charge_ratio (std_msgs/Float32), /R/postPoint (std_msgs/String): where it is, its charge.
+    <traffic>/give_way (mailbot_service/GiveWay): an idle robot parked on another's way is sent off it
+        (``achieve goTo(P,1)``); it takes no mission until it reports it arrived.
 :Publishes:
     /R/inbox (std_msgs/String): ``<mN,dispatcher,achieve,R,collectAndDeliverMail(S,R)>``, ``tell
         dockStation(D)``, ``unachieve`` (cancel), ``askOne mailMission(S,R)`` / ``haveMail`` (reconciling).
@@ -41,7 +44,7 @@ from mailbot_perception.navigation import parse_post_point
 from mailbot_service.batching import Batcher
 from mailbot_service.dispatch import Config, Dispatcher, Send
 from mailbot_service.model import Priority, Request, ServiceError, parse_states
-from mailbot_service.msg import RequestState, RequestStates
+from mailbot_service.msg import GiveWay, RequestState, RequestStates
 from mailbot_service.protocol import MessageIds, RobotLink, apply_outbox, inbox_text
 from mailbot_service.srv import Cancel, CancelResponse, List as ListSrv, ListResponse, Request as RequestSrv, RequestResponse
 from mailbot_service.store import RequestStore, StoreError
@@ -103,6 +106,9 @@ class DispatcherNode:
             rospy.Subscriber(f"/{n}/outbox", String, self._on_outbox, n, queue_size=None)
             rospy.Subscriber(f"/{n}/battery/charge_ratio", Float32, self._on_battery, n, queue_size=1)
             rospy.Subscriber(f"/{n}/postPoint", String, self._on_post, n, queue_size=10)
+        traffic = str(rospy.get_param("~traffic", "/traffic_manager")).rstrip("/")
+        if traffic:
+            rospy.Subscriber(f"{traffic}/give_way", GiveWay, self._on_give_way, queue_size=100)
         rospy.Service("~request", RequestSrv, self._request)
         rospy.Service("~cancel", Cancel, self._cancel)
         rospy.Service("~list", ListSrv, self._list)
@@ -149,6 +155,12 @@ class DispatcherNode:
             current, _ = parse_post_point(msg.data)
             return self.core.robot_seen(name, now, post=current)
         self._robot_event(f"/{name}/postPoint", seen)
+
+    def _on_give_way(self, msg: GiveWay) -> None:
+        if msg.robot not in self.links:
+            return   # another fleet's robot on the same traffic manager
+        rospy.loginfo(f"dispatcher: {msg.robot} asked to give way: {msg.reason}")
+        self._robot_event("give_way", lambda now: self.core.give_way(msg.robot, msg.to, msg.waiter, now))
 
     # -- services: answered once the change is committed -----------------------------------------------
     def _request(self, req) -> RequestResponse:

@@ -11,7 +11,9 @@ a route round the held post or a back-off to a free one, given in the answer.
     ~release (mailbot_service/Release): everything a robot holds or waits for is freed.
 :Publishes:
     ~events (std_msgs/String): one line per decision that is not a plain repeat: ``grant``, ``wait``,
-        ``deadlock`` (broken or not), ``release``, ``refused``.
+        ``deadlock`` (broken or not), ``release``, ``refused``, ``give_way``.
+    ~give_way (mailbot_service/GiveWay): a robot parked on another's way with no way round it is
+        asked to move to a free post (the dispatcher, `~traffic`, sends it there when it is idle).
 """
 import threading
 
@@ -21,6 +23,7 @@ from std_msgs.msg import String
 from mailbot_common.node_main import run_node
 from mailbot_perception.maps import MapError, default_map_path, load_map
 from mailbot_perception.srv import Release, ReleaseResponse, Reserve, ReserveResponse
+from mailbot_service.msg import GiveWay
 from mailbot_service.traffic import TrafficError, TrafficManager
 
 
@@ -30,6 +33,7 @@ class TrafficManagerNode:
         self.lock = threading.Lock()
         self.last_reason = {}
         self.events = rospy.Publisher("~events", String, queue_size=100)
+        self.give_ways = rospy.Publisher("~give_way", GiveWay, queue_size=100)
         rospy.Service("~reserve", Reserve, self._reserve)
         rospy.Service("~release", Release, self._release)
         rospy.loginfo(f"traffic_manager: map '{self.core.map.name}', {len(self.core.map.edges)} single-lane edges")
@@ -50,6 +54,9 @@ class TrafficManagerNode:
                 self.last_reason[req.robot] = a.reason
                 kind = "deadlock" if "deadlock" in a.reason else ("grant" if a.granted else "wait")
                 self._event(f"{kind} {req.robot}: {a.reason}")
+            for ask in self.core.take_give_ways():
+                self._event(f"give_way {ask.robot}: {ask.reason}")
+                self.give_ways.publish(GiveWay(robot=ask.robot, to=ask.to, waiter=ask.waiter, reason=ask.reason))
         return ReserveResponse(granted=a.granted, next=a.next, route=list(a.route), reason=a.reason, error="")
 
     def _release(self, req) -> ReleaseResponse:
