@@ -232,11 +232,21 @@ def test_a_robot_parked_at_a_dead_end_approach_is_asked_once_to_give_way_off_the
     assert ask.to not in plan_route(tunnels, "t01", "mailroom")
     tm.reserve("mailbot2", "t01", "t00", "mailroom")           # asking again asks nobody again
     assert tm.take_give_ways() == [] and tm.counts.give_ways == 1
+    assert tm.standing_give_ways() == [ask]                     # but it stands, for the node to repeat
     # it goes: the waiter has the way once it left t00
     assert tm.reserve("mailbot1", "t00", "t10", "t10").granted
     assert not tm.reserve("mailbot2", "t01", "t00", "mailroom").granted
     tm.reserve("mailbot1", "t10", "", "t10")
-    assert ("post", "t00") in tm.holding("mailbot2") and tm.asked_to_give_way == {}
+    assert ("post", "t00") in tm.holding("mailbot2") and tm.standing_give_ways() == []
+
+
+def test_an_ask_to_give_way_lapses_when_its_waiter_stops_waiting(tunnels):
+    tm = TrafficManager(tunnels)
+    tm.reserve("mailbot1", "t00", "", "")
+    tm.reserve("mailbot2", "t01", "t00", "mailroom")
+    assert [a.robot for a in tm.standing_give_ways()] == ["mailbot1"]
+    tm.reserve("mailbot2", "t01", "t11", "t12")                 # a new plan: it no longer needs t00
+    assert tm.standing_give_ways() == []
 
 
 def test_the_aside_post_is_reached_without_crossing_the_waiters_way_or_another_robot(tunnels):

@@ -94,3 +94,41 @@ def test_a_navigator_whose_traffic_manager_does_not_answer_makes_its_robot_wait(
     nodes.run("rosrun", "mailbot_service", "traffic_manager", f"__ns:={ns}", name="traffic_manager")
     robot.at("post1", "unknown", "forward")
     robot.close()
+
+
+def asks_sub_ready(subs):
+    return all(s.get_num_connections() > 0 for s in subs)
+
+
+def test_a_parked_robot_with_no_way_round_is_sent_aside_by_the_dispatcher(rospy_node, nodes, wait, tmp_path):
+    """traffic_manager's ~give_way reaches the dispatcher (~traffic), which sends the idle robot goTo."""
+    from std_msgs.msg import Float32
+    from mailbot_perception.maps import maps_dir
+    from mailbot_perception.srv import Reserve
+    from mailbot_service.msg import GiveWay
+    ns, name = "/t" + uuid.uuid4().hex[:8], "gw" + uuid.uuid4().hex[:6]
+    tunnels = str(maps_dir() / "tunnels.yaml")
+    nodes.run("rosrun", "mailbot_service", "traffic_manager", f"__ns:={ns}", f"_map:={tunnels}",
+              name="traffic_manager")
+    nodes.run("rosrun", "mailbot_service", "dispatcher", f"__ns:={ns}", f"_map:={tunnels}", f"_robots:={name}",
+              f"_db:={tmp_path / 'requests.db'}", f"_traffic:={ns}/traffic_manager", name="dispatcher")
+    inbox, asks = [], []
+    subs = [rospy_node.Subscriber(f"/{name}/inbox", String, lambda m: inbox.append(m.data), queue_size=100),
+            rospy_node.Subscriber(f"{ns}/traffic_manager/give_way", GiveWay, asks.append, queue_size=10)]
+    post = rospy_node.Publisher(f"/{name}/postPoint", String, queue_size=10)
+    battery = rospy_node.Publisher(f"/{name}/battery/charge_ratio", Float32, queue_size=10)
+
+    def sent_aside():   # the robot says where it is (as sensor_node does, again and again) until it is sent
+        post.publish(String("postPoint(t00,t01)"))
+        battery.publish(Float32(0.9))
+        return any(f",dispatcher,achieve,{name},goTo(t10,1)>" in m for m in inbox)
+    assert wait(lambda: asks_sub_ready(subs), 30)
+    rospy_node.wait_for_service(f"{ns}/traffic_manager/reserve", timeout=30)
+    reserve = rospy_node.ServiceProxy(f"{ns}/traffic_manager/reserve", Reserve)
+    assert reserve(robot=name, at="t00", next="", destination="").granted
+    answer = reserve(robot="waiter", at="t01", next="t00", destination="mailroom")
+    assert not answer.granted and f"asked {name} to give way to t10" in answer.reason
+    assert wait(sent_aside, 30, period=0.3), inbox
+    assert {(a.robot, a.to, a.waiter) for a in asks} == {(name, "t10", "waiter")}   # said again while it stands
+    for s in subs:
+        s.unregister()

@@ -77,7 +77,7 @@ class Robot:
     same_reasoner: Optional[bool] = None
     needs_person: Optional[str] = None     # why it stopped for good (a cliff edge): no missions until it is back
     # the traffic manager asked it to give way: (post to move to, post it was parked on), until it is sent
-    give_way: Optional[Tuple[str, str]] = None
+    give_way: Optional[Tuple[str, Optional[str]]] = None
     moving_aside: Optional[str] = None     # the post it was sent to off another robot's way, until it arrives
     aside_since: float = 0.0
 
@@ -360,8 +360,8 @@ class Dispatcher:
         why = self.map.not_a_post(to)
         if why:
             raise ServiceError(f"give way: robot '{name}' asked to move to {why}")
-        if robot.post is not None and robot.moving_aside is None:
-            robot.give_way = (to, robot.post)
+        if robot.moving_aside is None:
+            robot.give_way = (to, robot.post)   # post None: not seen yet (the dispatcher just started)
         return self.dispatch(now)
 
     def arrived(self, name: str, post: str, now: float) -> List[Send]:
@@ -379,7 +379,7 @@ class Dispatcher:
             if robot.give_way is None:
                 continue
             to, parked_on = robot.give_way
-            if robot.post != parked_on or robot.request is not None:
+            if (parked_on is not None and robot.post != parked_on) or robot.request is not None:
                 robot.give_way = None      # it moved, or took a mission, which moves it anyway
             elif robot.available:
                 robot.give_way, robot.moving_aside, robot.aside_since = None, to, now

@@ -157,6 +157,14 @@ class TrafficManager:
         out, self._new_give_ways = self._new_give_ways, []
         return out
 
+    def standing_give_ways(self) -> List[GiveWay]:
+        """The asks whose robot has not moved yet while its waiter still waits for it (the node says
+        them again now and then: a dispatcher that missed one, or started later, hears it)."""
+        for robot, ask in list(self.asked_to_give_way.items()):
+            if robot not in self.waits_for(ask.waiter):
+                del self.asked_to_give_way[robot]    # the waiter went round, left, or was granted
+        return list(self.asked_to_give_way.values())
+
     # ---- inside
     def _check(self, robot: str, at: str, next: str, destination: str) -> None:
         if not robot:

@@ -6,6 +6,7 @@ a route round the held post or a back-off to a free one, given in the answer.
 
 :ROS Parameters:
     ~map (str, maps/analogue.yaml): the map whose posts and edges are reserved.
+    ~give_way_period (float, 5.0): s between repeats of an ask to give way that is still standing.
 :Services:
     ~reserve (mailbot_service/Reserve): robot at post `at` asks for the edge to `next` and that post.
     ~release (mailbot_service/Release): everything a robot holds or waits for is freed.
@@ -13,7 +14,8 @@ a route round the held post or a back-off to a free one, given in the answer.
     ~events (std_msgs/String): one line per decision that is not a plain repeat: ``grant``, ``wait``,
         ``deadlock`` (broken or not), ``release``, ``refused``, ``give_way``.
     ~give_way (mailbot_service/GiveWay): a robot parked on another's way with no way round it is
-        asked to move to a free post (the dispatcher, `~traffic`, sends it there when it is idle).
+        asked to move to a free post (the dispatcher, `~traffic`, sends it there when it is idle);
+        said again every ~give_way_period s while it stands there and the other waits.
 """
 import threading
 
@@ -34,6 +36,10 @@ class TrafficManagerNode:
         self.last_reason = {}
         self.events = rospy.Publisher("~events", String, queue_size=100)
         self.give_ways = rospy.Publisher("~give_way", GiveWay, queue_size=100)
+        period = float(rospy.get_param("~give_way_period", 5.0))
+        if not period > 0:
+            raise ValueError(f"~give_way_period must be > 0, not {period}")
+        rospy.Timer(rospy.Duration(period), self._repeat_give_ways)
         rospy.Service("~reserve", Reserve, self._reserve)
         rospy.Service("~release", Release, self._release)
         rospy.loginfo(f"traffic_manager: map '{self.core.map.name}', {len(self.core.map.edges)} single-lane edges")
@@ -56,8 +62,16 @@ class TrafficManagerNode:
                 self._event(f"{kind} {req.robot}: {a.reason}")
             for ask in self.core.take_give_ways():
                 self._event(f"give_way {ask.robot}: {ask.reason}")
-                self.give_ways.publish(GiveWay(robot=ask.robot, to=ask.to, waiter=ask.waiter, reason=ask.reason))
+                self._publish(ask)
         return ReserveResponse(granted=a.granted, next=a.next, route=list(a.route), reason=a.reason, error="")
+
+    def _publish(self, ask) -> None:
+        self.give_ways.publish(GiveWay(robot=ask.robot, to=ask.to, waiter=ask.waiter, reason=ask.reason))
+
+    def _repeat_give_ways(self, _event) -> None:
+        with self.lock:
+            for ask in self.core.standing_give_ways():
+                self._publish(ask)
 
     def _release(self, req) -> ReleaseResponse:
         with self.lock:
@@ -68,4 +82,4 @@ class TrafficManagerNode:
 
 
 def main() -> None:
-    run_node("traffic_manager", TrafficManagerNode, refused=(MapError,))
+    run_node("traffic_manager", TrafficManagerNode, refused=(MapError, ValueError))
