@@ -390,3 +390,28 @@ def test_staff_are_told_on_the_page_and_by_a_notification_when_a_request_is_late
     assert [n for n in late.evaluate("window.mailbotNotices") if ": late" in n] == [
         n for n in alice.evaluate("window.mailbotNotices") if ": late" in n]
     assert bob.evaluate("window.mailbotNotices") == [] and bob.evaluate("window.shownNotifications") == []
+
+
+def test_staff_are_told_on_the_page_and_by_a_notification_when_a_request_failed(served_web, browser):
+    web, clock, url = served_web
+    alice, bob = log_in(browser, url, "alice"), log_in(browser, url, "bob")
+    alice.select_option("#sender", "post1")
+    alice.select_option("#receiver", "post4")
+    alice.click("#request-form button[type=submit]")
+    alice.wait_for_selector('#requests tr[data-request="1"]')
+    web.dispatch.robot_event(lambda core, now: core.robot_seen("mailbot1", now, post="post3", battery=0.9))
+    for name in ("mailbot1", "mailbot2"):
+        web.dispatch.core.robots[name].reconciled = True
+    web.dispatch.robot_event(lambda core, now: core.dispatch(now))
+    until(alice, "document.querySelector('#requests tr[data-request=\"1\"]').innerText.includes('assigned')", 30)
+    # the robot loses the line on every attempt: reassigned (to it, the only one seen) until the last
+    attempts = web.dispatch.core.config.max_attempts
+    for _ in range(attempts):
+        web.dispatch.robot_event(lambda core, now: core.mission_failed(
+            "mailbot1", "reported mailUpdate(failed,lineLost)", now))
+    until(alice, "window.mailbotNotices.some(n => n.includes(': failed ('))", 30)
+    [told] = [n for n in alice.evaluate("window.mailbotNotices") if ": failed (" in n]
+    assert f"gave up after {attempts} attempts" in told and "lineLost" in told, told
+    assert "mailbot: " + told in alice.evaluate("window.shownNotifications")   # the notification names the service
+    assert "failed" in alice.inner_text('#requests tr[data-request="1"]')
+    assert bob.evaluate("window.mailbotNotices") == [] and bob.evaluate("window.shownNotifications") == []
