@@ -367,18 +367,23 @@ def served_web(clocked_web, clock):
         thread.join(10)
 
 
-def test_staff_are_told_on_the_page_and_by_a_notification_when_a_request_is_late(served_web, browser):
-    web, clock, url = served_web
-    alice, bob = log_in(browser, url, "alice"), log_in(browser, url, "bob")
-    alice.select_option("#sender", "post1")
-    alice.select_option("#receiver", "post4")
-    alice.click("#request-form button[type=submit]")
-    alice.wait_for_selector('#requests tr[data-request="1"]')
+def request_assigned_to_mailbot1(web, page):
+    """Request 1, post1 -> post4, made on `page`, assigned to mailbot1 (seen at post3) by the core."""
+    page.select_option("#sender", "post1")
+    page.select_option("#receiver", "post4")
+    page.click("#request-form button[type=submit]")
+    page.wait_for_selector('#requests tr[data-request="1"]')
     web.dispatch.robot_event(lambda core, now: core.robot_seen("mailbot1", now, post="post3", battery=0.9))
     for name in ("mailbot1", "mailbot2"):
         web.dispatch.core.robots[name].reconciled = True
     web.dispatch.robot_event(lambda core, now: core.dispatch(now))
-    until(alice, "document.querySelector('#requests tr[data-request=\"1\"]').innerText.includes('assigned')", 30)
+    until(page, "document.querySelector('#requests tr[data-request=\"1\"]').innerText.includes('assigned')", 30)
+
+
+def test_staff_are_told_on_the_page_and_by_a_notification_when_a_request_is_late(served_web, browser):
+    web, clock, url = served_web
+    alice, bob = log_in(browser, url, "alice"), log_in(browser, url, "bob")
+    request_assigned_to_mailbot1(web, alice)
     eta = web.hub.request(1).eta_pickup
     clock.now = eta + 61.0
     assert web.hub.check_late(clock.now) == [1]            # what the server node does at each step
@@ -395,15 +400,7 @@ def test_staff_are_told_on_the_page_and_by_a_notification_when_a_request_is_late
 def test_staff_are_told_on_the_page_and_by_a_notification_when_a_request_failed(served_web, browser):
     web, clock, url = served_web
     alice, bob = log_in(browser, url, "alice"), log_in(browser, url, "bob")
-    alice.select_option("#sender", "post1")
-    alice.select_option("#receiver", "post4")
-    alice.click("#request-form button[type=submit]")
-    alice.wait_for_selector('#requests tr[data-request="1"]')
-    web.dispatch.robot_event(lambda core, now: core.robot_seen("mailbot1", now, post="post3", battery=0.9))
-    for name in ("mailbot1", "mailbot2"):
-        web.dispatch.core.robots[name].reconciled = True
-    web.dispatch.robot_event(lambda core, now: core.dispatch(now))
-    until(alice, "document.querySelector('#requests tr[data-request=\"1\"]').innerText.includes('assigned')", 30)
+    request_assigned_to_mailbot1(web, alice)
     # the robot loses the line on every attempt: reassigned (to it, the only one seen) until the last
     attempts = web.dispatch.core.config.max_attempts
     for _ in range(attempts):
