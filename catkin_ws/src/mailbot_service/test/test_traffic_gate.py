@@ -101,3 +101,34 @@ def test_a_u_turn_at_a_dead_end_is_kept(analogue):
     goal = next(p for p in analogue.posts if p not in (end, back))
     gate = gate_for(TrafficManager(analogue), "a", goal)
     assert gate.on_post_point(f"postPoint({end},{back})").direction == "behind"
+
+
+def t_junction():
+    """a - j - c west to east, and n north of j: arriving at j from a, n is a left branch."""
+    return parse_map({"name": "tee", "posts": [
+        {"name": "a", "x": 0.0, "y": 0.0}, {"name": "j", "x": 1.0, "y": 0.0}, {"name": "c", "x": 2.0, "y": 0.0},
+        {"name": "n", "x": 1.0, "y": 1.0}],
+        "edges": [{"from": "a", "to": "j"}, {"from": "j", "to": "c"}, {"from": "j", "to": "n"}], "docks": []})
+
+
+def test_a_back_off_that_turns_back_at_a_junction_is_sent_as_the_turn_that_finds_the_way_back():
+    tm = TrafficManager(t_junction())
+    r1 = gate_for(tm, "r1", "c")
+    tm.reserve("r2", "c", "", "")                                  # r2 stands on c
+    assert direction(r1, "a") == "direction(c,forward)"
+    assert direction(r1, "j", "a") == "direction(c,wait)"
+    tm.reserve("r2", "c", "j", "n")        # a cycle r2 cannot leave (c is a dead end): unbroken
+    # r1 asks again: it is moved, backing off to a (n is on r2's way), a U-turn at j. turn(left),
+    # which behind is, would find n's tape first; turn(right) finds a's
+    answer = r1.on_post_point("postPoint(j,a)")
+    assert tm.counts.backoffs == 1 and r1.nav.detour == ("j", "a")
+    assert (answer.direction, answer.route[1]) == ("right", "a")
+
+
+def test_the_turn_that_reaches_a_tape_is_the_first_one_it_sweeps_onto():
+    from mailbot_perception.navigation import turn_that_reaches
+    tee = t_junction()
+    assert turn_that_reaches(tee, "a", "j", "a") == "right"     # n on the left: only turn(right) gets back
+    assert turn_that_reaches(tee, "c", "j", "c") == "left"      # from c, n is on the right
+    assert turn_that_reaches(tee, "n", "j", "n") is None        # a and c on both sides of the way back
+    assert turn_that_reaches(tee, "a", "j", "n") == "left" and turn_that_reaches(tee, "a", "j", "c") is None

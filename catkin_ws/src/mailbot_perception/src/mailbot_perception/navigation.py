@@ -38,6 +38,31 @@ def direction_for_turn(heading: float, leg: float) -> str:
     return "left"
 
 
+# what the action translator turns before a centred line counts as the new one (turn_min_angle, 0.6 rad)
+TURN_MIN_DEG = 34.0
+
+
+def turn_that_reaches(map_: Map, previous: str, current: str, target: str) -> Optional[str]:
+    """"left" or "right": the turn in place (the action translator's turn(D), which stops at the first
+    tape it sweeps onto) that leaves `current` on the tape to `target`, arriving from `previous`;
+    None when each turn meets another tape first (tapes on both sides of the way back)."""
+    heading = _arrival_heading(map_, previous, current)
+    target_cw = None
+    sweeps = []
+    for n in map_.neighbours(current):
+        cw = math.degrees(heading - _departure_bearing(map_, current, n)) % 360.0
+        sweeps.append((n, cw))
+        if n == target:
+            target_cw = cw
+    if target_cw is None:
+        return None
+    for turn, angle in (("left", lambda cw: (360.0 - cw) % 360.0), ("right", lambda cw: cw)):
+        found = [(angle(cw), n) for n, cw in sweeps if angle(cw) >= TURN_MIN_DEG]
+        if found and min(found)[1] == target:
+            return turn
+    return None
+
+
 class _MapSearch(astar.AStar):
     def __init__(self, map_: Map, avoid: Collection[str] = ()) -> None:
         self.map = map_

@@ -10,7 +10,9 @@ destination, or with none, the robot just holds the post it stands on.
 No U-turn where the post has other branches: the agent turns `behind` as turn(left), which stops at
 the first tape counter-clockwise, so at a junction the robot would leave on a branch it holds no
 grant for and meet whoever holds it (fleet demo, tunnels map: t26 from t25 went to t36). The gate
-goes round instead when the map allows; without traffic the navigator's way is unchanged.
+goes round instead when the map allows. A U-turn it must make (the manager's back-off or way round
+starts back where the robot came from) is sent as `right` when turn(right) finds the way back first
+and turn(left) would not (a branch on the left only). Without traffic the navigator's way is unchanged.
 
 The question itself is a callable (the node's service client), so this core needs no ROS.
 """
@@ -19,7 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable, Optional, Tuple
 
-from .navigation import WAIT, Direction, Navigator, UnknownPost, parse_post_point, plan_route
+from .navigation import WAIT, Direction, Navigator, UnknownPost, parse_post_point, plan_route, turn_that_reaches
 from .post_tracker import UNKNOWN
 
 
@@ -55,7 +57,16 @@ class TrafficGate:
         if grant is None:
             return Direction(answer.destination, WAIT, answer.route)
         if grant.next != answer.route[1]:          # the manager sent it another way: follow that
-            answer = self.nav.direction(current, previous)
+            answer = self._u_turn_as_one_turn(current, previous, self.nav.direction(current, previous))
+        return answer
+
+    def _u_turn_as_one_turn(self, current: str, previous: str, answer: Direction) -> Direction:
+        """A U-turn at a junction as the one turn that reaches the way back: behind (turn(left)) when it
+        does, else right when turn(right) does; else behind all the same (no single turn can)."""
+        if answer.direction != "behind" or len(self.nav.map.neighbours(current)) < 2:
+            return answer
+        if turn_that_reaches(self.nav.map, previous, current, answer.route[1]) == "right":
+            return Direction(answer.destination, "right", answer.route)
         return answer
 
     def _no_u_turn_at_a_junction(self, current: str, previous: str, answer: Direction) -> Direction:
@@ -63,6 +74,8 @@ class TrafficGate:
         behind at a post with more than one tape (a dead end's U-turn finds its only tape)."""
         if answer.direction != "behind" or len(self.nav.map.neighbours(current)) < 2:
             return answer
+        if turn_that_reaches(self.nav.map, previous, current, answer.route[1]) is not None:
+            return self._u_turn_as_one_turn(current, previous, answer)
         try:
             route = plan_route(self.nav.map, current, answer.destination, avoid=[previous])
         except UnknownPost:      # the way back is the only one: turn behind all the same
