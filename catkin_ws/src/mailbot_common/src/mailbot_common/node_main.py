@@ -32,6 +32,7 @@ def run_node(name: str, build: Callable[[], N], spin: Optional[Callable[[N], obj
     `refused` are the exceptions of a bad configuration: `describe(exc)` is logged as fatal, exit 1.
     """
     stops = StopSignals(lambda signum: rospy.signal_shutdown(signal.Signals(signum).name))
+    threading.excepthook = _quiet_during_the_stop(name, threading.excepthook)
     try:
         rospy.init_node(name, anonymous=anonymous, disable_signals=True)
     except rospy.ROSInitException:
@@ -81,6 +82,19 @@ def until_stopped(step: Callable[[], object], rate: Optional[rospy.Rate] = None)
             if rospy.core.is_shutdown_requested():
                 return
             raise
+
+
+def _quiet_during_the_stop(name: str, previous):
+    """A thread hook: once the stop is under way, rospy closes sockets under its own connection threads
+    (an inbound connection accepted as the node stops, e.g. rosout's), and one that dies of it is noise,
+    logged at debug level; before that, a thread's exception is a fault, printed with its traceback."""
+    def hook(args: threading.ExceptHookArgs) -> None:
+        if not rospy.core.is_shutdown_requested():
+            previous(args)
+            return
+        thread = args.thread.name if args.thread is not None else "a thread"
+        rospy.logdebug(f"{name}: {thread} ended during the stop: {args.exc_type.__name__}: {args.exc_value}")
+    return hook
 
 
 def _exit_if_threads_linger(timeout: float) -> None:
