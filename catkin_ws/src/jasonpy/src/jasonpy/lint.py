@@ -100,7 +100,8 @@ def _ground(t: Term) -> Term:
     if tt is Var:
         return Struct("v__" + t.name.lower())
     if tt is Struct:
-        return Struct(t.functor, tuple(_ground(a) for a in t.args), tuple(_ground(a) for a in t.annots), t.neg)
+        return Struct(t.functor, tuple(_ground(a) for a in t.args), tuple(_ground(a) for a in t.annots), t.neg,
+                      t.ns if t.ns is None else _ground(t.ns))
     if tt is Cons:
         return Cons(_ground(t.head), _ground(t.tail))
     if isinstance(t, OpNode):

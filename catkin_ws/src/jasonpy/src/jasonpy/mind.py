@@ -112,7 +112,7 @@ class Renderer:
                     sources.append(str(a.args[0]))
                 else:
                     annots.append(str(a))
-            d = self._belief[b] = {"literal": str(Struct(b.functor, b.args, (), b.neg)),
+            d = self._belief[b] = {"literal": str(b.with_annots(())),
                                    "annots": annots, "sources": sources}
         return d
 

@@ -4,7 +4,8 @@ from __future__ import annotations
 from typing import Dict, Iterator, List, Optional
 
 from ..syntax.plans import Rule
-from ..syntax.terms import SOURCE_PERCEPT, Struct
+from ..syntax.terms import SOURCE_PERCEPT, Struct, Var
+from .java_order import namespace_order
 
 
 class _Entry:
@@ -16,7 +17,9 @@ class _Entry:
 
 
 def _pi(lit: Struct):
-    return (lit.functor, len(lit.args), lit.neg)
+    if lit.ns is None:
+        return (lit.functor, len(lit.args), lit.neg)
+    return (lit.functor, len(lit.args), lit.neg, lit.ns)
 
 
 class BeliefBase:
@@ -26,13 +29,43 @@ class BeliefBase:
         self.entries: Dict[tuple, _Entry] = {}
         self.percepts: Dict[tuple, Struct] = {}   # key -> belief currently carrying source(percept)
         self.size = 0
+        # Jason's BB keeps a map per namespace, made by the first belief in it and never removed;
+        # `kqml` is there from the start (Jason's kqmlPlans.asl has rules in it)
+        self.namespaces: List[Optional[Struct]] = [None, Struct("kqml")]
+        self.ns_props: Dict = {}  # namespace -> {key atom: value} (.namespace_set_prop)
 
     def candidates(self, lit: Struct) -> List:
-        e = self.entries.get((lit.functor, len(lit.args), lit.neg))
+        if lit.ns is None:
+            e = self.entries.get((lit.functor, len(lit.args), lit.neg))
+        elif type(lit.ns) is Var:
+            return self._in_every_namespace(lit)
+        else:
+            e = self.entries.get((lit.functor, len(lit.args), lit.neg, lit.ns))
         return e.items if e is not None else ()
 
+    def _in_every_namespace(self, lit: Struct) -> List:
+        """`NS::b(X)`: b's beliefs of every namespace, in the order Jason's map of them iterates."""
+        out: List = []
+        for ns in namespace_order(self.namespaces):
+            pi = (lit.functor, len(lit.args), lit.neg) if ns is None else (lit.functor, len(lit.args), lit.neg, ns)
+            e = self.entries.get(pi)
+            if e is not None:
+                out.extend(e.items)
+        return out
+
+    def every_belief(self) -> List:
+        """Beliefs and rules of every namespace, namespace by namespace in Jason's order."""
+        by_ns: Dict = {}
+        for pi, e in self.entries.items():
+            by_ns.setdefault(pi[3] if len(pi) > 3 else None, []).extend(e.items)
+        return [b for ns in namespace_order(self.namespaces) for b in by_ns.get(ns, ())]
+
+    def _register(self, ns) -> None:
+        if ns not in self.namespaces:
+            self.namespaces.append(ns)
+
     def contains(self, lit: Struct) -> Optional[Struct]:
-        e = self.entries.get((lit.functor, len(lit.args), lit.neg))
+        e = self.entries.get(_pi(lit))
         if e is None:
             return None
         return e.by_key.get(lit.key())
@@ -49,10 +82,12 @@ class BeliefBase:
     def add(self, lit: Struct, end: bool = False):
         """What changed, falsy when nothing did: lit for a new belief, lit with only the annotations
         it added to a belief already there (Jason's event literal), False otherwise."""
-        pi = (lit.functor, len(lit.args), lit.neg)
+        pi = (lit.functor, len(lit.args), lit.neg) if lit.ns is None else _pi(lit)
         e = self.entries.get(pi)
         if e is None:
             e = self.entries[pi] = _Entry()
+            if lit.ns is not None:
+                self._register(lit.ns)
         k = lit.key()
         old = e.by_key.get(k)
         if old is not None:
@@ -76,6 +111,8 @@ class BeliefBase:
         e = self.entries.get(pi)
         if e is None:
             e = self.entries[pi] = _Entry()
+            if rule.head.ns is not None:
+                self._register(rule.head.ns)
         if end:
             e.items.append(rule)
         else:

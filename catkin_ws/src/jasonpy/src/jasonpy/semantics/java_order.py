@@ -36,7 +36,7 @@ def term_hash(t: Term) -> int:
     ListTermImpl, VarTerm)."""
     tt = type(t)
     if tt is Struct:
-        h = string_hash(t.functor) + _DEFAULT_NS
+        h = string_hash(t.functor) + (_DEFAULT_NS if t.ns is None else term_hash(t.ns))
         for i, a in enumerate(t.args):
             h += (i + 7) * term_hash(a)
         if t.neg:
@@ -81,3 +81,17 @@ def bucket(lit: Struct, cap: int) -> int:
         if len(_cache) < 100000:
             _cache[k] = h
     return h & (cap - 1)
+
+
+def namespace_order(namespaces) -> list:
+    """The namespaces (None: the default one) in the order Jason's ConcurrentHashMap of them
+    iterates (DefaultBeliefBase.nameSpaces): by bucket of the atom's hash, insertion order within
+    one; the table starts at 16 and doubles when it reaches 3/4 full."""
+    cap = 16
+    while len(namespaces) >= cap * 3 // 4:
+        cap *= 2
+
+    def slot(ns) -> int:
+        h = _DEFAULT_NS if ns is None else term_hash(ns)
+        return ((h ^ (h >> 16)) & 0x7FFFFFFF) & (cap - 1)
+    return sorted(namespaces, key=slot)

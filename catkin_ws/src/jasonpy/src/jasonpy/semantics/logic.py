@@ -12,10 +12,15 @@ from .unifier import (Unifier, capply, deref, rel_holds, rename_vars, univ_build
 def solve(f: Term, ag, u: Unifier) -> Iterator[Unifier]:
     tf = type(f)
     if tf is Var:
+        ns = f.ns
         f = deref(f, u)
         tf = type(f)
         if tf is Var:
+            if ns is not None:
+                yield from _query_any(Var(f.name, ns), ag, u)
             return
+        if ns is not None and tf is Struct:
+            f = f.with_ns(capply(ns, u))
     if tf is Struct:
         fn = f.functor
         if fn[0] == ".":
@@ -73,6 +78,10 @@ def _unified(x, y, u: Unifier) -> Iterator[Unifier]:
 
 def query(lit: Struct, ag, u: Unifier) -> Iterator[Unifier]:
     """Beliefs and rules that answer lit, in belief-base order."""
+    if lit.ns is not None and type(lit.ns) is Var:
+        ns = deref(lit.ns, u)
+        if type(ns) is not Var:
+            lit = lit.with_ns(ns)
     cands = ag.bb.candidates(lit)
     if not cands:
         return
@@ -91,6 +100,15 @@ def query(lit: Struct, ag, u: Unifier) -> Iterator[Unifier]:
                 u2 = dict(u)
                 if unify(lit, b, u2):
                     yield u2
+
+
+def _query_any(v: Var, ag, u: Unifier) -> Iterator[Unifier]:
+    """`ns::X` as a query: every belief of the namespace (Jason iterates the whole belief base)."""
+    for b in ag.bb.every_belief():
+        if type(b) is Struct:
+            u2 = dict(u)
+            if unify(v, b, u2):
+                yield u2
 
 
 def first(f: Term, ag, u: Unifier):

@@ -527,7 +527,7 @@ class Agent:
             if kind == DEL_ADD_BEL:
                 b2 = self.prepare_event_literal(term, u)
                 anon = Struct(b2.functor, tuple(Var(f"_{n}del") for n in range(len(b2.args))),
-                              b2.annots, b2.neg)
+                              b2.annots, b2.neg, b2.ns)
                 anon = rename_vars(anon, {})
                 dl = self.brf_del(anon, dict(u))
                 if dl is not None:
@@ -906,8 +906,8 @@ def _return_values(im: IntendedMeans, step: BodyStep, top_lit: Term) -> None:
         return
     u = im.unif
     u2 = dict(u)
-    if unify(Struct(goal.functor, goal.args, (), goal.neg),
-             Struct(top_lit.functor, top_lit.args, (), top_lit.neg), u2):
+    if unify(Struct(goal.functor, goal.args, (), goal.neg, goal.ns),
+             Struct(top_lit.functor, top_lit.args, (), top_lit.neg, top_lit.ns), u2):
         im.unif = u2
         return
     if len(goal.args) == len(top_lit.args):

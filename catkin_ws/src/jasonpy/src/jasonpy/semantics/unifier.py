@@ -5,8 +5,8 @@ import logging
 import math
 from typing import Dict, Iterator, Optional
 
-from ..syntax.terms import (AnnTail, AnnVar, Arith, Cons, Log, NIL, Num, OpNode, PlanTerm, Rel, Str, Struct, Term,
-                            Var, compare, fresh_var, list_items)
+from ..syntax.terms import (DEFAULT_NS, AnnTail, AnnVar, Arith, Cons, Log, NIL, Num, OpNode, PlanTerm, Rel, Str,
+                            Struct, Term, Var, compare, fresh_var, list_items, ns_term)
 
 Unifier = Dict[str, Term]
 log = logging.getLogger("jasonpy")
@@ -54,11 +54,15 @@ def unify(a: Term, b: Term, u: Unifier) -> bool:
             return True
         if tb is Arith:
             b = capply(b, u)
+        elif a.ns is not None or ((tb is Struct or tb is Var) and b.ns is not None):
+            return _bind_ns(a, b, u)
         u[a.name] = b
         return True
     if tb is Var:
         if ta is Arith:
             a = capply(a, u)
+        elif b.ns is not None or (ta is Struct and a.ns is not None):
+            return _bind_ns(b, a, u)
         u[b.name] = a
         return True
     if ta is Struct:
@@ -68,6 +72,8 @@ def unify(a: Term, b: Term, u: Unifier) -> bool:
                 return type(b2) is not Arith and unify(a, b2, u)
             return False
         if a.functor != b.functor or a.neg != b.neg:
+            return False
+        if a.ns is not b.ns and not unify_ns(a.ns, b.ns, u):
             return False
         aa, ba = a.args, b.args
         if len(aa) != len(ba):
@@ -117,12 +123,47 @@ def unify(a: Term, b: Term, u: Unifier) -> bool:
     return a == b
 
 
+def unify_ns(x, y, u: Unifier) -> bool:
+    """Two namespaces (None: the default one) unify as atoms, except that a variable never takes a
+    local namespace (`#1priv`, Jason's Unifier.bind)."""
+    x = deref(DEFAULT_NS if x is None else x, u)
+    y = deref(DEFAULT_NS if y is None else y, u)
+    if type(x) is Var:
+        if type(y) is Var:
+            if x.name != y.name:
+                u[x.name] = y
+            return True
+        if y.functor[0] == "#":
+            return False
+        u[x.name] = y
+        return True
+    if type(y) is Var:
+        return unify_ns(y, x, u)
+    return x.functor == y.functor
+
+
+def _bind_ns(v: Var, val: Term, u: Unifier) -> bool:
+    """Bind v when a namespace is involved: v's namespace must unify with the literal's, and v
+    takes the literal without it (Jason's Unifier.bind and unifyTerms of two variables)."""
+    tv = type(val)
+    if tv is Var:
+        if not unify_ns(v.ns, val.ns, u):
+            return False
+    elif tv is Struct:
+        if not unify_ns(v.ns, val.ns, u) or val.functor[0] == "#":
+            return False
+        if val.ns is not None:
+            val = val.with_ns(None)
+    u[v.name] = val
+    return True
+
+
 def _unify_annotated_var(a: AnnVar, b: Term, u: Unifier) -> bool:
     v = u.get(a.name)
     if v is not None:
         v = deref(v, u)
         return type(v) is Struct and unify(v.add_annots(a.annots), b, u)
-    if type(b) is not Struct or not annots_subset(a.annots, b.annots, u):
+    if type(b) is not Struct or b.ns is not None or not annots_subset(a.annots, b.annots, u):
         return False
     u[a.name] = b.with_annots(())
     return True
@@ -210,6 +251,8 @@ def unify_gen(a: Struct, b: Struct, u: Unifier) -> Iterator[Unifier]:
     if a.functor != b.functor or a.neg != b.neg or len(a.args) != len(b.args):
         return
     u2 = dict(u)
+    if a.ns is not b.ns and not unify_ns(a.ns, b.ns, u2):
+        return
     for x, y in zip(a.args, b.args):
         if not unify(x, y, u2):
             return
@@ -244,11 +287,22 @@ def capply(t: Term, u: Unifier) -> Term:
     if tt is Var:
         v = u.get(t.name)
         if v is None:
+            if t.ns is not None and type(t.ns) is Var:
+                return Var(t.name, _capply_ns(t.ns, u))
             return t
-        return capply(v, u)
+        v = capply(v, u)
+        if t.ns is not None and type(v) is Struct:
+            # `NS::X`: the value in the variable's namespace (Jason's VarTerm.capply)
+            return v.with_ns(_capply_ns(t.ns, u))
+        return v
     if tt is Struct:
+        ns = t.ns
+        if ns is not None and type(ns) is Var:
+            ns = _capply_ns(ns, u)
+            if type(ns) is Struct and ns.functor == "default":
+                ns = None
         if not t.args and not t.annots:
-            return t
+            return t if ns is t.ns else Struct(t.functor, (), (), t.neg, ns)
         args = tuple([capply(a, u) for a in t.args]) if t.args else ()
         f = ARITH_FUNCS.get((t.functor, len(args))) if args else None
         if f is not None:
@@ -259,7 +313,7 @@ def capply(t: Term, u: Unifier) -> Term:
         annots = t.annots
         if annots and not all(a.is_ground() for a in annots):
             annots = capply_annots(annots, u)
-        return Struct(t.functor, args, annots, t.neg)
+        return Struct(t.functor, args, annots, t.neg, ns)
     if tt is Cons:
         items = []
         while type(t) is Cons:
@@ -289,6 +343,11 @@ def capply(t: Term, u: Unifier) -> Term:
             return v.add_annots(annots) if type(v) is Struct else v
         return AnnVar(t.name, annots)
     return t
+
+
+def _capply_ns(ns: Term, u: Unifier) -> Term:
+    v = deref(ns, u)
+    return None if type(v) is Struct and v.functor == "default" else v
 
 
 def capply_annots(annots, u: Unifier):
@@ -362,12 +421,15 @@ def rename_vars(t: Term, mapping: Dict[str, Var]) -> Term:
         v = mapping.get(t.name)
         if v is None:
             v = mapping[t.name] = fresh_var(t.name.lstrip("_0123456789") if not t.name.startswith("_") else "")
+        if t.ns is not None:
+            return Var(v.name, rename_vars(t.ns, mapping))
         return v
     if tt is Struct:
         if t.is_ground():
             return t
         return Struct(t.functor, tuple(rename_vars(a, mapping) for a in t.args),
-                      tuple(rename_vars(a, mapping) for a in t.annots), t.neg)
+                      tuple(rename_vars(a, mapping) for a in t.annots), t.neg,
+                      rename_vars(t.ns, mapping) if t.ns is not None else None)
     if tt is Cons:
         return Cons(rename_vars(t.head, mapping), rename_vars(t.tail, mapping))
     if tt is Arith or tt is Rel or tt is Log:
@@ -385,7 +447,11 @@ def var_occurrences(t: Term) -> Iterator[str]:
     tt = type(t)
     if tt is Var:
         yield t.name
+        if t.ns is not None:
+            yield from var_occurrences(t.ns)
     elif tt is Struct:
+        if t.ns is not None:
+            yield from var_occurrences(t.ns)
         for a in t.args:
             yield from var_occurrences(a)
         for a in t.annots:
@@ -446,7 +512,7 @@ def univ_list(t: Term) -> Optional[Term]:
         # Jason prints a strongly negated functor with its `~` (an atom `~q`)
         functor = Struct("~" + t.functor if t.neg else t.functor)
         items, tail = _split_tail(t.annots)
-        return make_list([Struct("default"), functor, make_list(t.args), make_list(items, tail or NIL)])
+        return make_list([ns_term(t.ns), functor, make_list(t.args), make_list(items, tail or NIL)])
     if type(t) in (Num, Str):
         return make_list([t, NIL, NIL])
     return None
@@ -457,7 +523,11 @@ def univ_build(lst: Term) -> Optional[Term]:
     items = list_items(lst)
     if items is None:
         return None
+    ns = None
     if len(items) == 4:
+        ns = items[0]
+        if type(ns) is Struct and ns.functor == "default":
+            ns = None
         items = items[1:]
     if len(items) == 2:
         items = items + [NIL]
@@ -478,9 +548,9 @@ def univ_build(lst: Term) -> Optional[Term]:
         return None
     f = items[0].functor
     if items[0].neg:  # `~r` written in the list
-        return Struct(f, tuple(args), merge_annots((), annots), True)
+        return Struct(f, tuple(args), merge_annots((), annots), True, ns)
     neg = f.startswith("~") and len(f) > 1
-    return Struct(f[1:] if neg else f, tuple(args), merge_annots((), annots), neg)
+    return Struct(f[1:] if neg else f, tuple(args), merge_annots((), annots), neg, ns)
 
 
 def is_list(t: Term) -> bool:

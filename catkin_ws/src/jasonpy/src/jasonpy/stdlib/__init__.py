@@ -19,7 +19,7 @@ def internal_action(name: str):
 
 
 from . import arith, core, lists, intentions, comm, plans  # noqa: E402,F401  (registration)
-from . import strings, generators, functions, beliefs, meta, events, refused, containers, fork, control, introspection, files  # noqa
+from . import strings, generators, functions, beliefs, meta, events, refused, containers, fork, control, introspection, files, namespaces  # noqa
 
 from .arity import ARITY, checked  # noqa: E402
 

@@ -61,7 +61,8 @@ def broadcast(ag, args, u):
 
 @internal_action(".kqml_bel_no_source_self")
 def bel_no_source_self(ag, args, u):
-    """Beliefs matching the content whatever their annotations, answered without source(self)."""
+    """Beliefs matching the content whatever their annotations, answered without source(self) and
+    without the namespace (the KQML plans put it back, `NS::Ans`)."""
     content, ans = args
     if type(content) is not Struct:
         return
@@ -75,7 +76,7 @@ def bel_no_source_self(ag, args, u):
             continue
         u2 = dict(u)
         if unify(pattern, b, u2):
-            answer = b.with_annots(tuple(a for a in b.annots if a != SOURCE_SELF))
+            answer = Struct(b.functor, b.args, tuple(a for a in b.annots if a != SOURCE_SELF), b.neg)
             if unify(ans, answer, u2):
                 yield u2
 
@@ -89,7 +90,7 @@ def _by_rule(ag, rule, pattern, ans, u):
         return
     for s in solve(body, ag, u2):
         answer = capply(pattern, s).with_annots(
-            tuple(a for a in head.annots if a != SOURCE_SELF))
+            tuple(a for a in head.annots if a != SOURCE_SELF)).with_ns(None)
         s2 = dict(s)
         if unify(ans, answer, s2):
             yield s2

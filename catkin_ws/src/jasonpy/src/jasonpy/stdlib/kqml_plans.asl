@@ -1,12 +1,13 @@
 // Default plans for incoming KQML performatives (Jason's kqmlPlans.asl behaviour, same steps
 // per plan so that message handling costs the same number of cycles). Written for this
-// interpreter: namespaces are not used, and the askOne/askAll belief lookup is an internal action.
+// interpreter: the askOne/askAll belief lookup is an internal action. `NS::Content` takes content
+// of any namespace (NS bound to it, Content without it), as Jason's own plans do.
 
 @kqmlReceivedTellStructure[atomic]
-+!kqml_received(Sender, tell, Content, _)
++!kqml_received(Sender, tell, NS::Content, _)
    :  .literal(Content) & .ground(Content) & not .list(Content) &
       .add_nested_source(Content, Sender, CA)
-   <- ++CA.
+   <- ++NS::CA.
 
 @kqmlReceivedTellList
 +!kqml_received(Sender, tell, Content, _) : .list(Content)
@@ -16,9 +17,9 @@
 +!add_all_kqml_received(_, []).
 
 @kqmlReceivedTellList2
-+!add_all_kqml_received(Sender, [H|T]) : .literal(H) & .ground(H)
++!add_all_kqml_received(Sender, [NS::H|T]) : .literal(H) & .ground(H)
    <- .add_nested_source(H, Sender, CA);
-      ++CA;
+      ++NS::CA;
       !add_all_kqml_received(Sender, T).
 
 @kqmlReceivedTellList3
@@ -26,13 +27,13 @@
    <- !add_all_kqml_received(Sender, T).
 
 @kqmlReceivedUnTell[atomic]
-+!kqml_received(Sender, untell, Content, _) : .add_nested_source(Content, Sender, CA)
-   <- --CA.
++!kqml_received(Sender, untell, NS::Content, _) : .add_nested_source(Content, Sender, CA)
+   <- --NS::CA.
 
 @kqmlReceivedAchieve
-+!kqml_received(Sender, achieve, Content, _)
++!kqml_received(Sender, achieve, NS::Content, _)
    :  not .list(Content) & .add_nested_source(Content, Sender, CA)
-   <- !!CA.
+   <- !!NS::CA.
 
 @kqmlReceivedAchieveList
 +!kqml_received(Sender, achieve, Content, _) : .list(Content)
@@ -42,33 +43,33 @@
 +!add_all_kqml_achieve(_, []).
 
 @kqmlReceivedAchieveList2
-+!add_all_kqml_achieve(Sender, [H|T])
++!add_all_kqml_achieve(Sender, [NS::H|T])
    <- .add_nested_source(H, Sender, CA);
-      !!CA;
+      !!NS::CA;
       !add_all_kqml_achieve(Sender, T).
 
 @kqmlReceivedUnAchieve[atomic]
-+!kqml_received(_, unachieve, Content, _)
-   <- .drop_desire(Content).
++!kqml_received(_, unachieve, NS::Content, _)
+   <- .drop_desire(NS::Content).
 
 @kqmlReceivedAskOne1d
-+!kqml_received(Sender, askOne, Content, MsgId) : .kqml_bel_no_source_self(Content, Ans)
-   <- .send(Sender, tell, Ans, MsgId).
++!kqml_received(Sender, askOne, NS::Content, MsgId) : .kqml_bel_no_source_self(NS::Content, Ans)
+   <- .send(Sender, tell, NS::Ans, MsgId).
 
 @kqmlReceivedAskOne1c
-+!kqml_received(Sender, askOne, Content, MsgId)
++!kqml_received(Sender, askOne, NS::Content, MsgId)
    <- .add_nested_source(Content, Sender, CA);
-      ?CA;
+      ?NS::CA;
       .remove_source_annot(CA, CA2);
-      .send(Sender, tell, CA2, MsgId).
+      .send(Sender, tell, NS::CA2, MsgId).
 
 @kqmlReceivedAskOne2
--!kqml_received(Sender, askOne, Content, MsgId)[error(test_goal_failed)]
-   <- .send(Sender, untell, Content, MsgId).
+-!kqml_received(Sender, askOne, NS::Content, MsgId)[error(test_goal_failed)]
+   <- .send(Sender, untell, NS::Content, MsgId).
 
 @kqmlReceivedAskAll2
-+!kqml_received(Sender, askAll, Content, MsgId)
-   <- .findall(Ans, .kqml_bel_no_source_self(Content, Ans), List);
++!kqml_received(Sender, askAll, NS::Content, MsgId)
+   <- .findall(NS::Ans, .kqml_bel_no_source_self(NS::Content, Ans), List);
       .send(Sender, tell, List, MsgId).
 
 @kqmlReceivedTellHow
@@ -87,9 +88,9 @@
       .send(Sender, tellHow, ListOfPlansAn, MsgId).
 
 @kqmlReceivedSignal
-+!kqml_received(Sender, signal, Content, _)
++!kqml_received(Sender, signal, NS::Content, _)
    :  not .list(Content) & .add_nested_source(Content, Sender, CA)
-   <- .signal({+CA}, type_signal).
+   <- .signal({+NS::CA}, type_signal).
 
 @kqmlError
 -!kqml_received(_Sender, _Per, _Content, _MsgId)[error(EID), error_msg(EMsg)]

@@ -20,9 +20,6 @@ REFUSED: Dict[str, str] = {
     ".df_search": "a directory facilitator (JADE or Jason's MAS runtime)",
     ".df_subscribe": "a directory facilitator (JADE or Jason's MAS runtime)",
     ".save_agent": "Jason's agent serialisation (a .asl with its mind written back to disk)",
-    ".namespace": "namespaces, which jasonpy refuses",
-    ".namespace_get_prop": "namespaces, which jasonpy refuses",
-    ".namespace_set_prop": "namespaces, which jasonpy refuses",
     ".get_src_info": "the source position of every term, which jasonpy does not keep",
 }
 

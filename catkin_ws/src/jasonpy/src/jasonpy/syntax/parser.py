@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import itertools
+import logging
 import re
 from pathlib import Path
 from typing import List, Optional, Tuple
@@ -13,6 +14,7 @@ from .plans import (ACHIEVE, ACHIEVE_NF, ACTION, ADD_BEL, ADD_BEL_BEGIN, ADD_BEL
 from .terms import (AnnTail, AnnVar, Arith, Cons, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term, Var, merge_annots)
 
 _anon = itertools.count(1)
+log = logging.getLogger("jasonpy")
 _REL_OPS = ("==", "\\==", "=..", "=", "<=", ">=", "<", ">")
 _KEYWORDS_EXPR = {"div", "mod", "not"}
 _KEYWORDS_STATEMENT = {"if", "elif", "else", "for", "while"}
@@ -24,12 +26,29 @@ KEYWORDS = frozenset({"not", "div", "mod", "if", "elif", "else", "for", "while",
 _TYPESET_CONNECTIVES = {"and": "&", "or": "|"}
 
 
+# Jason's ASSyntax keywords (name, arity): always in the default namespace, even inside a module
+_NS_KEYWORDS = frozenset({("atomic", 0), ("breakpoint", 0), ("all_unifs", 0), ("default", 0), ("this_ns", 0),
+                          ("source", 1), ("self", 0), ("percept", 0), ("tell", 0), ("untell", 0),
+                          ("achieve", 0), ("unachieve", 0), ("askOne", 0), ("askAll", 0), ("askHow", 0),
+                          ("tellHow", 0), ("untellHow", 0), ("true", 0), ("false", 0)})
+# a local namespace's name (NameSpace.LOCAL_PREFIX): no program text can name it, no variable takes it
+LOCAL_PREFIX = "#"
+
+
 class Parser:
-    def __init__(self, text: str, file: str = "<text>") -> None:
+    def __init__(self, text: str, file: str = "<text>", ns_counter: Optional[List[int]] = None) -> None:
         self.text = text
         self.file = file
         self.toks = tokenize(text, file)
         self.i = 0
+        # Jason's as2j `namespace` (where a literal goes when none is written; the default one
+        # inside arguments, annotations and lists) and `thisnamespace` (the module's, for `::b`)
+        self.ns: Optional[Term] = None
+        self.this_ns: Optional[Term] = None
+        self.ns_stack: List[Optional[Term]] = []
+        self.local_ns: dict = {}
+        # local namespaces are numbered per program (Jason counts per JVM; a trace is one agent's)
+        self.ns_counter = ns_counter if ns_counter is not None else [0]
 
     # -- token helpers --------------------------------------------------------------------------
     def peek(self, k: int = 0) -> Token:
@@ -65,9 +84,14 @@ class Parser:
     def err(self, t: Token, msg: str) -> AslSyntaxError:
         return error_at(self.text, t.pos, msg, self.file)
 
-    def namespace_error(self, t: Token) -> AslSyntaxError:
-        return self.err(t, f"namespace '{t.text}::' is not supported: jasonpy has only the default "
-                           f"namespace (write the literal without '{t.text}::')")
+    def set_ns(self, ns: Optional[Term]) -> None:
+        self.ns = self.this_ns = ns
+
+    def map_ns(self, ns: Optional[Term]) -> Optional[Term]:
+        """A namespace declared local in this file is its unique name (`priv` is `#1priv`)."""
+        if type(ns) is Struct:
+            return self.local_ns.get(ns.functor, ns)
+        return ns
 
     def line_of(self, t: Token) -> int:
         return self.text.count("\n", 0, t.pos) + 1
@@ -75,7 +99,9 @@ class Parser:
     # -- program --------------------------------------------------------------------------------
     def program(self, prog: Optional[Program] = None) -> Program:
         prog = prog or Program()
-        while self.peek().kind != "eof":
+        while self.peek().kind != "eof" or self.ns_stack:
+            if self.peek().kind == "eof":
+                raise self.err(self.peek(), "'{ end }' expected: a '{ begin namespace(...) }' is not closed")
             t = self.peek()
             if self.is_op("{"):
                 self.directive(prog)
@@ -89,7 +115,7 @@ class Parser:
             elif self.is_op("@") or self.is_op("+") or self.is_op("-") or self.is_op("^"):
                 prog.plans.append(self.plan())
                 self.expect(".")
-            elif t.kind in ("atom", "var") or self.is_op("~"):
+            elif t.kind in ("atom", "var") or self.is_op("~") or self.is_op("::"):
                 head = self.literal()
                 if self.is_op(":-"):
                     self.next()
@@ -110,13 +136,21 @@ class Parser:
         name = self.next()
         if name.kind != "atom":
             raise self.err(name, "expected a directive name")
-        if name.text in ("begin", "end"):
-            # ignoring them would load the plans inside in the wrong namespace, or without the
-            # goal pattern's extra plans
-            inner = self.peek()
-            what = "namespaces" if inner.text == "namespace" else "directive blocks (goal patterns)"
-            raise self.err(name, f"directive '{name.text}' is not supported: jasonpy has no {what}")
+        if name.text == "begin" and self.peek().text != "namespace":
+            # ignoring them would load the plans inside without the goal pattern's extra plans
+            raise self.err(name, f"directive '{name.text}' is not supported: jasonpy has no directive "
+                                 f"blocks (goal patterns)")
+        if name.text == "end":
+            self.expect("}")
+            if not self.ns_stack:
+                raise self.err(name, "'{ end }' without a '{ begin ... }' before it")
+            self.set_ns(self.ns_stack.pop())
+            return
+        block = name.text == "begin"
+        if block:
+            name = self.next()
         args = []
+        outer, self.ns = self.ns, None  # a directive's arguments are terms of the default namespace
         if self.is_op("("):
             self.next()
             args.append(self.term())
@@ -124,7 +158,13 @@ class Parser:
                 self.next()
                 args.append(self.term())
             self.expect(")")
+        self.ns = outer
         self.expect("}")
+        if name.text == "namespace":
+            self.begin_namespace(name, args)
+            if not block:  # `{ namespace(ns, local) }` only declares it
+                self.set_ns(self.ns_stack.pop())
+            return
         if name.text == "include":
             if not args or type(args[0]) is not Str:
                 raise self.err(name, "include needs a file name string")
@@ -134,9 +174,39 @@ class Parser:
                 text = path.read_text()
             except OSError as e:
                 raise self.err(start, f"cannot include {path}: {e.strerror}")
-            Parser(text, str(path)).program(prog)
+            inc = Parser(text, str(path), self.ns_counter)
+            inc.set_ns(self.ns)
+            inc.program(prog)
         else:
             raise self.err(name, f"unknown directive '{name.text}'")
+
+    def begin_namespace(self, name: Token, args: List[Term]) -> None:
+        """`{ begin namespace(NS) }`, `namespace(NS, local|global)`: what follows, up to `{ end }`,
+        goes into NS unless it names another. A bad argument is logged (file:line:column) and
+        leaves the namespace as it was, as Jason's NameSpace.begin does: Jason accepts the program."""
+        self.ns_stack.append(self.ns)
+        ns = args[0] if args else None
+        if type(ns) is not Struct or ns.args or ns.annots or ns.neg or ns.ns is not None:
+            self.warn(name, f"the first parameter of the directive namespace should be an atom and not {ns}")
+            return
+        new: Optional[Term] = None if ns.functor == "default" else Struct(ns.functor)
+        if len(args) > 1:
+            kind = args[1]
+            if type(kind) is not Struct or kind.args or kind.functor not in ("local", "global"):
+                self.warn(name, "the second parameter of the directive namespace should be either local or global")
+                return
+            if kind.functor == "global":
+                self.local_ns.pop(ns.functor, None)
+            elif new is not None:
+                if ns.functor not in self.local_ns:
+                    self.ns_counter[0] += 1
+                    self.local_ns[ns.functor] = Struct(f"{LOCAL_PREFIX}{self.ns_counter[0]}{ns.functor}")
+                new = self.local_ns[ns.functor]
+        self.set_ns(new)
+
+    def warn(self, t: Token, msg: str) -> None:
+        e = error_at(self.text, t.pos, msg, self.file)
+        log.warning("%s:%d:%d: %s", e.file, e.line, e.column, msg)
 
     # -- plans ----------------------------------------------------------------------------------
     def plan(self) -> Plan:
@@ -144,7 +214,9 @@ class Parser:
         label = None
         if self.is_op("@"):
             self.next()
+            outer, self.ns = self.ns, None
             label = self.literal()
+            self.ns = outer
             if type(label) is not Struct:
                 raise self.err(first, "a plan label must be a literal")
         trig = self.trigger()
@@ -301,8 +373,18 @@ class Parser:
         if t.kind == "op" and t.text in _REL_OPS:
             self.next()
             b = self.arith()
+            if self.ns is not None:
+                # the operands are terms, not literals: the module's own namespace goes (Jason's rel_expr)
+                a, b = self.out_of_module(a), self.out_of_module(b)
             return Rel(t.text, a, b)
         return a
+
+    def out_of_module(self, t: Term) -> Term:
+        if type(t) is Struct and t.ns is not None and t.ns == self.ns:
+            return t.with_ns(None)
+        if type(t) is Var and t.ns is not None and t.ns == self.ns:
+            return Var(t.name)
+        return t
 
     def arith(self) -> Term:
         a = self.mul()
@@ -373,11 +455,18 @@ class Parser:
             return self.list_term()
         if self.is_op("{"):
             return self.plan_term()
-        if t.kind in ("atom", "var", "ia") or self.is_op("~"):
+        if t.kind in ("atom", "var", "ia") or self.is_op("~") or self.is_op("::"):
             return self.literal()
         raise self.err(t, f"unexpected {self.describe(t)}")
 
     def list_term(self) -> Term:
+        outer, self.ns = self.ns, None  # list items are terms of the default namespace
+        try:
+            return self.list_items()
+        finally:
+            self.ns = outer
+
+    def list_items(self) -> Term:
         self.expect("[")
         if self.is_op("]"):
             self.next()
@@ -422,7 +511,11 @@ class Parser:
         return PlanTerm(body=tuple(steps))
 
     def term(self) -> Term:
-        return self.log_expr()
+        t = self.log_expr()
+        if type(t) is Struct and t.functor == "this_ns" and not t.args and not t.annots and not t.neg:
+            # Jason's changeToAtom: the atom this_ns as a term is the module's namespace
+            return self.this_ns if self.this_ns is not None else Struct("default")
+        return t
 
     def annotations(self) -> Tuple[Term, ...]:
         """`[a, b(X)]` after a literal or a variable (sorted, duplicates merged)."""
@@ -455,7 +548,43 @@ class Parser:
         self.expect("]")
         return annots
 
+    def namespace_prefix(self):
+        """The namespace of the literal that follows: the one written before it (`ns::`, `NS::`,
+        `default::`, `this_ns::`, `::` for the module's own), else the parser's current one."""
+        t = self.peek()
+        if t.kind == "op" and t.text == "::":
+            self.next()
+            return self.this_ns
+        if t.kind in ("atom", "var") and self.is_op("::", 1):
+            self.next()
+            self.next()
+            if t.kind == "var":
+                return Var(f"_{next(_anon)}") if t.text == "_" else Var(t.text)
+            if t.text == "default":
+                return None
+            if t.text == "this_ns":
+                return self.this_ns
+            return Struct(t.text)
+        if t.kind == "var" and self.is_op("[", 1):
+            # `X[a]::b`: look past the annotations for the separator
+            depth, k = 0, 1
+            while True:
+                tk = self.peek(k)
+                if tk.kind == "eof":
+                    break
+                if tk.kind == "op" and tk.text == "[":
+                    depth += 1
+                elif tk.kind == "op" and tk.text == "]":
+                    depth -= 1
+                    if depth == 0:
+                        if self.is_op("::", k + 1):
+                            raise self.err(t, "a namespace cannot have annotations")
+                        break
+                k += 1
+        return self.ns
+
     def literal(self) -> Term:
+        ns = self.namespace_prefix()
         neg = False
         if self.is_op("~"):
             self.next()
@@ -464,11 +593,11 @@ class Parser:
         if t.kind == "var":
             if neg:
                 raise self.err(t, "strong negation of a variable is not supported")
-            if self.is_op("::"):
-                raise self.namespace_error(t)
-            v = Var(f"_{next(_anon)}") if t.text == "_" else Var(t.text)
+            v = Var(f"_{next(_anon)}" if t.text == "_" else t.text, ns)
             if self.is_op("["):
+                outer, self.ns = self.ns, None
                 annots = self.annotations()
+                self.ns = outer
                 return AnnVar(v.name, annots) if annots else v
             return v
         if t.kind not in ("atom", "ia"):
@@ -480,13 +609,8 @@ class Parser:
                                  (functor in ("true", "false") and self.is_op("("))):
             # Jason's grammar has these words only as statements (or as the constants true/false)
             raise self.err(t, f"unexpected keyword '{functor}'")
-        if self.is_op("::"):
-            # only the default namespace exists here: `default::p` is `p`, any other is refused
-            if functor != "default":
-                raise self.namespace_error(t)
-            self.next()
-            return self.literal()
         args: Tuple[Term, ...] = ()
+        outer, self.ns = self.ns, None  # arguments and annotations are terms of the default namespace
         if self.is_op("("):
             self.next()
             al = [self.term()]
@@ -496,11 +620,14 @@ class Parser:
             self.expect(")")
             args = tuple(al)
         annots: Tuple[Term, ...] = self.annotations() if self.is_op("[") else ()
+        self.ns = outer
         if not args and not annots and "." in functor and not neg:
             func0 = _function_of_no_arguments(functor)
             if func0 is not None:
                 return func0
-        return Struct(functor, args, annots, neg)
+        if ns is not None and (t.kind == "ia" or (functor, len(args)) in _NS_KEYWORDS):
+            ns = None
+        return Struct(functor, args, annots, neg, self.map_ns(ns))
 
 
 def _function_of_no_arguments(name: str):

@@ -15,10 +15,13 @@ class Term:
 
 
 class Var(Term):
-    __slots__ = ("name",)
+    """A variable; `ns` is the namespace written before it (`NS::X`, `ns::X`): None for the default
+    one. A variable of the default namespace never takes a literal of another (Jason's bind)."""
+    __slots__ = ("name", "ns")
 
-    def __init__(self, name: str) -> None:
+    def __init__(self, name: str, ns: Optional[Term] = None) -> None:
         self.name = name
+        self.ns = ns
 
     def __eq__(self, other) -> bool:
         return type(other) is Var and other.name == self.name
@@ -27,7 +30,7 @@ class Var(Term):
         return hash(self.name) ^ 0x5A5A
 
     def __repr__(self) -> str:
-        return self.name
+        return self.name if self.ns is None else f"{self.ns}::{self.name}"
 
     __str__ = __repr__
 
@@ -91,22 +94,24 @@ def fresh_var(base: str = "") -> Var:
 
 
 class Struct(Term):
-    """Atom (no args), structure or literal; `neg` is strong negation `~`; annots is a sorted tuple."""
-    __slots__ = ("functor", "args", "annots", "neg", "_h")
+    """Atom (no args), structure or literal; `neg` is strong negation `~`; annots is a sorted tuple;
+    `ns` the namespace (`ns::b`): None for the default one, an atom, or a variable (`X::b`)."""
+    __slots__ = ("functor", "args", "annots", "neg", "_h", "ns")
 
     def __init__(self, functor: str, args: Tuple[Term, ...] = (), annots: Tuple[Term, ...] = (),
-                 neg: bool = False) -> None:
+                 neg: bool = False, ns: Optional[Term] = None) -> None:
         self.functor = functor
         self.args = args
         self.annots = annots
         self.neg = neg
         self._h = None
+        self.ns = ns
 
     def __eq__(self, other) -> bool:
         if self is other:
             return True
         return (type(other) is Struct and other.functor == self.functor and other.neg == self.neg
-                and other.args == self.args and other.annots == self.annots)
+                and other.args == self.args and other.annots == self.annots and other.ns == self.ns)
 
     def __hash__(self) -> int:
         h = self._h
@@ -116,13 +121,19 @@ class Struct(Term):
 
     def key(self):
         """Identity ignoring annotations (Jason's equalsAsStructure)."""
-        return (self.functor, self.neg, self.args)
+        if self.ns is None:
+            return (self.functor, self.neg, self.args)
+        return (self.functor, self.neg, self.args, self.ns)
 
     @property
     def pi(self):
-        return (self.functor, len(self.args), self.neg)
+        if self.ns is None:
+            return (self.functor, len(self.args), self.neg)
+        return (self.functor, len(self.args), self.neg, self.ns)
 
     def is_ground(self) -> bool:
+        if self.ns is not None and type(self.ns) is not Struct:
+            return False
         for a in self.args:
             if not a.is_ground():
                 return False
@@ -132,7 +143,13 @@ class Struct(Term):
         return True
 
     def with_annots(self, annots: Tuple[Term, ...]) -> "Struct":
-        return Struct(self.functor, self.args, annots, self.neg)
+        return Struct(self.functor, self.args, annots, self.neg, self.ns)
+
+    def with_ns(self, ns: Optional[Term]) -> "Struct":
+        """The same literal in namespace ns (None, or the atom `default`: the default one)."""
+        if type(ns) is Struct and ns.functor == "default" and not ns.args:
+            ns = None
+        return Struct(self.functor, self.args, self.annots, self.neg, ns)
 
     def add_annots(self, extra: Iterable[Term]) -> "Struct":
         return self.with_annots(merge_annots(self.annots, extra))
@@ -360,6 +377,14 @@ def atom(name: str) -> Struct:
     return Struct(name)
 
 
+DEFAULT_NS = Struct("default")
+
+
+def ns_term(ns: Optional[Term]) -> Term:
+    """The namespace as a term: the atom `default` for the default one (None)."""
+    return DEFAULT_NS if ns is None else ns
+
+
 # ---------------------------------------------------------------------------------------------
 # printing (Jason's toString: no spaces, integral doubles without ".0", Java Double.toString)
 
@@ -409,6 +434,9 @@ def term_str(t: Term) -> str:
 def _write(t: Term, out: list) -> None:
     tt = type(t)
     if tt is Struct:
+        if t.ns is not None:
+            _write(t.ns, out)
+            out.append("::")
         if t.neg:
             out.append("~")
         out.append(t.functor)
@@ -529,6 +557,9 @@ def compare(a: Term, b: Term) -> int:
             return 1
         return compare(a, b)
     if ta is Struct and type(b) is Struct:
+        if a.ns != b.ns:
+            # Jason's Atom.compareTo: the namespaces first (`default` against the other's name)
+            return compare(ns_term(a.ns), ns_term(b.ns))
         if a.functor != b.functor:
             return -1 if a.functor < b.functor else 1
         if a.neg != b.neg:
