@@ -1,6 +1,5 @@
 """Which programs Jason 3.3.2 accepts and which it rejects: jasonpy's parser decides the same
-(each case below was given to Jason's own parser, through the oracle, and its verdict recorded).
-The one exception is by design: namespaces (`x::a`), which jasonpy refuses at load."""
+(each case below was given to Jason's own parser, through the oracle, and its verdict recorded)."""
 import pytest
 
 from jasonpy import AslSyntaxError, parse_program
@@ -96,6 +95,32 @@ CASES = [
     ('+!g(X) : X <- a.\n', True),
     ('+!g : .member(X, [1]) <- a.\n', True),
     ('+!g : .print(1) <- a.\n', True),
+    # namespaces
+    ('ns::b(1).\n', True),
+    ('~ns::b(1).\n', False),
+    ('ns::~b(1).\n', True),
+    ('a::b::c(1).\n', False),
+    ('+!g <- X[a]::b(1).\n', False),
+    ('+!g <- X::b(1).\n', True),
+    ('+!g <- ?X::b(Y).\n', True),
+    ('{ begin namespace(ns) } b(1).\n', False),
+    ('{ begin namespace(ns) } b(1). { end }\n', True),
+    ('{ begin namespace(ns, local) } +!g <- ::b. { end }\n', True),
+    ('{ end }\n', False),
+    ('::b(1).\n', True),
+    ('+!g <- ns::.print(1).\n', True),
+    ('+!g : ns::b & not ns::c <- +ns::d.\n', True),
+    ('+ns::b(X)[source(S)] <- -ns::b(X).\n', True),
+    ('+!g <- X = ns::b(1); !ns::g; !!ns::g.\n', True),
+    ('b(ns::c).\n', True),
+    ('+!g <- 1::b.\n', False),
+    ('+!g <- "s"::b.\n', False),
+    ('+!g <- ns::1.\n', False),
+    ('+!g <- ns::[a].\n', False),
+    ('ns::b(X) :- ns::c(X).\n', True),
+    ('@l[x] +!ns::g <- true.\n', True),
+    ('{ namespace(ns, local) }\n', True),
+    ('{ begin namespace(ns, other) } b. { end }\n', True),
     # annotation tails and goal meta events
     ('+!g <- X = p[a|T].\n', True),
     ('+!g <- X = p[|T].\n', True),

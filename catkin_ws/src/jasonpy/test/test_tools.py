@@ -1,5 +1,6 @@
 """The command-line tools on broken and borderline programs: check_asl's errors and warnings with
-file:line:column, namespaces refused at load, the typeset `and`, and asl_debug --accept-plans."""
+file:line:column, namespaced programs and the namespace errors Jason rejects, the typeset `and`, and
+asl_debug --accept-plans."""
 import subprocess
 import sys
 
@@ -59,35 +60,58 @@ def test_the_placeholder_action_is_gone():
 
 # -- namespaces ---------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("text, line, column, ns", [
-    ("b(1).\n+!g : ns::b(X) <- act(X).\n", 2, 7, "ns"),
-    ("+!g <- +kqml::note(1).\n", 1, 9, "kqml"),
-    ("!g.\n+!g <- .print(x);\n  NS::b.\n", 3, 3, "NS"),
-    ("fact :- lib::other.\n", 1, 9, "lib"),
+@pytest.mark.parametrize("text", [
+    "b(1).\n+!g : ns::b(X) <- act(X).\n",
+    "+!g <- +kqml::note(1).\n",
+    "!g.\n+!g <- .print(x);\n  NS::b.\n",
+    "fact :- lib::other.\n",
+    "b.\n{ begin namespace(lib, local) }\n+!g <- ::a.\n{ end }\n",
 ])
-def test_namespaces_are_refused_by_check_asl_with_file_line(tmp_path, capsys, text, line, column, ns):
+def test_namespaced_programs_load(tmp_path, capsys, text):
+    path, code, out, err = _check(tmp_path, capsys, text)
+    assert (code, err) == (0, "")
+    assert out.startswith(f"{path}: ")
+
+
+# each refused by Jason 3.3.2's parser too (through the oracle); jasonpy says where
+@pytest.mark.parametrize("text, line, column, message", [
+    ("b.\n~ns::b(1).\n", 2, 4, "expected '.' but found '::'"),          # ~ goes after the namespace
+    ("a::b::c(1).\n", 1, 5, "expected '.' but found '::'"),
+    ("+!g <-\n  X[a]::b(1).\n", 2, 3, "a namespace cannot have annotations"),
+    ("{ begin namespace(ns) }\nb(1).\n", 3, 1, "'{ end }' expected: a '{ begin namespace(...) }' is not closed"),
+    ("b.\n{ end }\n", 2, 3, "'{ end }' without a '{ begin ... }' before it"),
+])
+def test_namespace_errors_jason_rejects_say_file_line_column(tmp_path, capsys, text, line, column, message):
     path, code, out, err = _check(tmp_path, capsys, text)
     assert code == 1
     assert out == ""
-    assert err == (f"agent program error: {path}:{line}:{column}: namespace '{ns}::' is not "
-                   f"supported: jasonpy has only the default namespace (write the literal without "
-                   f"'{ns}::')\n")
+    assert err == f"agent program error: {path}:{line}:{column}: {message}\n"
 
 
-def test_namespace_refused_when_the_interpreter_loads_the_program(tmp_path):
+def test_a_bad_namespace_directive_is_warned_and_the_program_loads(tmp_path, caplog):
+    # Jason logs it (SEVERE) and leaves the namespace as it was: the beliefs stay in the default one
     prog = tmp_path / "agent.asl"
-    prog.write_text("+!g : ns::b <- act.\n")
-    with pytest.raises(AslSyntaxError) as e:
-        Agent.from_file(prog)
-    assert (e.value.file, e.value.line, e.value.column) == (str(prog), 1, 7)
-    with pytest.raises(AslSyntaxError, match="namespace 'ns::' is not supported"):
-        parse_literal("ns::battery(low)")
+    prog.write_text("{ begin namespace(ns, private) }\nb(1).\n{ end }\n!g.\n+!g : b(X) <- act(X).\n")
+    arch = ScriptedArchitecture([""] * 3)
+    with caplog.at_level("WARNING", logger="jasonpy"):
+        ag = Agent.from_file(prog, arch=arch)
+    assert f"{prog}:1:9: the second parameter of the directive namespace should be either local or global" \
+        in caplog.text
+    for _ in range(3):
+        ag.reasoning_cycle()
+    assert arch.trace == ["cycle 1 action act(1)"]
 
 
-def test_namespace_block_directive_is_refused(tmp_path, capsys):
-    path, code, _, err = _check(tmp_path, capsys, "b.\n{ begin namespace(lib, local) }\n+!g <- a.\n{ end }\n")
+def test_namespaced_literals_on_the_wire_keep_their_namespace():
+    lit = parse_literal("ns::battery(low)")
+    assert str(lit) == "ns::battery(low)"
+    assert lit != parse_literal("battery(low)")
+
+
+def test_goal_pattern_blocks_are_still_refused(tmp_path, capsys):
+    path, code, _, err = _check(tmp_path, capsys, "b.\n{ begin dg(g) }\n+!g <- a.\n{ end }\n")
     assert code == 1
-    assert f"{path}:2:3: directive 'begin' is not supported: jasonpy has no namespaces" in err
+    assert f"{path}:2:3: directive 'begin' is not supported: jasonpy has no directive blocks (goal patterns)" in err
 
 
 def test_default_namespace_is_the_one_there_is(tmp_path, capsys):
