@@ -54,14 +54,14 @@ def unify(a: Term, b: Term, u: Unifier) -> bool:
             return True
         if tb is Arith:
             b = capply(b, u)
-        elif a.ns is not None or ((tb is Struct or tb is Var) and b.ns is not None):
+        elif a.ns is not None or b.ns is not None:
             return _bind_ns(a, b, u)
         u[a.name] = b
         return True
     if tb is Var:
         if ta is Arith:
             a = capply(a, u)
-        elif b.ns is not None or (ta is Struct and a.ns is not None):
+        elif b.ns is not None or a.ns is not None:
             return _bind_ns(b, a, u)
         u[b.name] = a
         return True
@@ -299,10 +299,10 @@ def capply(t: Term, u: Unifier) -> Term:
         ns = t.ns
         if ns is not None and type(ns) is Var:
             ns = _capply_ns(ns, u)
-            if type(ns) is Struct and ns.functor == "default":
-                ns = None
-        if not t.args and not t.annots:
-            return t if ns is t.ns else Struct(t.functor, (), (), t.neg, ns)
+            if not t.args and not t.annots:
+                return Struct(t.functor, (), (), t.neg, ns)
+        elif not t.args and not t.annots:
+            return t
         args = tuple([capply(a, u) for a in t.args]) if t.args else ()
         f = ARITH_FUNCS.get((t.functor, len(args))) if args else None
         if f is not None:

@@ -584,7 +584,15 @@ class Parser:
         return self.ns
 
     def literal(self) -> Term:
-        ns = self.namespace_prefix()
+        toks, i = self.toks, self.i
+        t0 = toks[i]
+        t1 = toks[i + 1] if i + 1 < len(toks) else t0
+        # most literals have no namespace written: look further only when one may be
+        if (t1.kind == "op" and (t1.text == "::" or (t1.text == "[" and t0.kind == "var"))) or \
+                (t0.kind == "op" and t0.text == "::"):
+            ns = self.namespace_prefix()
+        else:
+            ns = self.ns
         neg = False
         if self.is_op("~"):
             self.next()

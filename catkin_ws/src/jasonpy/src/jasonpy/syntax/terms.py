@@ -9,6 +9,8 @@ from typing import Iterable, Optional, Tuple
 class Term:
     """Base of every term; immutable values (annotations included) so they can be shared freely."""
     __slots__ = ()
+    # the namespace: only variables and literals have one (their own slot); any term can be asked
+    ns = None
 
     def is_ground(self) -> bool:
         return True
@@ -111,7 +113,8 @@ class Struct(Term):
         if self is other:
             return True
         return (type(other) is Struct and other.functor == self.functor and other.neg == self.neg
-                and other.args == self.args and other.annots == self.annots and other.ns == self.ns)
+                and other.args == self.args and other.annots == self.annots
+                and (other.ns is self.ns or other.ns == self.ns))
 
     def __hash__(self) -> int:
         h = self._h
@@ -132,15 +135,13 @@ class Struct(Term):
         return (self.functor, len(self.args), self.neg, self.ns)
 
     def is_ground(self) -> bool:
-        if self.ns is not None and type(self.ns) is not Struct:
-            return False
         for a in self.args:
             if not a.is_ground():
                 return False
         for a in self.annots:
             if not a.is_ground():
                 return False
-        return True
+        return self.ns is None or type(self.ns) is Struct
 
     def with_annots(self, annots: Tuple[Term, ...]) -> "Struct":
         return Struct(self.functor, self.args, annots, self.neg, self.ns)
