@@ -310,3 +310,62 @@ def test_operator_nodes_compare_by_kind_and_keep_it_through_capply_and_renaming(
     assert capply(Arith("+", x, one), {"X": Num(2)}) == Num(3)
     plan = parse_program("+!g : not (X > 1 & Y) <- a(X - 1).\n").plans[0]
     assert str(plan) == "+!g : not (((X>1) & Y)) <- a((X-1))."
+
+
+# -- namespaces (Jason's Unifier.bind, unifiesNamespace and Atom.compareTo) ---------------------
+
+def _unifies(a, b):
+    from jasonpy.semantics.unifier import unify
+    from jasonpy.syntax.parser import parse_term
+    u = {}
+    return unify(parse_term(a), parse_term(b), u), u
+
+
+def test_a_default_variable_never_takes_a_literal_of_another_namespace():
+    assert not _unifies("X", "ns::b(1)")[0]
+    assert not _unifies("f(X)", "f(ns::b)")[0]
+    ok, u = _unifies("X", "b(1)")
+    assert ok and str(u["X"]) == "b(1)"
+
+
+def test_a_variable_namespace_binds_the_namespace_and_the_literal_without_it():
+    ok, u = _unifies("N::X", "ns::b(1)")
+    assert ok and (str(u["N"]), str(u["X"])) == ("ns", "b(1)")
+    ok, u = _unifies("N::b(Y)", "b(2)")
+    assert ok and (str(u["N"]), str(u["Y"])) == ("default", "2")
+    assert not _unifies("ns::b", "other::b")[0]
+    assert not _unifies("ns::b", "b")[0]
+    assert _unifies("default::b", "b")[0]
+
+
+def test_no_variable_takes_a_local_namespace():
+    from jasonpy.semantics.unifier import unify
+    from jasonpy.syntax.terms import Struct, Var
+    local = Struct("b", (), (), False, Struct("#1priv"))
+    assert not unify(Struct("b", (), (), False, Var("N")), local, {})
+    assert unify(Struct("b", (), (), False, Struct("#1priv")), local, {})
+
+
+def test_the_variable_namespace_is_applied_when_the_value_comes_out():
+    from jasonpy.semantics.unifier import capply
+    from jasonpy.syntax.parser import parse_term
+    assert str(capply(parse_term("N::X"), {"N": parse_literal("ns"), "X": parse_literal("b(1)")})) == "ns::b(1)"
+    assert str(capply(parse_term("N::X"), {"N": parse_literal("default"), "X": parse_literal("b(1)")})) == "b(1)"
+
+
+def test_literals_sort_by_namespace_first():
+    from jasonpy.syntax.parser import parse_term
+    from jasonpy.syntax.terms import compare
+    import functools
+    terms = [parse_term(t) for t in ("b", "ns::a", "zz::a(1)", "aa::z", "ns::~a", "q(1)")]
+    out = sorted(terms, key=functools.cmp_to_key(compare))
+    # the order Jason's .sort gave (conformance/features/ns_beliefs)
+    assert [str(t) for t in out] == ["aa::z", "b", "q(1)", "ns::a", "ns::~a", "zz::a(1)"]
+
+
+def test_a_module_puts_its_literals_in_its_namespace_but_not_their_arguments():
+    prog = parse_program("{ begin namespace(m) }\nb(c).\n+!g(X) <- act(d); Y = e.\n{ end }\nf.\n")
+    assert [str(b) for b in prog.beliefs] == ["m::b(c)", "f"]
+    plan = prog.plans[0]
+    assert str(plan.trigger.lit) == "m::g(X)"
+    assert [str(s.term) for s in plan.body] == ["m::act(d)", "(Y=e)"]

@@ -1,4 +1,4 @@
-// namespaces: beliefs and queries in ns::, kept apart from the default namespace; +, -, -+ and .abolish there; a default variable never takes ns::b
+// namespaces: beliefs and queries in ns::, kept apart from the default namespace; +, -, -+ and .abolish there; a default variable never takes ns::b; .sort orders by namespace first
 b(0).
 ns::b(1).
 ns::b(2)[src(x)].
@@ -18,4 +18,5 @@ other::b(3).
   if (ns::b(2) == ns::b(2)) { report(equal) };
   if (ns::b(2) \== other::b(2)) { report(different_ns) };
   .abolish(ns::b(_)); .count(ns::b(_), C2); .count(other::b(_), C3); report(abolished(C2, C3));
-  report(ns::b(1)); report(lit(ns::b(1), other::~c, default::d)).
+  report(ns::b(1)); report(lit(ns::b(1), other::~c, default::d));
+  .sort([b, ns::a, zz::a(1), default::c, aa::z, ns::~a, q(1)], S); report(sorted(S)).
