@@ -88,7 +88,7 @@ class BeliefBase:
             e = self.entries[pi] = _Entry()
             if lit.ns is not None:
                 self._register(lit.ns)
-        k = lit.key()
+        k = (lit.functor, lit.neg, lit.args) if lit.ns is None else lit.key()
         old = e.by_key.get(k)
         if old is not None:
             new_annots = [a for a in lit.annots if a not in old.annots]
@@ -101,7 +101,7 @@ class BeliefBase:
         else:
             e.items.insert(0, lit)
         e.by_key[k] = lit
-        if _has(lit, SOURCE_PERCEPT):
+        if SOURCE_PERCEPT in lit.annots:
             self.percepts[k] = lit
         self.size += 1
         return lit
@@ -165,6 +165,3 @@ class BeliefBase:
     def __len__(self) -> int:
         return self.size
 
-
-def _has(lit: Struct, annot) -> bool:
-    return annot in lit.annots

@@ -190,18 +190,17 @@ class Agent:
         lits = self.parse_percepts(percepts)
         new = {}
         for lit in lits:
-            k = lit.key()
-            if k not in new:
-                new[k] = lit
+            # lit.key() inlined and one dict operation per key: this runs for every percept of
+            # every cycle, and hashing a key hashes each of its arguments in Python
+            new.setdefault((lit.functor, lit.neg, lit.args) if lit.ns is None else lit.key(), lit)
         bb = self.bb
         C = self.C
         perceived = len(new)  # the size of Jason's HashSet of this cycle's percepts
         if bb.percepts:
             gone = []
+            pop = new.pop
             for kb in bb.percepts.items():
-                if kb[0] in new:
-                    del new[kb[0]]
-                else:
+                if pop(kb[0], None) is None:
                     gone.append(kb)
             if len(gone) > 1:  # in the order Jason's HashSet of percepts has them
                 cap = self._percept_capacity
