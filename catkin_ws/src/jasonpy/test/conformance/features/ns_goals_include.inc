@@ -1,0 +1,2 @@
+c(1).
++!inc_goal <- report(from_include).
