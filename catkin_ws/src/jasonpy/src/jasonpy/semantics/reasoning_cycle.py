@@ -190,18 +190,17 @@ class Agent:
         lits = self.parse_percepts(percepts)
         new = {}
         for lit in lits:
-            k = lit.key()
-            if k not in new:
-                new[k] = lit
+            # lit.key() inlined and one dict operation per key: this runs for every percept of
+            # every cycle, and hashing a key hashes each of its arguments in Python
+            new.setdefault((lit.functor, lit.neg, lit.args) if lit.ns is None else lit.key(), lit)
         bb = self.bb
         C = self.C
         perceived = len(new)  # the size of Jason's HashSet of this cycle's percepts
         if bb.percepts:
             gone = []
+            pop = new.pop
             for kb in bb.percepts.items():
-                if kb[0] in new:
-                    del new[kb[0]]
-                else:
+                if pop(kb[0], None) is None:
                     gone.append(kb)
             if len(gone) > 1:  # in the order Jason's HashSet of percepts has them
                 cap = self._percept_capacity
@@ -527,7 +526,7 @@ class Agent:
             if kind == DEL_ADD_BEL:
                 b2 = self.prepare_event_literal(term, u)
                 anon = Struct(b2.functor, tuple(Var(f"_{n}del") for n in range(len(b2.args))),
-                              b2.annots, b2.neg)
+                              b2.annots, b2.neg, b2.ns)
                 anon = rename_vars(anon, {})
                 dl = self.brf_del(anon, dict(u))
                 if dl is not None:
@@ -906,8 +905,8 @@ def _return_values(im: IntendedMeans, step: BodyStep, top_lit: Term) -> None:
         return
     u = im.unif
     u2 = dict(u)
-    if unify(Struct(goal.functor, goal.args, (), goal.neg),
-             Struct(top_lit.functor, top_lit.args, (), top_lit.neg), u2):
+    if unify(Struct(goal.functor, goal.args, (), goal.neg, goal.ns),
+             Struct(top_lit.functor, top_lit.args, (), top_lit.neg, top_lit.ns), u2):
         im.unif = u2
         return
     if len(goal.args) == len(top_lit.args):
