@@ -67,18 +67,15 @@ def test_make_demo_runs_figure_6_and_its_summary_says_delivered(tmp_path):
     assert 0.0 <= float(kv["oldest_perception_age_ms_p50"]) <= float(kv["oldest_perception_age_ms_max"])
 
 
-def test_a_mission_with_no_battery_event_delivers(ros_master, rospy_node):
-    r = run_on_session_master(ros_master, rospy_node, battery=0.9, start="post2")
-    assert r.summary.distance_m > 4.5   # post2 -> post1 (collect) -> post2 -> post3 -> post4
-    assert r.summary.battery_lows == 0
-    assert [w for w, _ in milestones(r)] == ["gotMail", "delivered", "missionComplete"]
-
-
-def test_two_missions_in_sequence_deliver(ros_master, rospy_node):
-    r = run_on_session_master(ros_master, rospy_node, battery=0.9, missions=(("post1", "post4"), ("post4", "post1")))
+def test_two_missions_in_sequence_deliver_with_no_battery_event(ros_master, rospy_node):
+    # from post2: the first mission goes to collect at post1; the second collects where it stands
+    r = run_on_session_master(ros_master, rospy_node, battery=0.9, start="post2",
+                              missions=(("post1", "post4"), ("post4", "post1")))
     assert r.completed == 2
-    delivered = [a for w, a in milestones(r) if w == "delivered"]
-    assert delivered == [("post4",), ("post1",)]
+    assert r.summary.distance_m > 4.5 + 3.0   # post2 -> post1 -> post2 -> post3 -> post4 (6 m), then back (4.5 m)
+    assert r.summary.battery_lows == 0
+    assert milestones(r) == [("gotMail", ("post1",)), ("delivered", ("post4",)), ("missionComplete", ("post1", "post4")),
+                             ("gotMail", ("post4",)), ("delivered", ("post1",)), ("missionComplete", ("post4", "post1"))]
 
 
 def test_a_mission_between_far_posts_of_the_tunnel_network(ros_master, rospy_node):

@@ -2,8 +2,9 @@
 
 rospy drops a shutdown hook registered while signal_shutdown is under way (the reasoner's
 `rospy.on_shutdown(queue.close)`), so a spin that waits for such a hook would wait forever. The node
-below makes that window certain: a pre-shutdown hook holds rospy's shutdown until build() has
-registered its hook, then build() returns into run_node.
+below makes that window certain: a pre-shutdown hook holds rospy's shutdown (and its lock, which
+on_shutdown takes) for 2 s, so build()'s on_shutdown lands only once the hooks have run; then
+build() returns into run_node.
 """
 import os
 import subprocess
@@ -11,20 +12,18 @@ import sys
 import textwrap
 
 NODE = textwrap.dedent("""
-    import os, signal, sys, threading
+    import os, signal, sys, threading, time
     import rospy
     from mailbot_common.node_main import run_node
     from mailbot_common.polling import wait_for
 
-    registered = threading.Event()
     closed = threading.Event()
 
     def build():
-        rospy.core.add_preshutdown_hook(lambda reason: registered.wait(20))
+        rospy.core.add_preshutdown_hook(lambda reason: time.sleep(2))
         os.kill(os.getpid(), signal.SIGINT)              # Ctrl-C while the node is being built
         assert wait_for(rospy.core.is_shutdown_requested, 20), "the stop never started"
-        rospy.on_shutdown(closed.set)                     # lands in rospy's window: never called
-        registered.set()
+        rospy.on_shutdown(closed.set)                     # waits for the lock, lands after the hooks: never called
         return object()
 
     def spin(node):
