@@ -12,7 +12,7 @@ from ..syntax.parser import parse_literal, parse_program
 from ..syntax.plans import (ACHIEVE, ACHIEVE_NF, ACTION, ADD_BEL, ADD_BEL_BEGIN, ADD_BEL_END,
                             ADD_BEL_NF, CONSTRAINT, DEL_ADD_BEL, DEL_BEL, DEL_BEL_NF, FOR, IF,
                             INTERNAL, Plan, Program, Rule, TEST, Trigger, VAR_STEP, WHILE, BodyStep)
-from ..syntax.terms import (list_items, Log, NIL, ObjTerm, PlanTerm, Rel, SOURCE_PERCEPT, SOURCE_SELF, Str,
+from ..syntax.terms import (Cons, list_items, Log, NIL, NilType, ObjTerm, PlanTerm, Rel, SOURCE_PERCEPT, SOURCE_SELF, Str,
                             Struct, Term, Var, make_list, source)
 from .belief_base import BeliefBase
 from .circumstance import ActionExec, Circumstance, Event, IntendedMeans, Intention, Option
@@ -536,6 +536,13 @@ class Agent:
             self._belief_changed("+", added, i, same_focus=kind != ADD_BEL_NF)
             return True
         if kind in (DEL_BEL, DEL_BEL_NF):
+            t = capply(term, u)
+            if type(t) in (Cons, NilType):
+                # Jason: addAnnot(source(self)) of a list is logged (SEVERE) and nothing is deleted, the
+                # intention goes on (an `untell [a,b]` from another agent must not stop this one)
+                log.error("-%s: a list is not a literal; no belief deleted", t)
+                self.remove_action_requeue(i)
+                return True
             lit = self.prepare_event_literal(term, u)
             self._belief_changed("-", self.brf_del(lit, dict(u)), i, same_focus=kind == DEL_BEL)
             return True
