@@ -558,3 +558,12 @@ def is_list(t: Term) -> bool:
 
 
 _ = (PlanTerm,)
+
+
+def each_unifier(var, values, u):
+    """For each of `values` that unifies with `var` under `u`: a copy of `u` with that binding (the
+    solutions of an internal action that enumerates, e.g. .member, .namespace)."""
+    for v in list(values):
+        u2 = dict(u)
+        if unify(var, v, u2):
+            yield u2

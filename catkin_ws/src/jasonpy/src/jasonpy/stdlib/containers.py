@@ -6,7 +6,7 @@ import functools
 from typing import Dict, List
 
 from ..semantics.reasoning_cycle import IAError
-from ..semantics.unifier import unify
+from ..semantics.unifier import each_unifier, unify
 from ..syntax.terms import Term, Var, compare, list_items, make_list, term_str
 from . import internal_action
 
@@ -142,13 +142,6 @@ def _elements(t: Term) -> List[Term]:
     raise IAError(f"{t} is not a collection", "wrong_arguments")
 
 
-def _each(var: Term, values, u):
-    for v in list(values):
-        u2 = dict(u)
-        if unify(var, v, u2):
-            yield u2
-
-
 # -- sets ------------------------------------------------------------------------------------------
 @internal_action(".set.create")
 def set_create(ag, args, u):
@@ -240,12 +233,12 @@ def map_remove(ag, args, u):
 
 @internal_action(".map.key")
 def map_key(ag, args, u):
-    return _each(args[1], [k for k, _ in _get(args, MapTerm, "map").pairs], u)
+    return each_unifier(args[1], [k for k, _ in _get(args, MapTerm, "map").pairs], u)
 
 
 @internal_action(".map.value")
 def map_value(ag, args, u):
-    return _each(args[1], [v for _, v in _get(args, MapTerm, "map").pairs], u)
+    return each_unifier(args[1], [v for _, v in _get(args, MapTerm, "map").pairs], u)
 
 
 @internal_action(".map.clear")

@@ -9,7 +9,7 @@ import time
 
 from ..semantics.logic import first
 from ..semantics.reasoning_cycle import IAError
-from ..semantics.unifier import capply, is_list, unify
+from ..semantics.unifier import capply, each_unifier, is_list, unify
 from ..syntax.lexer import AslSyntaxError
 from ..syntax.parser import parse_plan, parse_term
 from ..syntax.terms import (FALSE, TRUE, Arith, Cons, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term,
@@ -49,14 +49,7 @@ def type_(ag, args, u):
     types = [Struct(n) for n in _types(args[0])]
     if type(args[1]) is not Var:
         return args[1] in types
-    return _each(args[1], types, u)
-
-
-def _each(var, values, u):
-    for v in values:
-        u2 = dict(u)
-        if unify(var, v, u2):
-            yield u2
+    return each_unifier(args[1], types, u)
 
 
 @internal_action(".eval")

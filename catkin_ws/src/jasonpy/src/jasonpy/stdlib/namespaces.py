@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from ..semantics.java_order import namespace_order
 from ..semantics.reasoning_cycle import IAError
-from ..semantics.unifier import unify
+from ..semantics.unifier import each_unifier, unify
 from ..syntax.parser import LOCAL_PREFIX
 from ..syntax.terms import Struct, Term, Var, ns_term
 from . import internal_action
@@ -28,15 +28,8 @@ def namespace(ag, args, u):
     t = args[0]
     if type(t) is not Var:
         return _key(_ns_atom(t, ".namespace")) in ag.bb.namespaces
-    return _each(u, t, [ns_term(ns) for ns in namespace_order(ag.bb.namespaces)
-                        if ns is None or ns.functor[0] != LOCAL_PREFIX])
-
-
-def _each(u, var: Term, values):
-    for v in values:
-        u2 = dict(u)
-        if unify(var, v, u2):
-            yield u2
+    return each_unifier(t, [ns_term(ns) for ns in namespace_order(ag.bb.namespaces)
+                     if ns is None or ns.functor[0] != LOCAL_PREFIX], u)
 
 
 @internal_action(".namespace_set_prop")
