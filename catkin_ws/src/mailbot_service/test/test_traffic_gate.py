@@ -132,36 +132,3 @@ def test_the_turn_that_reaches_a_tape_is_the_first_one_it_sweeps_onto():
     assert turn_that_reaches(tee, "c", "j", "c") == "left"      # from c, n is on the right
     assert turn_that_reaches(tee, "n", "j", "n") is None        # a and c on both sides of the way back
     assert turn_that_reaches(tee, "a", "j", "n") == "left" and turn_that_reaches(tee, "a", "j", "c") is None
-
-
-def crossing(with_loop_north: bool):
-    """a - j - c - d west to east, spurs n (north) and s (south) at j, a way a - x - d south of it and,
-    with_loop_north, a longer one n - y - d: from a at j, turn(left) finds n, turn(right) finds s."""
-    posts = [("a", 0, 0), ("j", 1, 0), ("c", 2, 0), ("d", 3, 0), ("n", 1, 1), ("s", 1, -1), ("x", 1.5, -2)]
-    edges = [("a", "j"), ("j", "c"), ("c", "d"), ("j", "n"), ("j", "s"), ("a", "x"), ("x", "d")]
-    if with_loop_north:
-        posts.append(("y", 1, 4))
-        edges += [("n", "y"), ("y", "d")]
-    return parse_map({"name": "cross", "posts": [{"name": n, "x": float(x), "y": float(y)} for n, x, y in posts],
-                      "edges": [{"from": a, "to": b} for a, b in edges], "docks": []})
-
-
-def test_a_way_round_that_needs_a_u_turn_no_turn_can_make_is_not_taken():
-    # r2 stands on c; the manager sends r1 round it back by a (a U-turn at the crossing, where both
-    # turns find a spur first): r1 waits rather than drive into the spur or onto c's tape
-    tm = TrafficManager(crossing(with_loop_north=False))
-    r1 = gate_for(tm, "r1", "d")
-    tm.reserve("r2", "c", "", "")
-    assert direction(r1, "a") == "direction(d,forward)"
-    assert direction(r1, "j", "a") == "direction(d,wait)"
-    assert tm.holding("r1") == {("post", "j")} and tm.counts.reroutes >= 1
-
-
-def test_a_way_round_that_needs_an_impossible_u_turn_is_replaced_by_one_ahead():
-    tm = TrafficManager(crossing(with_loop_north=True))
-    r1 = gate_for(tm, "r1", "d")
-    tm.reserve("r2", "c", "", "")
-    assert direction(r1, "a") == "direction(d,forward)"
-    answer = r1.on_post_point("postPoint(j,a)")
-    assert (answer.direction, answer.route[:2]) == ("left", ("j", "n"))
-    assert ("edge", "j", "n") in tm.holding("r1") and ("post", "a") not in tm.holding("r1")

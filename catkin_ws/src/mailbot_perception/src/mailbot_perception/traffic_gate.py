@@ -12,9 +12,7 @@ the first tape counter-clockwise, so at a junction the robot would leave on a br
 grant for and meet whoever holds it (fleet demo, tunnels map: t26 from t25 went to t36). The gate
 goes round instead when the map allows. A U-turn it must make (the manager's back-off or way round
 starts back where the robot came from) is sent as `right` when turn(right) finds the way back first
-and turn(left) would not (a branch on the left only); when neither does (branches on both sides),
-the gate asks for a way round both the post it came from and the one it waited for, and waits when
-that is not free. Without traffic the navigator's way is unchanged.
+and turn(left) would not (a branch on the left only). Without traffic the navigator's way is unchanged.
 
 The question itself is a callable (the node's service client), so this core needs no ROS.
 """
@@ -59,34 +57,8 @@ class TrafficGate:
         if grant is None:
             return Direction(answer.destination, WAIT, answer.route)
         if grant.next != answer.route[1]:          # the manager sent it another way: follow that
-            wanted = answer.route[1]
             answer = self._u_turn_as_one_turn(current, previous, self.nav.direction(current, previous))
-            if self._impossible_u_turn(current, previous, answer):
-                answer = self._instead_of_u_turn(current, previous, answer, wanted)
         return answer
-
-    def _impossible_u_turn(self, current: str, previous: str, answer: Direction) -> bool:
-        return (answer.direction == "behind" and len(self.nav.map.neighbours(current)) > 2
-                and turn_that_reaches(self.nav.map, previous, current, answer.route[1]) is None)
-
-    def _instead_of_u_turn(self, current: str, previous: str, answer: Direction, wanted: str) -> Direction:
-        """The manager's way starts back where the robot came from, and no turn finds that tape (tapes
-        on both sides): ask for a way to the destination round both that post and the one it waited
-        for; wait when there is none free (fleet bench: turn(left) took the held branch and hit the
-        robot parked on it)."""
-        self.nav.follow(())
-        try:
-            route = plan_route(self.nav.map, current, answer.destination, avoid=[previous, wanted])
-        except UnknownPost:
-            route = []
-        grant = self._ask(current, route[1], answer.destination) if len(route) >= 2 else None
-        if grant is None:
-            self._ask(current, "", answer.destination)      # gives back the grant of the way back
-            return Direction(answer.destination, WAIT, answer.route)
-        if not grant.route:
-            self.nav.follow(route)
-        again = self._u_turn_as_one_turn(current, previous, self.nav.direction(current, previous))
-        return Direction(answer.destination, WAIT, answer.route) if self._impossible_u_turn(current, previous, again) else again
 
     def _u_turn_as_one_turn(self, current: str, previous: str, answer: Direction) -> Direction:
         """A U-turn at a junction as the one turn that reaches the way back: behind (turn(left)) when it
