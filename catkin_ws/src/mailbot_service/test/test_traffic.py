@@ -268,3 +268,45 @@ def test_no_give_way_is_asked_of_a_robot_that_is_about_to_move_or_when_a_way_rou
     tm.reserve("parked", "t36", "", "")
     assert tm.reserve("carrier", "t26", "t36", "t35").granted      # round it instead
     assert tm.take_give_ways() == []
+
+
+def crossing(with_loop_north: bool):
+    """a - j - c - d west to east, spurs n (north) and s (south) at j, a way a - x - d south of it and,
+    with_loop_north, a longer one n - y - d: from a at j, turn(left) finds n, turn(right) finds s."""
+    posts = [("a", 0, 0), ("j", 1, 0), ("c", 2, 0), ("d", 3, 0), ("n", 1, 1), ("s", 1, -1), ("x", 1.5, -2)]
+    edges = [("a", "j"), ("j", "c"), ("c", "d"), ("j", "n"), ("j", "s"), ("a", "x"), ("x", "d")]
+    if with_loop_north:
+        posts.append(("y", 1, 4))
+        edges += [("n", "y"), ("y", "d")]
+    return parse_map({"name": "cross", "posts": [{"name": n, "x": float(x), "y": float(y)} for n, x, y in posts],
+                      "edges": [{"from": a, "to": b} for a, b in edges], "docks": []})
+
+
+@pytest.mark.parametrize("loop", [False, True])
+def test_no_way_round_starts_with_a_u_turn_no_turn_can_make(loop):
+    # r2 stands on c; the cheapest way round it for r1 (come from a to the crossing j) is back by a,
+    # but at j both turns find a spur first: never that way. With a way north it goes that way.
+    tm = TrafficManager(crossing(with_loop_north=loop))
+    tm.reserve("r2", "c", "", "")
+    assert tm.reserve("r1", "a", "j", "d").granted
+    tm.reserve("r1", "j", "", "d")
+    assert tm.came_from["r1"] == "a"
+    answer = tm.reserve("r1", "j", "c", "d")
+    if loop:
+        assert answer.granted and answer.route[:2] == ("j", "n"), answer
+    else:
+        assert not answer.granted and "a" not in answer.route, answer
+    assert ("post", "a") not in tm.holding("r1")
+
+
+def test_a_u_turn_one_turn_makes_is_still_a_way_round(tunnels, analogue):
+    # from t22 (north) at t12: t13 is on the left, nothing on the right, so turn(right) finds the way
+    # back; on the analogue T from post2 at post3 both sides have a tape
+    tm = TrafficManager(tunnels)
+    assert tm.reserve("r1", "t22", "t12", "t02").granted
+    tm.reserve("r1", "t12", "", "t02")
+    assert tm._no_way_back("r1", "t12") == set()
+    tm = TrafficManager(analogue)
+    assert tm.reserve("r1", "post2", "post3", "post5").granted
+    tm.reserve("r1", "post3", "", "post5")
+    assert tm._no_way_back("r1", "post3") == {"post2"}

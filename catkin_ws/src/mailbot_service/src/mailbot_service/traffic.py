@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 from typing import Dict, FrozenSet, List, Optional, Set, Tuple
 
 from mailbot_perception.maps import Map
-from mailbot_perception.navigation import UnknownPost, plan_route
+from mailbot_perception.navigation import UnknownPost, plan_route, turn_that_reaches
 
 Resource = Tuple[str, ...]   # ("post", NAME) or ("edge", A, B) with A < B
 
@@ -95,6 +95,7 @@ class TrafficManager:
     holders: Dict[Resource, Set[str]] = field(default_factory=lambda: defaultdict(set))
     held: Dict[str, Set[Resource]] = field(default_factory=lambda: defaultdict(set))
     position: Dict[str, str] = field(default_factory=dict)
+    came_from: Dict[str, str] = field(default_factory=dict)            # robot -> the post before `position`
     grant: Dict[str, Tuple[str, str]] = field(default_factory=dict)     # robot -> (at, next) it may take
     pending: Dict[str, _Pending] = field(default_factory=dict)          # insertion order: who asked first
     counts: Counts = field(default_factory=Counts)
@@ -140,6 +141,7 @@ class TrafficManager:
         self.pending.pop(robot, None)
         self.grant.pop(robot, None)
         self.position.pop(robot, None)
+        self.came_from.pop(robot, None)
         self.asked_to_give_way.pop(robot, None)
         self._free(robot, set(self.held.pop(robot, set())))
 
@@ -178,6 +180,11 @@ class TrafficManager:
     def _arrive(self, robot: str, at: str) -> None:
         if self.position.get(robot) == at:
             return
+        before = self.position.get(robot)
+        if before is not None and self.map.edge(before, at) is not None:
+            self.came_from[robot] = before
+        else:
+            self.came_from.pop(robot, None)
         self.position[robot] = at
         self.asked_to_give_way.pop(robot, None)
         self.pending.pop(robot, None)
@@ -328,11 +335,20 @@ class TrafficManager:
                 best = (cost, post)
         return None if best is None else best[1]
 
+    def _no_way_back(self, robot: str, at: str) -> Set[str]:
+        """{the post the robot came from} when going back there is a U-turn no single turn makes
+        (tapes on both sides of the way back: turn(left) and turn(right) each find another branch
+        first, and the robot would leave on a tape it holds no grant for); else empty."""
+        back = self.came_from.get(robot)
+        if back is None or len(self.map.neighbours(at)) < 3:
+            return set()
+        return set() if turn_that_reaches(self.map, back, at, back) is not None else {back}
+
     def _detour(self, robot: str, p: _Pending) -> Optional[List[str]]:
         if not p.destination or p.destination == p.next:
             return None
         try:
-            route = plan_route(self.map, p.at, p.destination, avoid={p.next})
+            route = plan_route(self.map, p.at, p.destination, avoid={p.next} | self._no_way_back(robot, p.at))
         except UnknownPost:
             return None
         if len(route) < 2 or self._blockers(robot, (edge_resource(p.at, route[1]), post_resource(route[1]))):
@@ -357,7 +373,8 @@ class TrafficManager:
             for other in cycle:
                 if other != robot and other in self.pending:
                     ways.update(self._way(self.pending[other]))
-        return [n for n in self.map.neighbours(p.at) if n != p.next and n not in ways
+        back = self._no_way_back(robot, p.at)
+        return [n for n in self.map.neighbours(p.at) if n != p.next and n not in ways and n not in back
                 and not self._blockers(robot, (edge_resource(p.at, n), post_resource(n)))]
 
     def _way(self, p: _Pending) -> List[str]:
