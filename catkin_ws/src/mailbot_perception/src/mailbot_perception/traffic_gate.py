@@ -57,25 +57,26 @@ class TrafficGate:
         if grant is None:
             return Direction(answer.destination, WAIT, answer.route)
         if grant.next != answer.route[1]:          # the manager sent it another way: follow that
-            answer = self._u_turn_as_one_turn(current, previous, self.nav.direction(current, previous))
+            answer = self.nav.direction(current, previous)
+            answer = self._one_turn(current, previous, answer) or answer   # no single turn: behind all the same
         return answer
 
-    def _u_turn_as_one_turn(self, current: str, previous: str, answer: Direction) -> Direction:
-        """A U-turn at a junction as the one turn that reaches the way back: behind (turn(left)) when it
-        does, else right when turn(right) does; else behind all the same (no single turn can)."""
+    def _one_turn(self, current: str, previous: str, answer: Direction) -> Optional[Direction]:
+        """`answer`, with a U-turn at a junction as the one turn that reaches the way back: behind
+        (turn(left)) when it does, right when turn(right) does; None when neither does."""
         if answer.direction != "behind" or len(self.nav.map.neighbours(current)) < 2:
             return answer
-        if turn_that_reaches(self.nav.map, previous, current, answer.route[1]) == "right":
+        turn = turn_that_reaches(self.nav.map, previous, current, answer.route[1])
+        if turn == "right":
             return Direction(answer.destination, "right", answer.route)
-        return answer
+        return answer if turn == "left" else None
 
     def _no_u_turn_at_a_junction(self, current: str, previous: str, answer: Direction) -> Direction:
         """`answer`, or a way from `current` that does not go back to `previous` when `answer` turns
         behind at a post with more than one tape (a dead end's U-turn finds its only tape)."""
-        if answer.direction != "behind" or len(self.nav.map.neighbours(current)) < 2:
-            return answer
-        if turn_that_reaches(self.nav.map, previous, current, answer.route[1]) is not None:
-            return self._u_turn_as_one_turn(current, previous, answer)
+        one = self._one_turn(current, previous, answer)
+        if one is not None:
+            return one
         try:
             route = plan_route(self.nav.map, current, answer.destination, avoid=[previous])
         except UnknownPost:      # the way back is the only one: turn behind all the same

@@ -21,6 +21,7 @@ Nothing here knows ROS: the `traffic_manager` node is a shell around `TrafficMan
 """
 from __future__ import annotations
 
+import heapq
 from collections import defaultdict
 from dataclasses import dataclass, field
 from typing import Dict, FrozenSet, List, Optional, Set, Tuple
@@ -307,33 +308,35 @@ class TrafficManager:
         parked = next(iter(blockers))
         ask = self.asked_to_give_way.get(parked)
         if ask is None:
-            to = self._aside(parked, p.next, set(self._way(p)) | {p.at})
+            way = self._way(p)
+            to = self._aside(parked, p.next, set(way) | {p.at})
             if to is None:
                 return " (it is parked; no free post to move it to)"
             ask = GiveWay(parked, to, robot, f"{parked} parked on {p.next}, on the way of {robot} "
-                                                f"({' -> '.join(self._way(p))}): move to {to}")
+                                                f"({' -> '.join(way)}): move to {to}")
             self.asked_to_give_way[parked] = ask
             self._new_give_ways.append(ask)
             self.counts.give_ways += 1
         return f" (asked {parked} to give way to {ask.to})"
 
     def _aside(self, robot: str, at: str, way: Set[str]) -> Optional[str]:
-        """The nearest post (A* cost) reachable from `at` without entering `way` or a post another
-        robot holds, itself off `way`; None when there is none."""
+        """The nearest post (route cost, ties by name) reachable from `at` without entering `way` or a
+        post another robot holds; None when there is none. One Dijkstra search, not A* per post."""
         taken = {r[1] for r, hs in self.holders.items() if r[0] == "post" and hs - {robot}}
         avoid = (way | taken) - {at}
-        best: Optional[Tuple[float, str]] = None
-        for post in self.map.posts:
-            if post in avoid or post == at:
+        frontier: List[Tuple[float, str]] = [(0.0, at)]
+        done: Set[str] = set()
+        while frontier:
+            cost, post = heapq.heappop(frontier)
+            if post in done:
                 continue
-            try:
-                route = plan_route(self.map, at, post, avoid=avoid)
-            except UnknownPost:
-                continue
-            cost = sum(self.map.edge(a, b).cost for a, b in zip(route, route[1:]))
-            if best is None or (cost, post) < best:
-                best = (cost, post)
-        return None if best is None else best[1]
+            if post != at:
+                return post
+            done.add(post)
+            for n in self.map.neighbours(post):
+                if n not in done and n not in avoid:
+                    heapq.heappush(frontier, (cost + self.map.edge(post, n).cost, n))
+        return None
 
     def _no_way_back(self, robot: str, at: str) -> Set[str]:
         """{the post the robot came from} when going back there is a U-turn no single turn makes
