@@ -17,6 +17,10 @@ build: setup
 	@mkdir -p .ros_home
 	@$(ENV); cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$$VIRTUAL_ENV/bin/python3 > ../$(BUILD_LOG) 2>&1 \
 	  || { cat ../$(BUILD_LOG); echo "build: catkin_make failed (log above, also in $(BUILD_LOG))"; exit 1; }
+	@# Bytecode, as pip install writes it: where PYTHONDONTWRITEBYTECODE is set, every node and tool
+	@# would otherwise compile all its modules again at each start (40 % of a fresh asl_debug run).
+	@$(ENV); python3 -m compileall -q -j 0 $(WS)/src $(WS)/devel/lib test/support >> $(BUILD_LOG) 2>&1 \
+	  || { tail -20 $(BUILD_LOG); echo "build: compileall failed (log in $(BUILD_LOG))"; exit 1; }
 	@echo "build: ok"
 
 # The fleet's kill test (3 robots on the ROS graph, about 7 min) keeps make test under 25 min by
