@@ -1,7 +1,7 @@
 """Logical consequence (Jason's logicalConsequence): contexts, rules, test goals, `not`, `&`, `|`."""
 from __future__ import annotations
 
-from typing import Iterator
+from typing import Iterable, Iterator, Tuple
 
 from ..syntax.plans import Rule
 from ..syntax.terms import Log, Rel, Struct, Term, Var
@@ -9,71 +9,77 @@ from .unifier import (Unifier, capply, deref, rel_holds, rename_vars, univ_build
                       unify_gen)
 
 
-def solve(f: Term, ag, u: Unifier) -> Iterator[Unifier]:
+def solve(f: Term, ag, u: Unifier) -> Iterable[Unifier]:
+    """The solutions of formula f under u, lazily, in Jason's order.
+
+    A dispatcher rather than a generator: each level of a context (`a & not b`) hands back its
+    operand's own iterator, or a tuple for a fixed answer, instead of re-yielding through a
+    generator of its own; contexts run in every cycle's option selection.
+    """
     tf = type(f)
-    if tf is Var:
-        ns = f.ns
-        f = deref(f, u)
-        tf = type(f)
-        if tf is Var:
-            if ns is not None:
-                yield from _query_any(Var(f.name, ns), ag, u)
-            return
-        if ns is not None and tf is Struct:
-            f = f.with_ns(capply(ns, u))
     if tf is Struct:
         fn = f.functor
         if fn[0] == ".":
-            yield from ag.run_ia_in_context(f, u)
-            return
+            return ag.run_ia_in_context(f, u)
         if not f.args and not f.neg:
             if fn == "true":
-                yield u
-                return
+                return (u,)
             if fn == "false":
-                return
-        yield from query(f, ag, u)
-        return
+                return ()
+        return query(f, ag, u)
     if tf is Log:
         op = f.op
         if op == "&":
-            b = f.b
-            for u1 in solve(f.a, ag, u):
-                yield from solve(b, ag, u1)
-        elif op == "|":
-            yield from solve(f.a, ag, u)
-            yield from solve(f.b, ag, u)
-        else:
-            for _ in solve(f.a, ag, u):
-                return
-            yield u
-        return
+            return _conj(f.a, f.b, ag, u)
+        if op == "|":
+            return _disj(f.a, f.b, ag, u)
+        for _ in solve(f.a, ag, u):
+            return ()
+        return (u,)
     if tf is Rel:
-        yield from _rel(f, ag, u)
-        return
+        return _rel(f, ag, u)
+    if tf is Var:
+        ns = f.ns
+        f = deref(f, u)
+        if type(f) is Var:
+            return _query_any(Var(f.name, ns), ag, u) if ns is not None else ()
+        if ns is not None and type(f) is Struct:
+            f = f.with_ns(capply(ns, u))
+        return solve(f, ag, u)
+    return ()
 
 
-def _rel(f: Rel, ag, u: Unifier) -> Iterator[Unifier]:
+def _conj(a: Term, b: Term, ag, u: Unifier) -> Iterator[Unifier]:
+    for u1 in solve(a, ag, u):
+        yield from solve(b, ag, u1)
+
+
+def _disj(a: Term, b: Term, ag, u: Unifier) -> Iterator[Unifier]:
+    yield from solve(a, ag, u)
+    yield from solve(b, ag, u)
+
+
+def _rel(f: Rel, ag, u: Unifier) -> Tuple[Unifier, ...]:
+    """A relation has one solution or none."""
     op = f.op
     a = capply(f.a, u)
     b = capply(f.b, u)
     if op == "=":
-        yield from _unified(a, b, u)
-    elif op == "=..":
+        return _unified(a, b, u)
+    if op == "=..":
         if type(a) is Var:
-            yield from _unified(a, univ_build(b), u)
-        else:
-            yield from _unified(b, univ_list(a), u)
-    elif rel_holds(op, a, b):
-        yield u
+            return _unified(a, univ_build(b), u)
+        return _unified(b, univ_list(a), u)
+    return (u,) if rel_holds(op, a, b) else ()
 
 
-def _unified(x, y, u: Unifier) -> Iterator[Unifier]:
+def _unified(x, y, u: Unifier) -> Tuple[Unifier, ...]:
     """The one solution of `x = y` under u (u itself untouched), or none; y None has none."""
     if y is not None:
         u2 = dict(u)
         if unify(x, y, u2):
-            yield u2
+            return (u2,)
+    return ()
 
 
 def query(lit: Struct, ag, u: Unifier) -> Iterator[Unifier]:
