@@ -82,7 +82,7 @@ def _unified(x, y, u: Unifier) -> Tuple[Unifier, ...]:
     return ()
 
 
-def query(lit: Struct, ag, u: Unifier) -> Iterator[Unifier]:
+def query(lit: Struct, ag, u: Unifier) -> Iterable[Unifier]:
     """Beliefs and rules that answer lit, in belief-base order."""
     if lit.ns is not None and type(lit.ns) is Var:
         ns = deref(lit.ns, u)
@@ -90,7 +90,15 @@ def query(lit: Struct, ag, u: Unifier) -> Iterator[Unifier]:
             lit = lit.with_ns(ns)
     cands = ag.bb.candidates(lit)
     if not cands:
-        return
+        return ()  # no generator for a belief that is not there (`not charging`)
+    if len(cands) == 1 and not lit.annots and type(cands[0]) is not Rule:
+        # one fact (`line(center)`): one answer or none, without a generator either
+        u2 = dict(u)
+        return (u2,) if unify(lit, cands[0], u2) else ()
+    return _answers(lit, cands, ag, u)
+
+
+def _answers(lit: Struct, cands, ag, u: Unifier) -> Iterator[Unifier]:
     for b in list(cands) if len(cands) > 1 else cands:
         if type(b) is Rule:
             m = {}
