@@ -24,6 +24,7 @@ class PlanLibrary:
         # Jason's hasUserKqmlReceivedPlans: a program's own kqml_received plan turns off the
         # shortcut that adds told beliefs and achieve goals without going through the KQML plans
         self.user_kqml = False
+        self.version = 0  # counts additions and removals (priorities.py re-reads on a change)
 
     def add(self, plan: Plan, end: bool = True, src: Struct = SOURCE_SELF) -> Plan:
         if plan.label is None:
@@ -35,6 +36,7 @@ class PlanLibrary:
             # Jason's labels carry who gave the plan: printed in plan terms, used by .remove_plan
             plan.label = plan.label.add_annots((src,))
         self.by_label[plan.label.functor] = plan
+        self.version += 1
         k = _key(plan.trigger)
         if k is not None and k[2] == "kqml_received" and plan.source != "kqml":
             self.user_kqml = True
@@ -55,6 +57,7 @@ class PlanLibrary:
         if plan is None:
             return None
         self.plans.remove(plan)
+        self.version += 1
         k = _key(plan.trigger)
         lst = self.var_plans if k is None else self.index[k]
         lst.remove(plan)

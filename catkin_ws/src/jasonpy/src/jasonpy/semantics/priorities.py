@@ -40,7 +40,7 @@ def label_priority(plan: Plan) -> Optional[float]:
 
 
 class PlanPriorities:
-    """The priorities of one plan library, re-read whenever the library changes size (tellHow, .add_plan)."""
+    """The priorities of one plan library, re-read whenever the library changes (tellHow, .add_plan)."""
 
     def __init__(self, pl: PlanLibrary) -> None:
         self.pl = pl
@@ -50,12 +50,13 @@ class PlanPriorities:
 
     @property
     def active(self) -> bool:
-        if len(self.pl) != self._seen:
+        # asked twice a cycle: the library's change counter, not its size (a Python __len__ call)
+        if self.pl.version != self._seen:
             self._reload()
         return self._active
 
     def _reload(self) -> None:
-        self._seen = len(self.pl)
+        self._seen = self.pl.version
         self._prio = {}
         self._active = False
         for p in self.pl.plans:
@@ -65,7 +66,7 @@ class PlanPriorities:
 
     def of(self, plan: Plan) -> float:
         n = self._prio.get(id(plan))
-        if n is None:          # a plan added and another removed since: same size, new plan
+        if n is None:          # a plan added since the last look at `active`
             self._reload()
             n = self._prio.get(id(plan), DEFAULT_PRIORITY)
         return n
