@@ -672,7 +672,13 @@ def parse_term(text: str, file: str = "<text>") -> Term:
 _PLAIN_LITERAL = re.compile(rf"({PLAIN_NAME})(?:\(({PLAIN_NAME}(?:,{PLAIN_NAME})*)\))?")
 
 
-def _plain_literal(text: str, _match=_PLAIN_LITERAL.fullmatch, _special=KEYWORDS) -> Optional[Struct]:
+# Terms are immutable, so one atom object per name can be shared: the belief update then compares
+# a new perception's arguments with the believed ones by identity (what a warm cache gave for free).
+_ATOMS: dict = {}
+
+
+def _plain_literal(text: str, _match=_PLAIN_LITERAL.fullmatch, _special=KEYWORDS,
+                   _known=_ATOMS.get) -> Optional[Struct]:
     m = _match(text)
     if m is None:
         return None
@@ -682,12 +688,15 @@ def _plain_literal(text: str, _match=_PLAIN_LITERAL.fullmatch, _special=KEYWORDS
     names = args.split(",")
     if functor in _special or not _special.isdisjoint(names):
         return None
-    return Struct(functor, tuple([_atom(a) for a in names]))
-
-
-# Terms are immutable, so one atom object per name can be shared: the belief update then compares
-# a new perception's arguments with the believed ones by identity (what a warm cache gave for free).
-_ATOMS: dict = {}
+    # most percepts have one or two arguments (`line(center)`, `postPoint(post1,post2)`): built
+    # without a comprehension, whose frame costs more than the rest of the tuple
+    n = len(names)
+    if n == 1:
+        return Struct(functor, (_known(args) or _atom(args),))
+    if n == 2:
+        a, b = names
+        return Struct(functor, (_known(a) or _atom(a), _known(b) or _atom(b)))
+    return Struct(functor, tuple([_known(a) or _atom(a) for a in names]))
 
 
 def _atom(name: str) -> Struct:
