@@ -138,6 +138,21 @@ CASES = [
     ('^+!g <- x.\n', False),
     ('^!g.\n', True),
     ('+!g <- .add_plan({ ^!h[state(S)] <- a }).\n', True),
+    # plan labels: an atom (quoted, dotted, begin) with annotations, or annotations alone; in a
+    # namespace block the atom is the block's (m::l), never written with a namespace
+    ('@[atomic] +!g <- a.\n', True),
+    ('@[atomic, breakpoint] +!g <- a.\n', True),
+    ("@'Q' +!g <- a.\n", True),
+    ('@.l +!g <- a.\n', True),
+    ('@begin +!g <- a.\n', True),
+    ('{ begin namespace(m) } @l +!g <- a. { end }\n', True),
+    ('{ begin namespace(m, local) } @l[x] +!g <- a. { end }\n', True),
+    ('@l +!g <- .add_plan({ @[atomic] +!h <- a }).\n', True),
+    ('@m::l +!g <- a.\n', False),
+    ('@l(1) +!g <- a.\n', False),
+    ('@L +!g <- a.\n', False),
+    ('@~l +!g <- a.\n', False),
+    ('@ +!g <- a.\n', False),
 ]
 
 

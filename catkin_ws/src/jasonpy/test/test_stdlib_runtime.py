@@ -6,6 +6,7 @@ import pytest
 
 from jasonpy import Agent, ScriptedArchitecture
 from jasonpy.check_asl import main as check_asl
+from jasonpy.semantics.plan_library import label_key
 from jasonpy.stdlib import REGISTRY
 from jasonpy.stdlib.refused import REFUSED
 
@@ -191,5 +192,15 @@ def test_two_plans_with_one_label_are_refused_at_load_with_file_and_line(tmp_pat
     path = tmp_path / "prog.asl"
     path.write_text("@a +!g <- x.\n// another\n@a +!h <- y.\n")
     assert check_asl([str(path)]) == 1
-    assert capsys.readouterr().err.startswith(f"agent program error: {path}:3:1: there already is a plan "
+    # Jason's own message (PlanLibrary.add)
+    assert capsys.readouterr().err.startswith(f"agent program error: {path}:3:1: There already is a plan "
                                               "with label a")
+
+
+def test_one_label_in_two_namespaces_is_two_plans(tmp_path, capsys):
+    # a module's `@a` is m::a (Jason's plan_annotation): no clash with the default namespace's `@a`
+    path = tmp_path / "prog.asl"
+    path.write_text("@a +!g <- x.\n{ begin namespace(m) }\n@a +!g <- y.\n{ end }\n")
+    assert check_asl([str(path)]) == 0
+    ag = Agent.from_file(path)
+    assert sorted(label_key(p.label) for p in ag.pl if p.source == "self") == ["a", "m::a"]

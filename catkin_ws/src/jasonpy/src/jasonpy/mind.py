@@ -26,6 +26,7 @@ from __future__ import annotations
 from typing import Any, Dict, List, NamedTuple, Optional, Tuple
 
 from .semantics.circumstance import Intention
+from .semantics.plan_library import label_key
 from .semantics.unifier import capply
 from .syntax.plans import IF, FOR, WHILE, _PREFIX
 from .syntax.terms import Struct
@@ -118,7 +119,8 @@ class Renderer:
 
 
 def _label(plan) -> Optional[str]:
-    return plan.label.functor if plan is not None and plan.label is not None else None
+    # as the plan library names it: a module's label with its namespace (m::l)
+    return label_key(plan.label) if plan is not None and plan.label is not None else None
 
 
 def _step_text(step, unif: dict) -> Optional[str]:

@@ -1,10 +1,11 @@
 """Plan-library internal actions: .add_plan, .remove_plan, .relevant_plans, .plan_label."""
 from __future__ import annotations
 
+from ..semantics.plan_library import label_key
 from ..semantics.reasoning_cycle import IAError
 from ..semantics.unifier import unify
 from ..syntax.lexer import AslSyntaxError
-from ..syntax.parser import parse_plan
+from ..syntax.parser import parse_plan, parse_term
 from ..syntax.plans import Plan
 from ..syntax.terms import NIL, PlanTerm, Str, Struct, Var, list_items, make_list
 from . import internal_action
@@ -31,9 +32,20 @@ def add_plan(ag, args, u):
     for t in (items if items is not None else [args[0]]):
         try:
             ag.plan_added(ag.pl.add(_to_plan(t, src), end=end, src=Struct("source", (src,))))
-        except ValueError as e:
-            raise IAError(f".add_plan: {e}")
+        except ValueError as e:  # a label already there: Jason's message as it is
+            raise IAError(str(e))
     return True
+
+
+def _label_of(t) -> str:
+    """The label_key a .remove_plan argument names: a label, or a string "@l" as in Jason's book."""
+    if type(t) is Str:
+        text = t.val[1:] if t.val.startswith("@") else t.val
+        try:
+            t = parse_term(text)
+        except AslSyntaxError:
+            return text
+    return label_key(t)
 
 
 @internal_action(".remove_plan")
@@ -43,7 +55,7 @@ def remove_plan(ag, args, u):
     label = args[0].plan.label if isinstance(args[0], PlanTerm) and args[0].plan else args[0]
     items = list_items(label)
     for t in (items if items is not None else [label]):
-        name = t.val.lstrip("@") if type(t) is Str else (t.functor if type(t) is Struct else str(t))
+        name = _label_of(t)
         p = ag.pl.by_label.get(name)
         if p is None or src not in p.label.annots:
             continue
@@ -94,8 +106,7 @@ def plan_label(ag, args, u):
         return unify(label, args[0].plan.label, u)
     if type(label) is Var:
         return _every_plan(ag, args[0], label, u)
-    name = label.functor if type(label) is Struct else str(label)
-    p = ag.pl.by_label.get(name)
+    p = ag.pl.by_label.get(label_key(label) if type(label) is Struct else str(label))
     if p is None:
         return False
     return unify(args[0], PlanTerm(plan=p), u)

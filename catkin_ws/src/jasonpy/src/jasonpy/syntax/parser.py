@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import List, Optional, Tuple
 
 from .lexer import AslSyntaxError, Token, error_at, tokenize
-from .plans import (ACHIEVE, ACHIEVE_NF, ACTION, ADD_BEL, ADD_BEL_BEGIN, ADD_BEL_END, ADD_BEL_NF,
+from .plans import (AUTO_LABEL, ACHIEVE, ACHIEVE_NF, ACTION, ADD_BEL, ADD_BEL_BEGIN, ADD_BEL_END, ADD_BEL_NF,
                     BodyStep, CONSTRAINT, DEL_ADD_BEL, DEL_BEL, DEL_BEL_NF, FOR, IF, INTERNAL, Plan,
                     Program, Rule, TEST, Trigger, VAR_STEP, WHILE)
 from .terms import (AnnTail, AnnVar, Arith, Cons, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term, Var, merge_annots)
@@ -214,11 +214,7 @@ class Parser:
         label = None
         if self.is_op("@"):
             self.next()
-            outer, self.ns = self.ns, None
-            label = self.literal()
-            self.ns = outer
-            if type(label) is not Struct:
-                raise self.err(first, "a plan label must be a literal")
+            label = self.plan_label()
         trig = self.trigger()
         src_line = self.line_of(first) if label is not None else self.line_of(self.peek())
         ctx = None
@@ -232,6 +228,23 @@ class Parser:
                 raise self.err(arrow, "a plan body is expected after '<-'")
             body = tuple(self.body(terminators=(".", "}")))
         return Plan(label, trig, ctx, body, line=self.line_of(first), src_line=src_line, file=self.file)
+
+    def plan_label(self) -> Struct:
+        """After `@`: an atom in the block's namespace (Jason's plan_annotation: `new Pred(namespace,
+        name)`), with annotations or not; `@[atomic]` alone is a plan whose label is made when it
+        is added (AUTO_LABEL). Nothing else: `@ns::l`, `@l(1)` and `@L` are Jason syntax errors."""
+        t = self.peek()
+        if self.is_op("["):
+            name, ns = AUTO_LABEL, None
+        elif t.kind in ("atom", "ia"):
+            self.next()
+            name, ns = t.text, self.ns
+        else:
+            raise self.err(t, f"a plan label must be an atom, not {self.describe(t)}")
+        outer, self.ns = self.ns, None  # annotations are terms of the default namespace
+        annots = self.annotations() if self.is_op("[") else ()
+        self.ns = outer
+        return Struct(name, (), annots, False, ns)
 
     def trigger(self) -> Trigger:
         t = self.next()

@@ -15,6 +15,8 @@ _PREFIX = {ACTION: "", INTERNAL: "", ACHIEVE: "!", ACHIEVE_NF: "!!", TEST: "?", 
            DEL_ADD_BEL: "-+", CONSTRAINT: "", VAR_STEP: ""}
 
 ADD, DEL = "+", "-"
+# the label of `@[atomic] +!g`: the plan library names it (p__N) when it adds the plan
+AUTO_LABEL = ""
 ACHIEVE_T, TEST_T, BELIEF_T = "!", "?", ""
 
 
