@@ -96,3 +96,52 @@ def test_a_finding_in_an_included_file_names_that_file_and_line_and_its_suppress
     found = sorted((f.file, f.line, f.column, f.kind) for f in lint(main))
     lib = str(tmp_path / "lib.asl")
     assert found == sorted([(lib, 2, 5, "singleton"), (lib, 2, 15, "singleton"), (str(main), 4, 5, "singleton")])
+
+
+def test_namespaced_goals_are_named_with_their_namespace(tmp_path):
+    # written (m::g) or implied by a namespace block (a module's !nothere is m::nothere)
+    path = tmp_path / "prog.asl"
+    path.write_text("!m::start.\n+!go <- !m::nosuch.\n{ begin namespace(m) }\n+!run <- !nothere.\n{ end }\n")
+    found = [(f.line, f.column, f.kind, f.message) for f in lint(path)]
+    assert found == [
+        (1, 5, "no-plan", "initial goal !m::start has no relevant plan (+!m::start/0)"),
+        (2, 13, "no-plan", "goal !m::nosuch has no relevant plan (no +!m::nosuch/0)"),
+        (4, 11, "no-plan", "goal !m::nothere has no relevant plan (no +!m::nothere/0)")]
+
+
+def test_a_goal_with_plans_only_in_another_namespace_is_pointed_there(tmp_path):
+    [f] = lint(_write(tmp_path, "+!go <- !g.\n+!m::g <- act.\n"))
+    assert (f.kind, f.message) == ("no-plan", "goal !g has no relevant plan (no +!g/0) (did you mean 'm::g'?)")
+    # the namespace is not what makes two names close: m::nosuch is not "near" m::h
+    [f] = lint(_write(tmp_path, "+!go <- !m::nosuch.\n+!m::h <- act.\n"))
+    assert f.message == "goal !m::nosuch has no relevant plan (no +!m::nosuch/0)"
+
+
+def test_failure_plans_are_looked_for_in_the_goals_namespace(tmp_path):
+    # +!h(X) (default, no context) does not make m::h(X) safe, nor does -!h cover m::h
+    text = "!go.\n+!go <- !m::h(1).\n-!go <- recover.\n+!m::h(X) : X > 0 <- act(X).\n+!h(X) <- act(X).\n"
+    found = [(f.line, f.kind, f.message) for f in lint(_write(tmp_path, text))]
+    assert found == []  # covered through its poster's -!go
+    text = "+!go <- !m::h(1).\n+!m::h(X) : X > 0 <- act(X).\n+!h(X) <- act(X).\n-!h(_) <- recover.\n"
+    found = [(f.line, f.column, f.kind, f.message) for f in lint(_write(tmp_path, text))]
+    assert found == [(2, 6, "no-failure-plan", "goal !m::h/1 can fail (every plan for it has a context or a "
+                      "specific trigger) and no -!m::h/1 plan handles it, nor one for a goal that posts it: "
+                      "Jason drops the intention")]
+
+
+def test_an_action_in_a_namespace_is_not_the_manifests_action(tmp_path, capsys):
+    # Jason hands a module's action to the environment with its namespace: `m::move(ahead)`
+    manifest = tmp_path / "robot.manifest"
+    manifest.write_text("action(move([ahead, back]))[by(base)].\n")
+    path = _write(tmp_path, "!go.\n+!go <- m::move(ahead).\n+!go <- move(ahead).\n")
+    assert check_asl(["--lint", str(path), "--manifest", str(manifest)]) == 1
+    assert capsys.readouterr().err.splitlines()[1:] == [
+        f"{path}:2:12: unknown-action: action m::move(ahead) is not in the action manifest (did you mean 'move'?)",
+        f"{path}:3:3: unreachable-plan: this plan for +!go is never chosen: the plan at line 2 (+!go) has no "
+        f"context and is chosen first"]
+
+
+def _write(tmp_path, text):
+    path = tmp_path / "prog.asl"
+    path.write_text(text)
+    return path

@@ -90,8 +90,18 @@ def literals_read(f: Optional[Term]) -> Iterator[Struct]:
         yield f
 
 
+def _name(lit: Struct) -> str:
+    """The functor as the program means it: with its namespace (`m::g`, a module's `g` included),
+    so that m::g and g are told apart and named apart; a manifest's names are the default one's."""
+    return lit.functor if lit.ns is None else f"{lit.ns}::{lit.functor}"
+
+
 def _key(lit: Struct) -> Key:
-    return lit.functor, len(lit.args)
+    return _name(lit), len(lit.args)
+
+
+def _indicator(lit: Struct) -> str:
+    return f"{_name(lit)}/{len(lit.args)}"
 
 
 def _ground(t: Term) -> Term:
@@ -240,7 +250,7 @@ class Linter:
         for g in self.program.goals:
             if type(g) is Struct and not self._relevant("!", g):
                 line, col = self.loc.find(g.functor, 1, 10 ** 9)
-                self.report("no-plan", line, col, f"initial goal !{g} has no relevant plan (+!{g.functor}/{len(g.args)})")
+                self.report("no-plan", line, col, f"initial goal !{g} has no relevant plan (+!{_indicator(g)})")
         for p in self.plans:
             for s in steps(p.body):
                 lit = s.term
@@ -249,7 +259,7 @@ class Linter:
                 if s.kind in (ACHIEVE, ACHIEVE_NF) and not self._relevant("!", lit):
                     line, col, file = self.at(p, lit.functor, s.line)
                     self.report("no-plan", line, col, f"goal !{lit} has no relevant plan "
-                                f"(no +!{lit.functor}/{len(lit.args)}){self._hint('!', lit.functor)}", file=file)
+                                f"(no +!{_indicator(lit)}){self._hint('!', lit)}", file=file)
                 elif s.kind == TEST and not self._relevant("?", lit) and not self._answered(lit):
                     line, col, file = self.at(p, lit.functor, s.line)
                     self.report("no-plan", line, col, f"test goal ?{lit} has no relevant plan and no belief "
@@ -260,11 +270,18 @@ class Linter:
                 self.report("no-plan", e.line, 1, f"achieve message {e.indicator} (sent by {e.by}) has no "
                                                   f"relevant plan in {self.loc.file}", file=e.file)
 
-    def _hint(self, kind: str, name: str) -> str:
-        names = sorted({p.trigger.lit.functor for p in self.plans
-                        if p.trigger.kind == kind and type(p.trigger.lit) is Struct})
-        close = difflib.get_close_matches(name, names, n=1)
-        return f" (did you mean '{close[0]}'?)" if close else ""
+    def _hint(self, kind: str, lit: Struct) -> str:
+        """The nearest goal that has plans: the same name in another namespace first, else the
+        closest functor (compared without namespaces, which would make every m::x look alike)."""
+        names: Dict[str, Set[str]] = {}
+        for p in self.plans:
+            if p.trigger.kind == kind and type(p.trigger.lit) is Struct:
+                names.setdefault(p.trigger.lit.functor, set()).add(_name(p.trigger.lit))
+        elsewhere = sorted(names.get(lit.functor, set()) - {_name(lit)})
+        if elsewhere:
+            return f" (did you mean '{elsewhere[0]}'?)"
+        close = difflib.get_close_matches(lit.functor, sorted(names), n=1)
+        return f" (did you mean '{sorted(names[close[0]])[0]}'?)" if close else ""
 
     # unknown-action -----------------------------------------------------------------------------
     def check_actions(self) -> None:
@@ -277,13 +294,14 @@ class Linter:
                     continue      # `<- true` is Jason's empty body
                 lit = s.term
                 line, col, file = self.at(p, lit.functor, s.line)
-                entry = self.manifest.get("actions", lit.functor, len(lit.args))
+                # an action in a namespace (a module's) reaches the body with it: `m::drive(...)`
+                entry = self.manifest.get("actions", _name(lit), len(lit.args))
                 if entry is None:
                     accepted = ", ".join(sorted(e.indicator for es in known.values() for e in es))
-                    if lit.functor in known:
+                    if _name(lit) in known:
                         why = f"{lit.functor} takes {' or '.join(e.indicator for e in known[lit.functor])}"
                     else:
-                        close = difflib.get_close_matches(lit.functor, sorted(known), n=1)
+                        close = difflib.get_close_matches(_name(lit), sorted(known), n=1)
                         why = f"did you mean '{close[0]}'?" if close else f"accepted: {accepted}"
                     self.report("unknown-action", line, col, f"action {lit} is not in the action manifest ({why})", file=file)
                     continue
@@ -328,15 +346,15 @@ class Linter:
             entry = sources.get(key)
             if entry is not None:
                 self._check_values("unknown-percept", p, from_line, lit, entry, "no node perceives it")
-            elif lit.functor in percepts:
+            elif _name(lit) in percepts:
                 arities = " or ".join(e.indicator for e in percepts[lit.functor])
-                self.report("unknown-percept", line, col, f"{lit}: no node perceives {lit.functor}/{len(lit.args)} "
+                self.report("unknown-percept", line, col, f"{lit}: no node perceives {_indicator(lit)} "
                                                           f"(the percept is {arities})", file=file)
             elif decidable:
-                close = difflib.get_close_matches(lit.functor, sorted({k[0] for k in self.added | set(sources)}), n=1)
+                close = difflib.get_close_matches(_name(lit), sorted({k[0] for k in self.added | set(sources)}), n=1)
                 hint = f" (did you mean '{close[0]}'?)" if close else ""
                 self.report("never-added", line, col,
-                            f"belief {lit.functor}/{len(lit.args)} is read but never added: not by this "
+                            f"belief {_indicator(lit)} is read but never added: not by this "
                             f"program, not a percept, not a message{hint}", file=file)
 
     # no-failure-plan ----------------------------------------------------------------------------
@@ -376,7 +394,7 @@ class Linter:
                 continue
             if k in covered:
                 continue
-            line, col, file = self.at(first, k[0])
+            line, col, file = self.at(first, first.trigger.lit.functor)
             self.report("no-failure-plan", line, col,
                         f"goal !{k[0]}/{k[1]} can fail (every plan for it has a context or a specific "
                         f"trigger) and no -!{k[0]}/{k[1]} plan handles it, nor one for a goal that posts it: "
@@ -393,7 +411,7 @@ class Linter:
         for p in self.plans:
             t = p.trigger
             if type(t.lit) is Struct:
-                groups.setdefault((t.op, t.kind, t.lit.functor, len(t.lit.args)), []).append(p)
+                groups.setdefault((t.op, t.kind) + _key(t.lit), []).append(p)
         for plans in groups.values():
             ordered = self._selection_order(plans)
             for j, q in enumerate(ordered):
