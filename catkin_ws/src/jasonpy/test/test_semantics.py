@@ -369,3 +369,28 @@ def test_a_module_puts_its_literals_in_its_namespace_but_not_their_arguments():
     plan = prog.plans[0]
     assert str(plan.trigger.lit) == "m::g(X)"
     assert [str(s.term) for s in plan.body] == ["m::act(d)", "(Y=e)"]
+
+
+# -- the order of Jason's hash maps of namespaces and properties ----------------------------------
+
+def test_a_concurrent_hash_map_reverses_the_head_of_a_bin_it_splits():
+    from jasonpy.semantics.java_order import chm_order
+    # hashes are the keys (spread leaves small ones alone): 0, 16, 32, 48 share bin 0 of 16
+    keys = [0, 16, 32, 48] + [1, 2, 3, 4, 5, 6, 7, 8]
+    assert chm_order(keys[:11], hash_of=lambda k: k) == [0, 16, 32, 48, 1, 2, 3, 4, 5, 6, 7]
+    # the 12th key makes it 32 bins: the tail 48 goes up whole, 0 and 16 are pushed in front of
+    # their halves one by one (ConcurrentHashMap.transfer), so 32 now comes before 0
+    assert chm_order(keys, hash_of=lambda k: k) == [32, 0, 1, 2, 3, 4, 5, 6, 7, 8, 16, 48]
+
+
+def test_a_hash_map_keeps_insertion_order_within_a_bin_and_resizes_past_three_quarters():
+    from jasonpy.semantics.java_order import hashmap_order
+    keys = [0, 16, 32, 48] + [1, 2, 3, 4, 5, 6, 7, 8]
+    assert hashmap_order(keys, hash_of=lambda k: k) == [0, 16, 32, 48, 1, 2, 3, 4, 5, 6, 7, 8]  # 12: 16 bins
+    assert hashmap_order(keys + [9], hash_of=lambda k: k) == [0, 32, 1, 2, 3, 4, 5, 6, 7, 8, 9, 16, 48]
+
+
+def test_kqml_is_made_after_the_programs_namespaces():
+    # Jason's loadInitialAS adds the program's beliefs (last first), then the kqml rules
+    ag = Agent.from_text("a::b(1).\nc::d(2).\n")
+    assert [str(ns) if ns is not None else None for ns in ag.bb.namespaces] == [None, "c", "a", "kqml"]

@@ -29,9 +29,10 @@ class BeliefBase:
         self.entries: Dict[tuple, _Entry] = {}
         self.percepts: Dict[tuple, Struct] = {}   # key -> belief currently carrying source(percept)
         self.size = 0
-        # Jason's BB keeps a map per namespace, made by the first belief in it and never removed;
-        # `kqml` is there from the start (Jason's kqmlPlans.asl has rules in it)
-        self.namespaces: List[Optional[Struct]] = [None, Struct("kqml")]
+        # Jason's BB keeps a map per namespace, made by the first belief in it and never removed, in
+        # the order made (java_order.namespace_order iterates them as Jason's map does); `kqml`
+        # comes with the KQML rules, after a program's initial beliefs (Agent.load)
+        self.namespaces: List[Optional[Struct]] = [None]
         self.ns_props: Dict = {}  # namespace -> {key atom: value} (.namespace_set_prop)
 
     def candidates(self, lit: Struct) -> List:
@@ -59,6 +60,10 @@ class BeliefBase:
         for pi, e in self.entries.items():
             by_ns.setdefault(pi[3] if len(pi) > 3 else None, []).extend(e.items)
         return [b for ns in namespace_order(self.namespaces) for b in by_ns.get(ns, ())]
+
+    def register(self, ns) -> None:
+        """A namespace made without a belief (Jason's kqmlPlans.asl rules, which jasonpy runs in Python)."""
+        self._register(ns)
 
     def _register(self, ns) -> None:
         if ns not in self.namespaces:

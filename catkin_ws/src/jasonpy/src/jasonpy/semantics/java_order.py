@@ -8,7 +8,7 @@ it. The hash is Jason's Literal.hashCode: annotations play no part.
 from __future__ import annotations
 
 import math
-from typing import Dict
+from typing import Dict, List
 
 from ..syntax.terms import Cons, NIL, Num, Str, Struct, Term, Var
 
@@ -83,15 +83,74 @@ def bucket(lit: Struct, cap: int) -> int:
     return h & (cap - 1)
 
 
-def namespace_order(namespaces) -> list:
-    """The namespaces (None: the default one) in the order Jason's ConcurrentHashMap of them
-    iterates (DefaultBeliefBase.nameSpaces): by bucket of the atom's hash, insertion order within
-    one; the table starts at 16 and doubles when it reaches 3/4 full."""
-    cap = 16
-    while len(namespaces) >= cap * 3 // 4:
-        cap *= 2
+def _spread(h: int) -> int:
+    """HashMap.hash / ConcurrentHashMap.spread: the high half folded into the low one."""
+    return (h ^ (h >> 16)) & 0x7FFFFFFF
 
-    def slot(ns) -> int:
-        h = _DEFAULT_NS if ns is None else term_hash(ns)
-        return ((h ^ (h >> 16)) & 0x7FFFFFFF) & (cap - 1)
-    return sorted(namespaces, key=slot)
+
+def _ns_hash(ns) -> int:
+    # an Atom's hashCode: its functor's plus its namespace's (always the default one here)
+    return _DEFAULT_NS if ns is None else term_hash(ns)
+
+
+def chm_order(keys, hash_of=_ns_hash) -> list:
+    """The order a java.util.concurrent.ConcurrentHashMap iterates keys inserted in this order (none
+    removed): bin by bin, each bin's list appended to. It starts with 16 bins and doubles when it
+    holds 3/4 of them; its transfer keeps the tail of a bin that goes one way (lastRun) and puts the
+    nodes before it in front of that tail in reverse order: not the insertion order any more.
+    (A bin of 8 keys would make Java resize early or build a tree: not modelled.)"""
+    n = 16
+    table: List[list] = [[] for _ in range(n)]
+    for size, k in enumerate(keys, 1):
+        h = _spread(hash_of(k))
+        table[h & (n - 1)].append((h, k))
+        while size >= n - (n >> 2):  # addCount: s >= sizeCtl
+            table = _transfer(table)
+            n = len(table)
+    return [k for b in table for _, k in b]
+
+
+def _transfer(table: List[list]) -> List[list]:
+    """ConcurrentHashMap.transfer of every bin into a table twice as large."""
+    n = len(table)
+    out: List[list] = [[] for _ in range(2 * n)]
+    for i, nodes in enumerate(table):
+        if not nodes:
+            continue
+        run_bit, last_run = nodes[0][0] & n, 0
+        for j in range(1, len(nodes)):
+            b = nodes[j][0] & n
+            if b != run_bit:
+                run_bit, last_run = b, j
+        lo, hi = ([], nodes[last_run:]) if run_bit else (nodes[last_run:], [])
+        for node in nodes[:last_run]:   # each one pushed in front: these come out reversed
+            if node[0] & n:
+                hi = [node] + hi
+            else:
+                lo = [node] + lo
+        out[i], out[i + n] = lo, hi
+    return out
+
+
+def hashmap_order(keys, hash_of=_ns_hash) -> list:
+    """The order a java.util.HashMap iterates keys inserted in this order (none removed): by bin at
+    its final size (16, doubled when it holds more than 3/4), insertion order within a bin (its
+    resize keeps that order)."""
+    keys = list(keys)
+    cap = capacity(len(keys))
+    return sorted(keys, key=lambda k: _spread(hash_of(k)) & (cap - 1))
+
+
+_ns_orders: Dict[tuple, list] = {}
+
+
+def namespace_order(namespaces) -> list:
+    """The namespaces (None: the default one), given in the order the belief base made them, in the
+    order Jason's ConcurrentHashMap of them iterates (DefaultBeliefBase.nameSpaces)."""
+    key = tuple(namespaces)
+    out = _ns_orders.get(key)
+    if out is None:
+        out = chm_order(key)
+        if len(_ns_orders) < 1000:
+            _ns_orders[key] = out
+    return list(out)

@@ -28,6 +28,7 @@ log = logging.getLogger("jasonpy")
 
 _KQML_FILE = Path(__file__).resolve().parent.parent / "stdlib" / "kqml_plans.asl"
 _kqml_program: Optional[Program] = None
+_KQML_NS = Struct("kqml")
 
 
 class IAError(Exception):
@@ -123,6 +124,7 @@ class Agent:
             else:
                 lit = b if b.has_source() else b.add_annots([SOURCE_SELF])
                 self.add_bel(lit)
+        self.bb.register(_KQML_NS)  # Jason's loadInitialAS: the kqml rules after the program's beliefs
         for g in program.goals:
             lit = g if g.has_source() else g.add_annots([SOURCE_SELF])
             self.C.add_event(Event(Trigger("+", "!", lit)))

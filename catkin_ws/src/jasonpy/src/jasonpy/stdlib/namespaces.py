@@ -2,7 +2,7 @@
 base's namespaces and their properties, in the order Jason's hash maps iterate them."""
 from __future__ import annotations
 
-from ..semantics.java_order import namespace_order
+from ..semantics.java_order import hashmap_order, namespace_order
 from ..semantics.reasoning_cycle import IAError
 from ..semantics.unifier import each_unifier, unify
 from ..syntax.parser import LOCAL_PREFIX
@@ -53,8 +53,8 @@ def namespace_get_prop(ag, args, u):
 
 
 def _props(u, args, props):
-    # a java.util.HashMap's keys iterate in the same bucket order as the namespaces' map
-    for key in namespace_order(list(props)):
+    # Jason keeps them in a java.util.HashMap (dicts keep insertion order, as it wants)
+    for key in hashmap_order(props):
         u2 = dict(u)
         if unify(args[1], key, u2):
             if len(args) == 3:
