@@ -294,7 +294,8 @@ class Agent:
                 if ev is None:
                     return
             C.SE = ev
-            self._note("selEv", ev)
+            if self.listeners or self.settings.verbose:
+                self._note("selEv", ev)
             opt, kind = self.find_option(ev)
             if opt is not None:
                 self.add_im(ev, opt)
@@ -395,7 +396,8 @@ class Agent:
             si = self.select_intention(C.I)
         C.SI = si
         if si is not None:
-            self._note("selInt", si)
+            if self.listeners or self.settings.verbose:
+                self._note("selInt", si)
             if self.exec_int(si):
                 self.clr_int(si)
         C.SI = None
@@ -464,7 +466,8 @@ class Agent:
         focus, or when the belief base did not change (no event), it goes on at once.
         """
         if lit is not None:
-            self._note("belief", sign + str(lit))
+            if self.listeners or self.settings.verbose:  # the text only for someone to read it
+                self._note("belief", sign + str(lit))
             self.C.add_event(Event(Trigger(sign, "", lit), i if same_focus else None))
             if same_focus:
                 return

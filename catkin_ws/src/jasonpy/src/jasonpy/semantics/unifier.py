@@ -304,15 +304,20 @@ def capply(t: Term, u: Unifier) -> Term:
         elif not t.args and not t.annots:
             return t
         args = tuple([capply(a, u) for a in t.args]) if t.args else ()
-        f = ARITH_FUNCS.get((t.functor, len(args))) if args else None
+        # a function's name has a dot in it (Jason's parser looks for one only then): the common
+        # literal costs no lookup
+        f = ARITH_FUNCS.get((t.functor, len(args))) if args and "." in t.functor else None
         if f is not None:
             if getattr(f, "over_beliefs", False):  # `.count(b(_))`: a query, ground or not
                 return evaluate_func(t.functor, f, (current_agent[0],) + args)
             if all(x.is_ground() for x in args):
                 return evaluate_func(t.functor, f, args)
         annots = t.annots
-        if annots and not all(a.is_ground() for a in annots):
-            annots = capply_annots(annots, u)
+        if annots:
+            for a in annots:  # a loop, not all(genexpr): most annotations are ground sources
+                if not a.is_ground():
+                    annots = capply_annots(annots, u)
+                    break
         return Struct(t.functor, args, annots, t.neg, ns)
     if tt is Cons:
         items = []
