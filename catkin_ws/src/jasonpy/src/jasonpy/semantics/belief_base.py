@@ -5,7 +5,7 @@ from typing import Dict, Iterator, List, Optional
 
 from ..syntax.plans import Rule
 from ..syntax.terms import SOURCE_PERCEPT, Struct, Var
-from .java_order import namespace_order
+from .java_order import chm_order, namespace_order, predicate_hash
 
 
 class _Entry:
@@ -55,11 +55,17 @@ class BeliefBase:
         return out
 
     def every_belief(self) -> List:
-        """Beliefs and rules of every namespace, namespace by namespace in Jason's order."""
+        """Beliefs and rules of every namespace, namespace by namespace in Jason's order, and within
+        one by predicate in the order of its ConcurrentHashMap of them (exact while none of its
+        predicates has been emptied and made again: the simulation knows only the live ones)."""
         by_ns: Dict = {}
-        for pi, e in self.entries.items():
-            by_ns.setdefault(pi[3] if len(pi) > 3 else None, []).extend(e.items)
-        return [b for ns in namespace_order(self.namespaces) for b in by_ns.get(ns, ())]
+        for pi in self.entries:
+            by_ns.setdefault(pi[3] if len(pi) > 3 else None, []).append(pi)
+        out: List = []
+        for ns in namespace_order(self.namespaces):
+            for pi in chm_order(by_ns.get(ns, ()), hash_of=lambda pi: predicate_hash(pi[0], pi[1], pi[2], ns)):
+                out.extend(self.entries[pi].items)
+        return out
 
     def register(self, ns) -> None:
         """A namespace made without a belief (Jason's kqmlPlans.asl rules, which jasonpy runs in Python)."""

@@ -141,6 +141,12 @@ def hashmap_order(keys, hash_of=_ns_hash) -> list:
     return sorted(keys, key=lambda k: _spread(hash_of(k)) & (cap - 1))
 
 
+def predicate_hash(functor: str, arity: int, neg: bool, ns) -> int:
+    """Jason's PredicateIndicator.hashCode (`~` in the functor of a strongly negated literal)."""
+    t = (31 * arity * _ns_hash(ns)) & _M
+    return (31 * t + string_hash("~" + functor if neg else functor)) & _M
+
+
 _ns_orders: Dict[tuple, list] = {}
 
 
