@@ -12,4 +12,5 @@
   .relevant_plans({+!a}, _, A); .relevant_plans({+!b}, _, B); .relevant_plans({+!c}, _, C);
   .relevant_plans({+!m::d}, _, D); .relevant_plans({+!m::e}, _, E); .relevant_plans({+!f}, _, F);
   report(labels(A, B, C, D, E, F));
-  .add_plan("@[atomic] +!h <- report(h)."); .relevant_plans({+!h}, _, H); report(added(H)); !h.
+  .add_plan("@[atomic] +!h <- report(h)."); .relevant_plans({+!h}, _, H); report(added(H)); !h;
+  .add_plan({@[atomic] +!k <- report(k)}); .relevant_plans({+!k}, _, K); report(term(K)); !k.
