@@ -5,7 +5,7 @@ from typing import Dict, Iterator, List, Optional
 
 from ..syntax.plans import Rule
 from ..syntax.terms import SOURCE_PERCEPT, Struct, Var
-from .java_order import namespace_order
+from .java_order import chm_order, namespace_order, predicate_hash
 
 
 class _Entry:
@@ -29,9 +29,10 @@ class BeliefBase:
         self.entries: Dict[tuple, _Entry] = {}
         self.percepts: Dict[tuple, Struct] = {}   # key -> belief currently carrying source(percept)
         self.size = 0
-        # Jason's BB keeps a map per namespace, made by the first belief in it and never removed;
-        # `kqml` is there from the start (Jason's kqmlPlans.asl has rules in it)
-        self.namespaces: List[Optional[Struct]] = [None, Struct("kqml")]
+        # Jason's BB keeps a map per namespace, made by the first belief in it and never removed, in
+        # the order made (java_order.namespace_order iterates them as Jason's map does); `kqml`
+        # comes with the KQML rules, after a program's initial beliefs (Agent.load)
+        self.namespaces: List[Optional[Struct]] = [None]
         self.ns_props: Dict = {}  # namespace -> {key atom: value} (.namespace_set_prop)
 
     def candidates(self, lit: Struct) -> List:
@@ -54,11 +55,21 @@ class BeliefBase:
         return out
 
     def every_belief(self) -> List:
-        """Beliefs and rules of every namespace, namespace by namespace in Jason's order."""
+        """Beliefs and rules of every namespace, namespace by namespace in Jason's order, and within
+        one by predicate in the order of its ConcurrentHashMap of them (exact while none of its
+        predicates has been emptied and made again: the simulation knows only the live ones)."""
         by_ns: Dict = {}
-        for pi, e in self.entries.items():
-            by_ns.setdefault(pi[3] if len(pi) > 3 else None, []).extend(e.items)
-        return [b for ns in namespace_order(self.namespaces) for b in by_ns.get(ns, ())]
+        for pi in self.entries:
+            by_ns.setdefault(pi[3] if len(pi) > 3 else None, []).append(pi)
+        out: List = []
+        for ns in namespace_order(self.namespaces):
+            for pi in chm_order(by_ns.get(ns, ()), hash_of=lambda pi: predicate_hash(pi[0], pi[1], pi[2], ns)):
+                out.extend(self.entries[pi].items)
+        return out
+
+    def register(self, ns) -> None:
+        """A namespace made without a belief (Jason's kqmlPlans.asl rules, which jasonpy runs in Python)."""
+        self._register(ns)
 
     def _register(self, ns) -> None:
         if ns not in self.namespaces:

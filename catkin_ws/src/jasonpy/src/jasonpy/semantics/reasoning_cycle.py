@@ -28,6 +28,7 @@ log = logging.getLogger("jasonpy")
 
 _KQML_FILE = Path(__file__).resolve().parent.parent / "stdlib" / "kqml_plans.asl"
 _kqml_program: Optional[Program] = None
+_KQML_NS = Struct("kqml")
 
 
 class IAError(Exception):
@@ -123,6 +124,7 @@ class Agent:
             else:
                 lit = b if b.has_source() else b.add_annots([SOURCE_SELF])
                 self.add_bel(lit)
+        self.bb.register(_KQML_NS)  # Jason's loadInitialAS: the kqml rules after the program's beliefs
         for g in program.goals:
             lit = g if g.has_source() else g.add_annots([SOURCE_SELF])
             self.C.add_event(Event(Trigger("+", "!", lit)))
@@ -292,7 +294,8 @@ class Agent:
                 if ev is None:
                     return
             C.SE = ev
-            self._note("selEv", ev)
+            if self.listeners or self.settings.verbose:
+                self._note("selEv", ev)
             opt, kind = self.find_option(ev)
             if opt is not None:
                 self.add_im(ev, opt)
@@ -393,7 +396,8 @@ class Agent:
             si = self.select_intention(C.I)
         C.SI = si
         if si is not None:
-            self._note("selInt", si)
+            if self.listeners or self.settings.verbose:
+                self._note("selInt", si)
             if self.exec_int(si):
                 self.clr_int(si)
         C.SI = None
@@ -462,7 +466,8 @@ class Agent:
         focus, or when the belief base did not change (no event), it goes on at once.
         """
         if lit is not None:
-            self._note("belief", sign + str(lit))
+            if self.listeners or self.settings.verbose:  # the text only for someone to read it
+                self._note("belief", sign + str(lit))
             self.C.add_event(Event(Trigger(sign, "", lit), i if same_focus else None))
             if same_focus:
                 return

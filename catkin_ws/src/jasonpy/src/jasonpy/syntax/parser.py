@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import List, Optional, Tuple
 
 from .lexer import AslSyntaxError, Token, error_at, tokenize
-from .plans import (ACHIEVE, ACHIEVE_NF, ACTION, ADD_BEL, ADD_BEL_BEGIN, ADD_BEL_END, ADD_BEL_NF,
+from .plans import (AUTO_LABEL, ACHIEVE, ACHIEVE_NF, ACTION, ADD_BEL, ADD_BEL_BEGIN, ADD_BEL_END, ADD_BEL_NF,
                     BodyStep, CONSTRAINT, DEL_ADD_BEL, DEL_BEL, DEL_BEL_NF, FOR, IF, INTERNAL, Plan,
                     Program, Rule, TEST, Trigger, VAR_STEP, WHILE)
 from .terms import (AnnTail, AnnVar, Arith, Cons, Log, NIL, Num, PlanTerm, Rel, Str, Struct, Term, Var, merge_annots)
@@ -214,11 +214,7 @@ class Parser:
         label = None
         if self.is_op("@"):
             self.next()
-            outer, self.ns = self.ns, None
-            label = self.literal()
-            self.ns = outer
-            if type(label) is not Struct:
-                raise self.err(first, "a plan label must be a literal")
+            label = self.plan_label()
         trig = self.trigger()
         src_line = self.line_of(first) if label is not None else self.line_of(self.peek())
         ctx = None
@@ -232,6 +228,23 @@ class Parser:
                 raise self.err(arrow, "a plan body is expected after '<-'")
             body = tuple(self.body(terminators=(".", "}")))
         return Plan(label, trig, ctx, body, line=self.line_of(first), src_line=src_line, file=self.file)
+
+    def plan_label(self) -> Struct:
+        """After `@`: an atom in the block's namespace (Jason's plan_annotation: `new Pred(namespace,
+        name)`), with annotations or not; `@[atomic]` alone is a plan whose label is made when it
+        is added (AUTO_LABEL). Nothing else: `@ns::l`, `@l(1)` and `@L` are Jason syntax errors."""
+        t = self.peek()
+        if self.is_op("["):
+            name, ns = AUTO_LABEL, None
+        elif t.kind in ("atom", "ia"):
+            self.next()
+            name, ns = t.text, self.ns
+        else:
+            raise self.err(t, f"a plan label must be an atom, not {self.describe(t)}")
+        outer, self.ns = self.ns, None  # annotations are terms of the default namespace
+        annots = self.annotations() if self.is_op("[") else ()
+        self.ns = outer
+        return Struct(name, (), annots, False, ns)
 
     def trigger(self) -> Trigger:
         t = self.next()
@@ -672,7 +685,13 @@ def parse_term(text: str, file: str = "<text>") -> Term:
 _PLAIN_LITERAL = re.compile(rf"({PLAIN_NAME})(?:\(({PLAIN_NAME}(?:,{PLAIN_NAME})*)\))?")
 
 
-def _plain_literal(text: str, _match=_PLAIN_LITERAL.fullmatch, _special=KEYWORDS) -> Optional[Struct]:
+# Terms are immutable, so one atom object per name can be shared: the belief update then compares
+# a new perception's arguments with the believed ones by identity (what a warm cache gave for free).
+_ATOMS: dict = {}
+
+
+def _plain_literal(text: str, _match=_PLAIN_LITERAL.fullmatch, _special=KEYWORDS,
+                   _known=_ATOMS.get) -> Optional[Struct]:
     m = _match(text)
     if m is None:
         return None
@@ -682,12 +701,15 @@ def _plain_literal(text: str, _match=_PLAIN_LITERAL.fullmatch, _special=KEYWORDS
     names = args.split(",")
     if functor in _special or not _special.isdisjoint(names):
         return None
-    return Struct(functor, tuple([_atom(a) for a in names]))
-
-
-# Terms are immutable, so one atom object per name can be shared: the belief update then compares
-# a new perception's arguments with the believed ones by identity (what a warm cache gave for free).
-_ATOMS: dict = {}
+    # most percepts have one or two arguments (`line(center)`, `postPoint(post1,post2)`): built
+    # without a comprehension, whose frame costs more than the rest of the tuple
+    n = len(names)
+    if n == 1:
+        return Struct(functor, (_known(args) or _atom(args),))
+    if n == 2:
+        a, b = names
+        return Struct(functor, (_known(a) or _atom(a), _known(b) or _atom(b)))
+    return Struct(functor, tuple([_known(a) or _atom(a) for a in names]))
 
 
 def _atom(name: str) -> Struct:
