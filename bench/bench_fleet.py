@@ -81,7 +81,7 @@ def main(argv=None) -> int:
     detected = sum(r.traffic.deadlocks for r in runs if r.traffic is not None)
     broken = sum(r.deadlocks_broken for r in runs)
     card.info("fleet_deadlocks_detected", f"{detected}", "wait-for cycles the traffic manager saw, both policies")
-    card.info("fleet_deadlocks_broken", f"{broken}", "by a reroute or a back-off")
+    card.info("fleet_deadlocks_broken", f"{broken}", "by a reroute, a back-off or a robot giving up the tape behind it")
     left = sum(r.deadlocks_left for r in runs)
     card.at_most("fleet_deadlocks_unbroken", left, 0, fmt="{:d}", target_fmt="{:d}",
                  detail="wait-for cycles still standing at the end of a run")

@@ -5,7 +5,7 @@ import pytest
 
 from mailbot_perception.maps import parse_map
 from mailbot_perception.navigation import plan_route
-from mailbot_service.traffic import TrafficError, TrafficManager, edge_resource, post_resource
+from mailbot_service.traffic import TrafficError, TrafficManager, edge_resource, overshoot, post_resource
 
 
 def square():
@@ -37,11 +37,11 @@ def test_a_free_edge_is_granted_and_held_with_both_posts(analogue):
 
 def test_arriving_releases_the_post_and_edge_behind(analogue):
     tm = TrafficManager(analogue)
-    tm.reserve("r1", "post1", "post2")
-    tm.reserve("r1", "post2", "post3")
-    assert tm.holding("r1") == {post_resource("post2"), edge_resource("post2", "post3"), post_resource("post3")}
-    assert tm.reserve("r1", "post3").granted
-    assert tm.holding("r1") == {post_resource("post3")}
+    tm.reserve("r1", "post4", "post3")
+    tm.reserve("r1", "post3", "post5")             # straight on: nothing to keep behind
+    assert tm.holding("r1") == {post_resource("post3"), edge_resource("post3", "post5"), post_resource("post5")}
+    assert tm.reserve("r1", "post5").granted
+    assert tm.holding("r1") == {post_resource("post5")}
 
 
 def test_a_held_post_makes_the_other_wait_and_is_granted_once_released(analogue):
@@ -51,7 +51,9 @@ def test_a_held_post_makes_the_other_wait_and_is_granted_once_released(analogue)
     assert not answer.granted
     assert "post2 is held by r1" in answer.reason
     assert tm.waits_for("r2") == {"r1"}
-    tm.reserve("r1", "post3", "post4", "post4")        # r1 is at post3: post2 and the edge behind are free
+    tm.reserve("r1", "post3", "post4", "post4")        # r1 at post3 turns: it keeps post2 until post4
+    assert tm.waits_for("r2") == {"r1"}
+    tm.reserve("r1", "post4", "", "post4")             # now post2 and the edge behind are free
     assert tm.holding("r2") >= {edge_resource("post1", "post2"), post_resource("post2")}
     assert tm.reserve("r2", "post1", "post2", "post3").granted
     assert tm.counts.waits == 1 and tm.counts.deadlocks == 0
@@ -112,7 +114,9 @@ def test_a_deadlock_on_a_ring_is_broken_by_a_route_the_other_way_round():
     answer = tm.reserve("r1", "a", "b", "c")
     assert answer.granted and answer.next == "d" and answer.route == ("a", "d", "c")
     assert tm.counts.reroutes == 1 and tm.counts.deadlocks == 1
-    tm.reserve("r1", "d", "c", "c")                                # r1 took the other way: a is free
+    tm.reserve("r1", "d", "c", "c")                                # r1 took the other way, turning at d
+    assert not tm.reserve("r2", "b", "a", "d").granted             # so it keeps a until it is at c
+    tm.reserve("r1", "c", "", "c")
     assert tm.reserve("r2", "b", "a", "d").granted
 
 
@@ -296,7 +300,8 @@ def test_no_way_round_starts_with_a_u_turn_no_turn_can_make(loop):
         assert answer.granted and answer.route[:2] == ("j", "n"), answer
     else:
         assert not answer.granted and "a" not in answer.route, answer
-    assert ("post", "a") not in tm.holding("r1")
+    # a stays r1's only while it turns left to n (overshooting, it would be back on a's tape)
+    assert (("post", "a") in tm.holding("r1")) == loop
 
 
 def test_a_u_turn_one_turn_makes_is_still_a_way_round(tunnels, analogue):
@@ -310,3 +315,67 @@ def test_a_u_turn_one_turn_makes_is_still_a_way_round(tunnels, analogue):
     assert tm.reserve("r1", "post2", "post3", "post5").granted
     tm.reserve("r1", "post3", "", "post5")
     assert tm._no_way_back("r1", "post3") == {"post2"}
+
+
+def test_a_turn_overshoots_onto_the_tape_it_came_by_on_the_grid_and_a_straight_move_onto_none(tunnels):
+    # the fleet bench's two overshoots: turn(right) at t24 (from t23, for t14) and at t14 (from t24,
+    # for t13) each left back on the tape they came by
+    assert overshoot(tunnels, "t23", "t24", "t14") == "t23"
+    assert overshoot(tunnels, "t24", "t14", "t13") == "t24"
+    assert overshoot(tunnels, "t02", "t12", "t13") == "t02"     # the T at t12, from its stem
+    assert overshoot(tunnels, "t23", "t24", "t25") is None      # straight on
+    assert overshoot(tunnels, "t22", "t12", "t02") is None
+
+
+def test_a_robot_turning_at_a_post_keeps_the_tape_behind_until_it_reports_the_next_post(tunnels):
+    # fleet bench seed 0: mailbot1 waited at t14 to turn for t13, mailbot2 was let onto t24 behind it,
+    # and mailbot1's turn(right) swept past t13's tape and drove back into it
+    tm = TrafficManager(tunnels)
+    assert tm.reserve("r3", "t12", "t13", "t03").granted        # on its way through t13
+    assert tm.reserve("r1", "t24", "t14", "t00").granted
+    assert not tm.reserve("r1", "t14", "t13", "t00").granted    # waits to turn at t14
+    assert {post_resource("t24"), edge_resource("t14", "t24")} <= tm.holding("r1")
+    answer = tm.reserve("r2", "t23", "t24", "t12")
+    assert not answer.granted and "t24 is held by r1" in answer.reason
+    tm.reserve("r3", "t13", "t03", "t03")
+    tm.reserve("r3", "t03", "", "t03")                          # r3 is off t13: r1 turns, still keeping t24
+    assert tm.grant["r1"] == ("t14", "t13") and not tm.reserve("r2", "t23", "t24", "t12").granted
+    tm.reserve("r1", "t13", "", "t00")                          # r1 on t13: t24 is r2's
+    assert post_resource("t24") in tm.holding("r2")
+    assert tm.counts.strays == 0
+
+
+def test_a_robot_reporting_a_post_it_was_not_granted_is_counted_as_a_stray(tunnels):
+    tm = TrafficManager(tunnels)
+    assert tm.reserve("r1", "t14", "t13", "t00").granted
+    tm.reserve("r1", "t24", "", "t00")                          # its turn took it to t24 instead
+    assert tm.counts.strays == 1 and tm.holding("r1") == {post_resource("t24")}
+
+
+def test_two_robots_each_keeping_the_tape_the_other_needs_give_it_up_not_back_off_for_ever(tunnels):
+    tm = TrafficManager(tunnels)
+    assert tm.reserve("r4", "t03", "t02", "t32").granted
+    assert tm.reserve("r1", "t12", "t13", "t04").granted
+    assert not tm.reserve("r4", "t02", "t12", "t32").granted    # turning at t02: keeps t03
+    answer = tm.reserve("r1", "t13", "t03", "t04")              # turning at t13 keeps t12: a cycle
+    assert answer.granted and answer.next == "t03" and not answer.rerouted, answer
+    assert tm.counts.yields == 1 and tm.counts.deadlocks == 1 and tm.counts.backoffs == 0
+    assert tm.waits_for("r4") == {"r1"}                         # r4 waits for t03 again before it turns
+
+
+def test_a_robot_waiting_for_a_gridlocked_cycle_steps_aside_to_make_room(tunnels):
+    # round the T at t12: r2 on it and r5 on t22 want each other's post; neither can U-turn there
+    # (both turns meet another tape first) and t02 (r3) and t32 (r0) are taken
+    tm = TrafficManager(tunnels)
+    tm.reserve("r0", "t32")
+    tm.reserve("r3", "t02")
+    assert tm.reserve("r2", "t13", "t12", "t21").granted
+    assert tm.reserve("r5", "t21", "t22", "t13").granted
+    assert not tm.reserve("r2", "t12", "t22", "t21").granted
+    assert not tm.reserve("r5", "t22", "t12", "t13").granted
+    assert not tm.reserve("r2", "t12", "t22", "t21").granted and tm.counts.unbroken == 2
+    answer = tm.reserve("r3", "t02", "t12", "t22")              # waits for r2, in that cycle: steps aside
+    assert answer.granted and answer.route == ("t02", "t03"), answer
+    tm.reserve("r3", "t03", "", "t22")
+    answer = tm.reserve("r2", "t12", "t22", "t21")
+    assert answer.granted and answer.route == ("t12", "t02"), answer

@@ -78,6 +78,8 @@ def test_a_rerouted_robot_follows_the_way_round_to_its_destination():
     assert direction(r2, "b") == "direction(e,wait)"           # r1 has not left a yet
     assert direction(r1, "e", "a").startswith("direction(c,")
     assert r1.nav.detour == ("a", "e", "d", "c")               # still on it at e: not re-planned
+    assert direction(r2, "b") == "direction(e,wait)"           # r1 turns at e: it keeps a until d
+    direction(r1, "d", "e")
     assert direction(r2, "b") == "direction(e,forward)"
 
 

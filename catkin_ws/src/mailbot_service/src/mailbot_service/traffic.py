@@ -11,6 +11,13 @@ closes the cycle is moved out of it, by a route to its destination that avoids t
 (the navigator's own A*, `plan_route(avoid=...)`), or else by backing off to a free neighbouring
 post. When it can do neither, it waits and another robot of the cycle is moved when it asks again.
 
+A robot that turns at a post may sweep past the tape it was told to take and leave on the next one
+(fleet bench: told turn(right) at t24 and at t14, a robot left back on the tape it came by, into the
+robot following it). On a grid that next tape (`overshoot`) is the one it came by for every quarter
+turn, so a robot whose turn overshoots onto it keeps that tape and the post behind, which it held
+on the way, until it reports its next post: the robot behind waits one post further back. A robot
+that still reports a post it was not granted is counted (`strays`).
+
 A robot parked on a post (it delivered there, or stands on its dock) asks for nothing, so it is in no
 cycle, yet it may stay for good. A robot waiting for that post is sent round it when it can be;
 when it cannot (the post leads to a dead end, as a mailroom off a corridor), the manager asks the
@@ -22,12 +29,14 @@ Nothing here knows ROS: the `traffic_manager` node is a shell around `TrafficMan
 from __future__ import annotations
 
 import heapq
+import math
 from collections import defaultdict
 from dataclasses import dataclass, field
 from typing import Dict, FrozenSet, List, Optional, Set, Tuple
 
-from mailbot_perception.maps import Map
-from mailbot_perception.navigation import UnknownPost, plan_route, turn_that_reaches
+from mailbot_perception.maps import Map, bearing
+from mailbot_perception.navigation import (TURN_MIN_DEG, UnknownPost, direction_for_turn, plan_route,
+                                           turn_that_reaches)
 
 Resource = Tuple[str, ...]   # ("post", NAME) or ("edge", A, B) with A < B
 
@@ -46,6 +55,39 @@ def edge_resource(a: str, b: str) -> Resource:
 
 def describe(resource: Resource) -> str:
     return resource[1] if resource[0] == "post" else f"edge {resource[1]}-{resource[2]}"
+
+
+def overshoot(map_: Map, previous: str, current: str, target: str) -> Optional[str]:
+    """The tape (its far post) a turn at `current` toward `target`, arriving from `previous`, meets
+    next when it sweeps past target's: where the robot leaves when the turn overshoots. None for a
+    move straight on (no turn) or at a post of one tape."""
+    edge = map_.edge(previous, current)
+    if edge is None or len(map_.neighbours(current)) < 2:
+        return None
+    tape = edge.tape_from(previous)
+    heading = bearing(tape[-2], tape[-1])
+
+    def leaving(n: str) -> float:
+        out = map_.edge(current, n).tape_from(current)
+        return bearing(out[0], out[1])
+
+    def clockwise(n: str) -> float:
+        return math.degrees(heading - leaving(n)) % 360.0
+
+    said = direction_for_turn(heading, leaving(target))
+    if said == "forward":
+        return None
+    # the navigator's left or right; its behind is turn(left) unless only turn(right) reaches (the gate)
+    turn = said if said in ("left", "right") else (turn_that_reaches(map_, previous, current, target) or "left")
+    angle = (lambda cw: cw) if turn == "right" else (lambda cw: (360.0 - cw) % 360.0)
+
+    def swept_by(n: str) -> float:   # no tape within TURN_MIN_DEG of the start counts: a full turn on
+        a = angle(clockwise(n))
+        return a + 360.0 if a < TURN_MIN_DEG else a
+
+    order = sorted(map_.neighbours(current), key=lambda n: (swept_by(n), n))
+    after = order[(order.index(target) + 1) % len(order)]
+    return None if after == target else after
 
 
 @dataclass(frozen=True)
@@ -88,6 +130,8 @@ class Counts:
     backoffs: int = 0
     unbroken: int = 0           # answers to a robot in a cycle it could not leave (another one must)
     give_ways: int = 0          # parked robots asked to move off a waiting robot's way
+    strays: int = 0             # a robot reported a post it held no grant for (a turn that overshot)
+    yields: int = 0             # deadlocks broken by a waiting robot giving up the tape behind it
 
 
 @dataclass
@@ -101,14 +145,30 @@ class TrafficManager:
     pending: Dict[str, _Pending] = field(default_factory=dict)          # insertion order: who asked first
     counts: Counts = field(default_factory=Counts)
     _cycles: Set[FrozenSet[str]] = field(default_factory=set)
+    _stuck: Set[FrozenSet[str]] = field(default_factory=set)    # cycles none of whose robots could move
     asked_to_give_way: Dict[str, GiveWay] = field(default_factory=dict)   # parked robot -> the ask standing
+    # a robot waiting to turn keeps the tape behind it (`overshoot`), but gives it up in a deadlock
+    kept_behind: Dict[str, Set[Resource]] = field(default_factory=dict)
     _new_give_ways: List[GiveWay] = field(default_factory=list)
 
     # ---- the two requests
     def reserve(self, robot: str, at: str, next: str = "", destination: str = "") -> Answer:
         """Robot `robot` stands at `at` and wants to go to `next` ("": it stays, e.g. arrived)."""
         self._check(robot, at, next, destination)
-        self._arrive(robot, at)
+        behind = self._arrive(robot, at)
+        # the tape it came by stays its own while it turns here (`overshoot`); the rest of what it held
+        # on the way goes to the robots waiting for it first (one may be waiting for its next post)
+        keep = behind & set(self._behind_needs(robot, at, next)) if next else set()
+        self.held[robot] |= keep
+        self._free(robot, behind - keep)
+        answer = self._reserve(robot, at, next, destination)
+        if keep and robot in self.pending:
+            self.kept_behind[robot] = keep
+        elif keep and robot not in self.grant:
+            self._free(robot, keep)
+        return answer
+
+    def _reserve(self, robot: str, at: str, next: str, destination: str) -> Answer:
         old = self.grant.get(robot)
         if old is not None and old != (at, next):
             self._drop_grant(robot)       # a new plan at the same post: the robot never left on the old one
@@ -117,7 +177,7 @@ class TrafficManager:
             return Answer(True, reason=f"{robot} holds {at}")
         if self.grant.get(robot) == (at, next):
             return Answer(True, next, reason=f"{robot} may go {at} -> {next}")
-        needs = (edge_resource(at, next), post_resource(next))
+        needs = self._needs(robot, at, next)
         blockers = self._blockers(robot, needs)
         if not blockers:
             self._take(robot, at, next, needs)
@@ -133,9 +193,32 @@ class TrafficManager:
         if parked is not None:
             return parked
         if cycle is None:
+            room = self._make_room(robot, self.pending[robot], blockers)
+            if room is not None:
+                return room
             self.counts.waits += 1
             return Answer(False, reason=self._held_by(robot, needs) + self._ask_parked(robot, self.pending[robot], blockers))
         return self._break(robot, cycle)
+
+    def _make_room(self, robot: str, p: _Pending, blockers: Set[str]) -> Optional[Answer]:
+        """A robot waiting for one of a deadlock's robots that could not leave the cycle (every post
+        they could step to taken or on the others' ways: gridlock) steps aside itself, to a free post
+        off their ways: the post it leaves is one they may step to. Robots round a T junction on the
+        tunnels map stood so for good (test_traffic's drive, 6 robots)."""
+        members = {m for c in self._stuck if c & blockers for m in c}
+        if not members or robot in members:
+            return None
+        ways = {n for m in members if m in self.pending for n in self._way(self.pending[m])}
+        back = self._no_way_back(robot, p.at)
+        free = [n for n in self.map.neighbours(p.at) if n != p.next and n not in ways and n not in back
+                and not self._blockers(robot, (edge_resource(p.at, n), post_resource(n)))]
+        if not free:
+            return None
+        best = min(free, key=lambda n: (self.map.edge(p.at, n).cost, n))
+        self._take(robot, p.at, best, self._way_out(robot, p.at, best))
+        self.counts.backoffs += 1
+        return Answer(True, best, (p.at, best), f"{robot} back off {p.at} -> {best}: room for the deadlock of "
+                                                  f"{', '.join(sorted(members))}")
 
     def release(self, robot: str) -> None:
         """Everything `robot` holds or waits for (it left the tapes, or its navigator stopped)."""
@@ -144,6 +227,7 @@ class TrafficManager:
         self.position.pop(robot, None)
         self.came_from.pop(robot, None)
         self.asked_to_give_way.pop(robot, None)
+        self.kept_behind.pop(robot, None)
         self._free(robot, set(self.held.pop(robot, set())))
 
     # ---- what it knows
@@ -178,16 +262,22 @@ class TrafficManager:
         if next and self.map.edge(at, next) is None:
             raise TrafficError(f"{robot}: no edge {at}-{next} on map '{self.map.name}'")
 
-    def _arrive(self, robot: str, at: str) -> None:
+    def _arrive(self, robot: str, at: str) -> Set[Resource]:
+        """Its position is `at`; what it held besides is returned, for the caller to free (no longer
+        counted as its own, though other robots still find it held until then)."""
         if self.position.get(robot) == at:
-            return
+            return set()
         before = self.position.get(robot)
+        granted = self.grant.get(robot)
+        if granted is not None and granted[1] != at:
+            self.counts.strays += 1
         if before is not None and self.map.edge(before, at) is not None:
             self.came_from[robot] = before
         else:
             self.came_from.pop(robot, None)
         self.position[robot] = at
         self.asked_to_give_way.pop(robot, None)
+        self.kept_behind.pop(robot, None)
         self.pending.pop(robot, None)
         self.grant.pop(robot, None)
         # standing there, it holds the post even if someone else reserved it: the other waits (no contact)
@@ -195,11 +285,29 @@ class TrafficManager:
         left = self.held[robot] - {here}
         self.held[robot] = {here}
         self.holders[here].add(robot)
-        self._free(robot, left)
+        return left
 
     def _drop_grant(self, robot: str) -> None:
-        at, next = self.grant.pop(robot)
-        self._free(robot, {edge_resource(at, next), post_resource(next)} - {post_resource(at)})
+        at, _ = self.grant.pop(robot)
+        self._free(robot, self.held[robot] - {post_resource(at)})
+
+    def _needs(self, robot: str, at: str, nxt: str) -> Tuple[Resource, ...]:
+        """The edge to `nxt` and that post, and the tape behind when a turn there may overshoot onto it."""
+        return (edge_resource(at, nxt), post_resource(nxt)) + self._behind_needs(robot, at, nxt)
+
+    def _way_out(self, robot: str, at: str, nxt: str) -> Tuple[Resource, ...]:
+        """What a move the manager chose to break a deadlock or go round a parked robot takes: the
+        tape behind only when no other robot holds it. Backing off or going round is usually a turn
+        away from the robot it faces, and waiting for that one to leave the tape behind would leave
+        the cycle standing (test_traffic's tunnels drive: gridlocks round t12)."""
+        behind = tuple(r for r in self._behind_needs(robot, at, nxt) if not self._blockers(robot, (r,)))
+        return (edge_resource(at, nxt), post_resource(nxt)) + behind
+
+    def _behind_needs(self, robot: str, at: str, nxt: str) -> Tuple[Resource, ...]:
+        back = self.came_from.get(robot)
+        if back is None or back == nxt or overshoot(self.map, back, at, nxt) != back:
+            return ()
+        return (edge_resource(at, back), post_resource(back))
 
     def _take(self, robot: str, at: str, next: str, needs: Tuple[Resource, ...]) -> None:
         for r in needs:
@@ -207,6 +315,7 @@ class TrafficManager:
             self.held[robot].add(r)
         self.grant[robot] = (at, next)
         self.pending.pop(robot, None)
+        self.kept_behind.pop(robot, None)     # on its way: the turn needs it now
         self.counts.granted += 1
 
     def _free(self, robot: str, resources: Set[Resource]) -> None:
@@ -224,6 +333,7 @@ class TrafficManager:
             if robot in self.pending and not self._blockers(robot, p.needs):
                 self._take(robot, p.at, p.next, p.needs)
         self._cycles = {c for c in self._cycles if all(r in self.pending for r in c)}
+        self._stuck = {c for c in self._stuck if all(r in self.pending for r in c)}
 
     def _blockers(self, robot: str, needs) -> Set[str]:
         return {other for r in needs for other in self.holders.get(r, ()) if other != robot}
@@ -263,6 +373,10 @@ class TrafficManager:
             self.counts.deadlocks += 1
         p = self.pending[robot]
         others = " -> ".join(cycle[1:] + [robot])
+        if self._yield_behind(robot, p, cycle):
+            self._cycles.discard(key)
+            return Answer(True, p.next, reason=f"deadlock {robot} -> {others} broken: the tape behind "
+                                               f"{', '.join(c for c in cycle if c != robot)} given up")
         detour = self._detour(robot, p)
         if detour is not None:
             self.counts.reroutes += 1
@@ -271,15 +385,34 @@ class TrafficManager:
             detour = self._backoff(robot, p, cycle)
             if detour is None:
                 self.counts.unbroken += 1
+                self._stuck.add(key)
                 return Answer(False, reason=f"{self._held_by(robot, p.needs)} (deadlock {robot} -> {others}; "
                                             f"no way round from {p.at}: another robot of the cycle must give way)")
             self.counts.backoffs += 1
             kind = "back off"
         nxt = detour[1]
-        self._take(robot, p.at, nxt, (edge_resource(p.at, nxt), post_resource(nxt)))
+        self._take(robot, p.at, nxt, self._way_out(robot, p.at, nxt))
         self._cycles.discard(key)
+        self._stuck.discard(key)
         return Answer(True, nxt, tuple(detour),
                       f"deadlock {robot} -> {others} broken: {robot} {kind} {' -> '.join(detour)}")
+
+    def _yield_behind(self, robot: str, p: _Pending, cycle: List[str]) -> bool:
+        """When what `robot` waits for is only tape that waiting robots of its cycle keep behind them
+        for their turns, they give it up (each then waits for it again before it turns: whoever takes
+        it is in its way) and `robot` goes on. Two robots that each kept what the other needs
+        otherwise swapped back-offs for ever (test_traffic's tunnels drive, 6 robots)."""
+        soft = {r for other in cycle if other != robot for r in self.kept_behind.get(other, ())}
+        hard = {r for r in p.needs for h in self.holders.get(r, ()) if h != robot and r not in soft}
+        if not soft & set(p.needs) or hard:
+            return False
+        for other in cycle:
+            if other != robot and other in self.kept_behind:
+                mine = self.kept_behind.pop(other)
+                self.pending[other].needs = self._needs(other, self.pending[other].at, self.pending[other].next)
+                self._free(other, mine)
+        self.counts.yields += 1
+        return self.grant.get(robot) == (p.at, p.next)
 
     def _parked(self, blockers: Set[str], post: str) -> bool:
         return all(b not in self.pending and b not in self.grant and self.position.get(b) == post for b in blockers)
@@ -296,7 +429,7 @@ class TrafficManager:
             return None
         self.counts.reroutes += 1
         nxt = detour[1]
-        self._take(robot, p.at, nxt, (edge_resource(p.at, nxt), post_resource(nxt)))
+        self._take(robot, p.at, nxt, self._way_out(robot, p.at, nxt))
         return Answer(True, nxt, tuple(detour), f"{robot} reroute {' -> '.join(detour)} round "
                                                  f"{', '.join(sorted(blockers))} standing on {p.next}")
 

@@ -110,7 +110,7 @@ class FleetResult:
 
     @property
     def deadlocks_broken(self) -> int:
-        return 0 if self.traffic is None else self.traffic.reroutes + self.traffic.backoffs
+        return 0 if self.traffic is None else self.traffic.reroutes + self.traffic.backoffs + self.traffic.yields
 
     @property
     def delivered_once(self) -> int:
