@@ -413,3 +413,54 @@ def test_a_robot_that_never_arrives_aside_is_given_missions_again_after_the_time
     assert achieves(d.tick(60.0)) == []
     d.robot_seen("mailbot1", 100.0, battery=0.9)
     assert achieves(d.tick(110.0)) == ["collectAndDeliverMail(t01,t02)"]
+
+
+def test_a_robot_charging_on_the_way_to_the_sender_counts_against_the_robot_behind_it(db, tunnels):
+    # t23 -> t14 runs through the dock t24 (4.0); t22's way is dearer (6.0) but clear
+    for charger, chosen in ((True, "clear"), (False, "behind")):
+        d = make(db.with_name(f"{charger}.db"), tunnels, robots=("behind", "clear", "charger"), drain_per_cost=0.005)
+        d.robot_seen("behind", 1.0, post="t23", battery=0.9)
+        d.robot_seen("clear", 1.0, post="t22", battery=0.9)
+        d.robot_seen("charger", 1.0, post="t24" if charger else "t46", battery=0.3)
+        d.charging("charger", "t24" if charger else "t46", 1.0)
+        _, sends = d.request("t14", "t13", "u", NORMAL, 2.0)
+        assert [s.robot for s in sends if s.performative == "achieve"] == [chosen], charger
+
+
+def busy_near_and_idle_far(db, tunnels, **config):
+    """`busy` carries t10 -> t00 (mailroom's corner); `idle` stands at t46, the far corner."""
+    d = make(db, tunnels, robots=("busy", "idle"), drain_per_cost=0.005, **config)
+    d.robot_seen("busy", 1.0, post="t10", battery=0.9)
+    d.request("t10", "t00", "u", NORMAL, 2.0)
+    d.mail_collected("busy", "t10", 3.0)
+    d.robot_seen("idle", 4.0, post="t46", battery=0.9)
+    return d
+
+
+def test_a_request_waits_for_a_busy_robot_that_gets_to_its_sender_sooner_than_an_idle_one(db, tunnels):
+    d = busy_near_and_idle_far(db, tunnels)
+    r, sends = d.request("t01", "t02", "u", NORMAL, 5.0)        # t00 is next to t01; t46 is 12 posts away
+    assert achieves(sends) == [] and r.state is State.QUEUED
+    sends = d.mail_delivered("busy", "t00", 20.0)
+    assert achieves(sends, "busy") == ["collectAndDeliverMail(t01,t02)"]
+    # the baseline's way: the idle robot at once
+    d = busy_near_and_idle_far(db.with_name("off.db"), tunnels, wait_for_busy=False)
+    _, sends = d.request("t01", "t02", "u", NORMAL, 5.0)
+    assert achieves(sends, "idle") == ["collectAndDeliverMail(t01,t02)"]
+
+
+def test_the_requests_behind_one_that_waits_for_a_busy_robot_go_to_the_idle_ones(db, tunnels):
+    d = busy_near_and_idle_far(db, tunnels)
+    first, _ = d.request("t01", "t02", "u", NORMAL, 5.0)        # waits for busy
+    second, sends = d.request("t11", "t21", "u", NORMAL, 6.0)   # busy is waited for already: idle goes
+    assert achieves(sends, "idle") == ["collectAndDeliverMail(t11,t21)"]
+    assert d.open[first.id].state is State.QUEUED and d.open[second.id].robot == "idle"
+    sends = d.mail_delivered("busy", "t00", 20.0)
+    assert achieves(sends, "busy") == ["collectAndDeliverMail(t01,t02)"]
+
+
+def test_a_busy_robot_whose_battery_does_not_cover_both_trips_is_not_waited_for(db, tunnels):
+    d = busy_near_and_idle_far(db, tunnels)
+    d.robot_seen("busy", 4.5, battery=0.16)
+    _, sends = d.request("t01", "t02", "u", NORMAL, 5.0)
+    assert achieves(sends, "idle") == ["collectAndDeliverMail(t01,t02)"]

@@ -6,8 +6,16 @@ the node to publish. Nothing here talks to ROS, so it is tested on a real SQLite
 
 Choice (issue 15): the oldest urgent request first, else the oldest; among the idle robots whose
 battery covers the trip (robot -> sender -> receiver -> nearest dock, at `drain_per_cost` of charge
-per unit of A* cost, plus `reserve`), the one with the least A* cost. When none covers it, idle
-robots go to charge first, each at the nearest free dock (one robot per dock).
+per unit of A* cost, plus `reserve`), the one with the least A* cost, counting `in_the_way` for
+each other robot standing on its way to the sender (parked after a delivery, charging on a dock:
+the traffic manager sends it round or waits). When none covers it, idle robots go to charge first,
+each at the nearest free dock (one robot per dock).
+
+A busy robot whose trip ends near the sender may get there sooner than the best idle one: then the
+request waits for it (`wait_for_busy`; each busy robot waited for by one request at a time), and the
+requests behind it may go to the idle robots. With three robots half busy on the tunnels map, the
+nearest idle robot was on average no nearer than the one idle longest (fleet bench, seeds 0-2: 6.0
+to 6.5 posts to the sender, first idle 5.6 to 6.3): most requests came while one robot only was idle.
 """
 from __future__ import annotations
 
@@ -49,6 +57,10 @@ class Config:
     # the dispatcher, that is what tells a mission the robot finished from one it forgot (the node).
     track_reasoners: bool = False
     aside_timeout: float = 300.0    # s a robot sent off another's way may take before it may have missions again
+    in_the_way: float = 4.0         # cost added per other robot standing on a robot's way to the sender
+    wait_for_busy: bool = True      # a request waits for a busy robot that gets to its sender sooner
+    stop_cost: float = 2.0          # cost for a stop at a post (pick-up, delivery), for a busy robot's time left
+    lookahead: int = 4              # queued requests looked at when the oldest waits for a busy robot
 
     def __post_init__(self) -> None:
         for name in ("robot_timeout", "drain_per_cost", "speed"):
@@ -424,7 +436,8 @@ class Dispatcher:
 
     def decide_once(self, now: float) -> Optional[List[Send]]:
         """One decision about the head of the queue (assign it, send a robot to charge, or fail it),
-        committed; None when there is nothing to decide (no queued request, no idle robot, no free dock)."""
+        committed; None when there is nothing to decide (no queued request, no idle robot, no free dock).
+        When the head waits for a busy robot (`wait_for_busy`), the next requests are looked at."""
         head = self._head()
         idle = [r for r in self.robots.values()
                 if r.available and (r.same_reasoner is not None or not self.config.track_reasoners)]
@@ -443,8 +456,30 @@ class Dispatcher:
             robot.charging_at = charge_dock
             return [Send(robot.name, "tell", str(wire.literal("dockStation", charge_dock))),
                     Send(robot.name, "achieve", "chargeBattery")]
-        heapq.heappop(self._queue)
-        return self._assign(head, robot, now)
+        promised: set = set()
+        busy = self.sooner_busy(head, robot, promised)
+        if busy is None:
+            heapq.heappop(self._queue)
+            return self._assign(head, robot, now)
+        promised.add(busy)
+        return self._behind_the_head(idle, promised, now)
+
+    def _behind_the_head(self, idle: Sequence[Robot], promised: set, now: float) -> Optional[List[Send]]:
+        """The oldest request after the head that an idle robot should take now (none waits for a
+        busy robot not already waited for), or None."""
+        later = [rid for _, rid in heapq.nsmallest(self.config.lookahead + 1, self._queue)][1:]
+        for rid in later:
+            r = self.open.get(rid)
+            if r is None or r.state is not State.QUEUED:
+                continue
+            decision = self.choose(r, idle)
+            if decision is None or decision[0] is None or decision[1] is not None:
+                continue   # its turn comes at the head
+            busy = self.sooner_busy(r, decision[0], promised)
+            if busy is None:
+                return self._assign(r, decision[0], now)   # its heap entry is skipped once assigned
+            promised.add(busy)
+        return None
 
     def choose(self, r: Request, idle: Sequence[Robot]) -> Optional[Tuple[Optional[Robot], Optional[str]]]:
         """(robot, None) to assign; (robot, dock) to send it charging first; (None, None) to wait;
@@ -457,7 +492,7 @@ class Dispatcher:
         for robot in idle:
             cost = self.costs.cost(robot.post, r.sender) + trip
             need = self.config.drain_per_cost * (cost + after) + self.config.reserve
-            key = (cost, robot.name, robot)
+            key = (cost + self.in_the_way(robot, r.sender), robot.name, robot)
             if robot.battery >= need and (best is None or key[:2] < best[:2]):
                 best = key
             if cheapest is None or key[:2] < cheapest[:2]:
@@ -469,6 +504,43 @@ class Dispatcher:
         robot = cheapest[2]
         dock = self.costs.nearest(robot.post, self._free_docks())
         return (robot, dock) if dock is not None else (None, None)
+
+    def in_the_way(self, robot: Robot, post: str) -> float:
+        """`in_the_way` for each other robot standing on a post of `robot`'s A* way to `post` (its
+        own post left out): the traffic manager makes it wait or go round."""
+        if robot.post == post:
+            return 0.0
+        way = set(self.costs.route(robot.post, post)[1:])
+        return self.config.in_the_way * sum(1 for o in self.robots.values()
+                                            if o is not robot and not o.lost and o.post in way)
+
+    def sooner_busy(self, r: Request, idle_robot: Robot, promised: set) -> Optional[str]:
+        """A busy robot (not in `promised`) that reaches r's sender, after the trip it is on, at a
+        lower cost than `idle_robot` (with what is in its way), and whose battery covers both; None
+        when there is none or `wait_for_busy` is off."""
+        if not self.config.wait_for_busy:
+            return None
+        c = self.config
+        beat = self.costs.cost(idle_robot.post, r.sender) + self.in_the_way(idle_robot, r.sender)
+        trip = self.costs.cost(r.sender, r.destination) + self._to_dock(r.destination)
+        best: Optional[Tuple[float, str]] = None
+        for b in self.robots.values():
+            held = self._held(b)
+            if (held is None or b.name in promised or b.lost or not b.reconciled or b.needs_person
+                    or b.post is None or b.battery is None or held.returning):
+                continue
+            if held.state is State.CARRYING:
+                left = self.costs.cost(b.post, held.destination) + c.stop_cost
+            else:
+                left = (self.costs.cost(b.post, held.sender) + self.costs.cost(held.sender, held.destination)
+                        + 2 * c.stop_cost)
+            then = self.costs.cost(held.destination, r.sender)
+            eta = left + then
+            if eta >= beat or b.battery < c.drain_per_cost * (left + then + trip) + c.reserve:
+                continue
+            if best is None or (eta, b.name) < best:
+                best = (eta, b.name)
+        return None if best is None else best[1]
 
     def _to_dock(self, post: str) -> float:
         if not self.map.docks:

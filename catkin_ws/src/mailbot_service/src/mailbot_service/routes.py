@@ -15,16 +15,24 @@ class RouteCosts:
     def __init__(self, map_: Map) -> None:
         self.map = map_
         self._cache: Dict[Tuple[str, str], float] = {}
+        self._routes: Dict[Tuple[str, str], Tuple[str, ...]] = {}
 
     def cost(self, start: str, goal: str) -> float:
         """The A* route cost from start to goal (0 when they are the same post); UnknownPost for a name off the map."""
         key = (start, goal)
         found = self._cache.get(key)
         if found is None:
-            route = plan_route(self.map, start, goal)
+            route = tuple(plan_route(self.map, start, goal))
             found = sum(self.map.edge(a, b).cost for a, b in zip(route, route[1:]))
             self._cache[key] = self._cache[(goal, start)] = found   # edges are undirected
+            self._routes[key], self._routes[(goal, start)] = route, tuple(reversed(route))
         return found
+
+    def route(self, start: str, goal: str) -> Tuple[str, ...]:
+        """The A* route whose cost `cost` gives (planned once, as the cost)."""
+        if (start, goal) not in self._routes:
+            self.cost(start, goal)
+        return self._routes[(start, goal)]
 
     def warm(self, max_posts: int = 200) -> int:
         """Plan every pair now (tunnels: 741 routes in well under a second), so that no decision waits

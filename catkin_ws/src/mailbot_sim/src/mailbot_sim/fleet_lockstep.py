@@ -171,6 +171,9 @@ class FirstIdleDispatcher(Dispatcher):
                 return decision
         return super().choose(r, idle)   # nobody covers it: the real core's charging rule
 
+    def sooner_busy(self, r: Request, idle_robot: Robot, promised: set) -> Optional[str]:
+        return None   # the baseline never keeps a request for a busy robot
+
     def mail_delivered(self, name: str, post: str, now: float, sender: Optional[str] = None) -> List[Send]:
         self._mark(name, now)
         return super().mail_delivered(name, post, now, sender=sender)
