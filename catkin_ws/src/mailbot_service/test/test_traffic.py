@@ -38,8 +38,10 @@ def test_a_free_edge_is_granted_and_held_with_both_posts(analogue):
 def test_arriving_releases_the_post_and_edge_behind(analogue):
     tm = TrafficManager(analogue)
     tm.reserve("r1", "post4", "post3")
-    tm.reserve("r1", "post3", "post5")             # straight on: nothing to keep behind
-    assert tm.holding("r1") == {post_resource("post3"), edge_resource("post3", "post5"), post_resource("post5")}
+    tm.reserve("r1", "post3", "post5")             # straight on: nothing kept behind
+    # post4 behind and post2 beside: held (not waited for) while it leaves post3, as every way out
+    assert tm.holding("r1") == {post_resource("post3"), edge_resource("post3", "post5"), post_resource("post5"),
+                                post_resource("post4"), post_resource("post2")}
     assert tm.reserve("r1", "post5").granted
     assert tm.holding("r1") == {post_resource("post5")}
 
@@ -75,7 +77,7 @@ def test_a_new_plan_at_the_same_post_gives_back_the_old_grant(analogue):
     tm = TrafficManager(analogue)
     tm.reserve("r1", "post3", "post4")
     assert tm.reserve("r1", "post3", "post5").granted
-    assert post_resource("post4") not in tm.holding("r1")
+    assert edge_resource("post3", "post4") not in tm.holding("r1")
     assert tm.reserve("r2", "post2", "post3").granted is False      # post3 itself is still r1's
     assert tm.reserve("r3", "post1").granted
     assert tm.reserve("r4", "post4").granted                         # post4 was freed
@@ -355,8 +357,9 @@ def test_a_robot_reporting_a_post_it_was_not_granted_is_counted_as_a_stray(tunne
 def test_two_robots_each_keeping_the_tape_the_other_needs_give_it_up_not_back_off_for_ever(tunnels):
     tm = TrafficManager(tunnels)
     assert tm.reserve("r4", "t03", "t02", "t32").granted
-    assert tm.reserve("r1", "t12", "t13", "t04").granted
-    assert not tm.reserve("r4", "t02", "t12", "t32").granted    # turning at t02: keeps t03
+    assert not tm.reserve("r1", "t12", "t13", "t04").granted    # t13 is beside r4's way out of t03
+    assert not tm.reserve("r4", "t02", "t12", "t32").granted    # turning at t02: keeps t03; r1 gets t13
+    assert tm.grant["r1"] == ("t12", "t13")
     answer = tm.reserve("r1", "t13", "t03", "t04")              # turning at t13 keeps t12: a cycle
     assert answer.granted and answer.next == "t03" and not answer.rerouted, answer
     assert tm.counts.yields == 1 and tm.counts.deadlocks == 1 and tm.counts.backoffs == 0
@@ -379,3 +382,23 @@ def test_a_robot_waiting_for_a_gridlocked_cycle_steps_aside_to_make_room(tunnels
     tm.reserve("r3", "t03", "", "t22")
     answer = tm.reserve("r2", "t12", "t22", "t21")
     assert answer.granted and answer.route == ("t12", "t02"), answer
+
+
+def test_the_posts_beside_a_robot_leaving_a_post_are_not_given_to_another_until_it_arrives(tunnels):
+    # fleet bench seed 2: mailbot2 granted t24 -> t14 left on t23's tape, and mailbot1 had just been
+    # let onto t23 from t33: they met there
+    tm = TrafficManager(tunnels)
+    assert tm.reserve("r2", "t25", "t24", "t41").granted
+    assert tm.reserve("r2", "t24", "t14", "t41").granted
+    answer = tm.reserve("r1", "t33", "t23", "t30")
+    assert not answer.granted and "t23 is held by r2" in answer.reason
+    tm.reserve("r2", "t14", "t13", "t41")
+    assert tm.reserve("r1", "t33", "t23", "t30").granted
+
+
+def test_a_robot_never_waits_for_the_posts_beside_its_way(tunnels):
+    tm = TrafficManager(tunnels)
+    tm.reserve("r3", "t23")                                     # stands beside t24
+    assert tm.reserve("r2", "t25", "t24", "t14").granted
+    assert tm.reserve("r2", "t24", "t14", "t14").granted
+    assert tm.holders[post_resource("t23")] == {"r3"}

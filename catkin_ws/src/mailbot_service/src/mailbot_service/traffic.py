@@ -303,6 +303,14 @@ class TrafficManager:
         behind = tuple(r for r in self._behind_needs(robot, at, nxt) if not self._blockers(robot, (r,)))
         return (edge_resource(at, nxt), post_resource(nxt)) + behind
 
+    def _beside(self, robot: str, at: str, nxt: str) -> Tuple[Resource, ...]:
+        """The other posts next to `at` that no other robot holds: a robot leaving `at` holds them too
+        until it reports its next post, so that none is let onto one meanwhile. It may leave on
+        another tape than the one granted (fleet bench seed 2: granted t24 -> t14, it reported t23,
+        where another robot had just been let in); it never waits for them."""
+        return tuple(post_resource(n) for n in self.map.neighbours(at)
+                     if n != nxt and not self._blockers(robot, (post_resource(n),)))
+
     def _behind_needs(self, robot: str, at: str, nxt: str) -> Tuple[Resource, ...]:
         back = self.came_from.get(robot)
         if back is None or back == nxt or overshoot(self.map, back, at, nxt) != back:
@@ -310,7 +318,7 @@ class TrafficManager:
         return (edge_resource(at, back), post_resource(back))
 
     def _take(self, robot: str, at: str, next: str, needs: Tuple[Resource, ...]) -> None:
-        for r in needs:
+        for r in needs + self._beside(robot, at, next):
             self.holders[r].add(robot)
             self.held[robot].add(r)
         self.grant[robot] = (at, next)
