@@ -402,3 +402,18 @@ def test_a_robot_never_waits_for_the_posts_beside_its_way(tunnels):
     assert tm.reserve("r2", "t25", "t24", "t14").granted
     assert tm.reserve("r2", "t24", "t14", "t14").granted
     assert tm.holders[post_resource("t23")] == {"r3"}
+
+
+def test_a_way_round_goes_round_the_posts_other_robots_are_parked_on_too(tunnels):
+    # fleet bench seed 0: round one parked robot into another, then back round that one, to and fro
+    tm = TrafficManager(tunnels)
+    tm.reserve("parked", "t36")
+    tm.reserve("other", "t24")                                  # on the way round t36 by t25 and t24
+    answer = tm.reserve("carrier", "t26", "t36", "t35")
+    assert not answer.granted and "asked parked to give way" in answer.reason
+    tm = TrafficManager(tunnels)
+    tm.reserve("parked", "t31")
+    tm.reserve("other", "t21")
+    assert tm.reserve("r", "t22", "t32", "t01").granted
+    answer = tm.reserve("r", "t32", "t31", "t01")               # not back by t22 and t21, where other is
+    assert answer.granted and "t21" not in answer.route and answer.route[-1] == "t01", answer

@@ -441,6 +441,11 @@ class TrafficManager:
         return Answer(True, nxt, tuple(detour), f"{robot} reroute {' -> '.join(detour)} round "
                                                  f"{', '.join(sorted(blockers))} standing on {p.next}")
 
+    def _parked_posts(self, robot: str) -> Set[str]:
+        """Where the other robots stand that asked for no way on (parked)."""
+        return {post for other, post in self.position.items()
+                if other != robot and other not in self.pending and other not in self.grant}
+
     def _ask_parked(self, robot: str, p: _Pending, blockers: Set[str]) -> str:
         """When no way round a parked robot exists: ask it to move to the nearest free post off this
         robot's way (once per parked robot until it moves). The text is added to the waiting reason."""
@@ -489,10 +494,15 @@ class TrafficManager:
         return set() if turn_that_reaches(self.map, back, at, back) is not None else {back}
 
     def _detour(self, robot: str, p: _Pending) -> Optional[List[str]]:
+        """A route to its destination round its next post and round the posts robots are parked on
+        (round one parked robot into another, then back round that one: fleet bench seed 0, a robot
+        went to and fro between t22 and t32 for 800 s)."""
         if not p.destination or p.destination == p.next:
             return None
+        avoid = {p.next} | self._no_way_back(robot, p.at) | self._parked_posts(robot)
+        avoid -= {p.at, p.destination}
         try:
-            route = plan_route(self.map, p.at, p.destination, avoid={p.next} | self._no_way_back(robot, p.at))
+            route = plan_route(self.map, p.at, p.destination, avoid=avoid)
         except UnknownPost:
             return None
         if len(route) < 2 or self._blockers(robot, (edge_resource(p.at, route[1]), post_resource(route[1]))):
