@@ -75,7 +75,9 @@ def test_the_core_client_answers_as_the_service_and_a_refused_request_makes_the_
     assert not g.granted and "t01" in g.reason and "mailbot1" in g.reason
     bad = two("t11", "t45", "t45")          # no such edge: refused with the core's message, nothing taken
     assert not bad.granted and "no edge t11-t45" in bad.reason
-    assert manager.holding("mailbot1") == {("post", "t00"), ("post", "t01"), ("edge", "t00", "t01")}
+    # its grant, and t00's other posts while it leaves (traffic: beside)
+    assert manager.holding("mailbot1") == {("post", "t00"), ("post", "t01"), ("edge", "t00", "t01"),
+                                           ("post", "t10"), ("post", "mailroom")}
     assert manager.holding("mailbot2") == {("post", "t11")}
 
 
