@@ -417,3 +417,16 @@ def test_a_way_round_goes_round_the_posts_other_robots_are_parked_on_too(tunnels
     assert tm.reserve("r", "t22", "t32", "t01").granted
     answer = tm.reserve("r", "t32", "t31", "t01")               # not back by t22 and t21, where other is
     assert answer.granted and "t21" not in answer.route and answer.route[-1] == "t01", answer
+
+
+def test_a_parked_robot_is_not_sent_aside_into_a_dead_end_while_another_post_is_free(tunnels):
+    # fleet bench seed 0 (first idle): mailbot3 parked on t00 was sent into the mailroom (nearer than
+    # t10), and mailbot1, collecting at t00 for the mailroom, then waited there to the sim timeout
+    tm = TrafficManager(tunnels)
+    tm.reserve("mailbot3", "t00")
+    answer = tm.reserve("mailbot1", "t01", "t00", "t00")
+    assert not answer.granted and "asked mailbot3 to give way to t10" in answer.reason
+    tm = TrafficManager(tunnels)
+    tm.reserve("third", "t10")                                  # t10 taken: the dead end is all there is
+    tm.reserve("mailbot3", "t00")
+    assert "give way to mailroom" in tm.reserve("mailbot1", "t01", "t00", "t00").reason

@@ -467,22 +467,29 @@ class TrafficManager:
 
     def _aside(self, robot: str, at: str, way: Set[str]) -> Optional[str]:
         """The nearest post (route cost, ties by name) reachable from `at` without entering `way` or a
-        post another robot holds; None when there is none. One Dijkstra search, not A* per post."""
+        post another robot holds, a dead end only when there is nothing else; None when there is none.
+        One Dijkstra search, not A* per post. Not a dead end: the waiter's way goes on past what it
+        was told (fleet bench seed 0: a robot parked on t00 was sent into the mailroom, the next post
+        of the robot waiting to collect at t00, which could then never deliver there)."""
         taken = {r[1] for r, hs in self.holders.items() if r[0] == "post" and hs - {robot}}
         avoid = (way | taken) - {at}
         frontier: List[Tuple[float, str]] = [(0.0, at)]
         done: Set[str] = set()
+        dead_end: Optional[str] = None
         while frontier:
             cost, post = heapq.heappop(frontier)
             if post in done:
                 continue
-            if post != at:
+            if post != at and len(self.map.neighbours(post)) > 1:
                 return post
+            if post != at:
+                dead_end = dead_end or post
+                continue
             done.add(post)
             for n in self.map.neighbours(post):
                 if n not in done and n not in avoid:
                     heapq.heappush(frontier, (cost + self.map.edge(post, n).cost, n))
-        return None
+        return dead_end
 
     def _no_way_back(self, robot: str, at: str) -> Set[str]:
         """{the post the robot came from} when going back there is a U-turn no single turn makes
