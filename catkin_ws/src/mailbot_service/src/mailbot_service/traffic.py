@@ -15,8 +15,12 @@ A robot that turns at a post may sweep past the tape it was told to take and lea
 (fleet bench: told turn(right) at t24 and at t14, a robot left back on the tape it came by, into the
 robot following it). On a grid that next tape (`overshoot`) is the one it came by for every quarter
 turn, so a robot whose turn overshoots onto it keeps that tape and the post behind, which it held
-on the way, until it reports its next post: the robot behind waits one post further back. A robot
-that still reports a post it was not granted is counted (`strays`).
+on the way, until it reports its next post: the robot behind waits one post further back. Turns
+and waits also end on other tapes (granted t24 -> t14, a robot reported t23), so a robot leaving a
+post holds the free posts beside it too until it reports the next one (it never waits for them). A
+robot that still reports a post it was not granted is counted (`strays`). Two waiting robots that
+each keep what the other needs give it up (`yields`), and a robot waiting for a gridlock (a cycle
+none of whose robots can move) steps aside to make room for it.
 
 A robot parked on a post (it delivered there, or stands on its dock) asks for nothing, so it is in no
 cycle, yet it may stay for good. A robot waiting for that post is sent round it when it can be;
