@@ -5,7 +5,7 @@ import pytest
 
 from mailbot_perception.maps import parse_map
 from mailbot_perception.navigation import plan_route
-from mailbot_service.traffic import TrafficError, TrafficManager, edge_resource, post_resource
+from mailbot_service.traffic import TrafficError, TrafficManager, edge_resource, overshoot, post_resource
 
 
 def square():
@@ -37,11 +37,13 @@ def test_a_free_edge_is_granted_and_held_with_both_posts(analogue):
 
 def test_arriving_releases_the_post_and_edge_behind(analogue):
     tm = TrafficManager(analogue)
-    tm.reserve("r1", "post1", "post2")
-    tm.reserve("r1", "post2", "post3")
-    assert tm.holding("r1") == {post_resource("post2"), edge_resource("post2", "post3"), post_resource("post3")}
-    assert tm.reserve("r1", "post3").granted
-    assert tm.holding("r1") == {post_resource("post3")}
+    tm.reserve("r1", "post4", "post3")
+    tm.reserve("r1", "post3", "post5")             # straight on: nothing kept behind
+    # post4 behind and post2 beside: held (not waited for) while it leaves post3, as every way out
+    assert tm.holding("r1") == {post_resource("post3"), edge_resource("post3", "post5"), post_resource("post5"),
+                                post_resource("post4"), post_resource("post2")}
+    assert tm.reserve("r1", "post5").granted
+    assert tm.holding("r1") == {post_resource("post5")}
 
 
 def test_a_held_post_makes_the_other_wait_and_is_granted_once_released(analogue):
@@ -51,7 +53,9 @@ def test_a_held_post_makes_the_other_wait_and_is_granted_once_released(analogue)
     assert not answer.granted
     assert "post2 is held by r1" in answer.reason
     assert tm.waits_for("r2") == {"r1"}
-    tm.reserve("r1", "post3", "post4", "post4")        # r1 is at post3: post2 and the edge behind are free
+    tm.reserve("r1", "post3", "post4", "post4")        # r1 at post3 turns: it keeps post2 until post4
+    assert tm.waits_for("r2") == {"r1"}
+    tm.reserve("r1", "post4", "", "post4")             # now post2 and the edge behind are free
     assert tm.holding("r2") >= {edge_resource("post1", "post2"), post_resource("post2")}
     assert tm.reserve("r2", "post1", "post2", "post3").granted
     assert tm.counts.waits == 1 and tm.counts.deadlocks == 0
@@ -73,7 +77,7 @@ def test_a_new_plan_at_the_same_post_gives_back_the_old_grant(analogue):
     tm = TrafficManager(analogue)
     tm.reserve("r1", "post3", "post4")
     assert tm.reserve("r1", "post3", "post5").granted
-    assert post_resource("post4") not in tm.holding("r1")
+    assert edge_resource("post3", "post4") not in tm.holding("r1")
     assert tm.reserve("r2", "post2", "post3").granted is False      # post3 itself is still r1's
     assert tm.reserve("r3", "post1").granted
     assert tm.reserve("r4", "post4").granted                         # post4 was freed
@@ -112,7 +116,9 @@ def test_a_deadlock_on_a_ring_is_broken_by_a_route_the_other_way_round():
     answer = tm.reserve("r1", "a", "b", "c")
     assert answer.granted and answer.next == "d" and answer.route == ("a", "d", "c")
     assert tm.counts.reroutes == 1 and tm.counts.deadlocks == 1
-    tm.reserve("r1", "d", "c", "c")                                # r1 took the other way: a is free
+    tm.reserve("r1", "d", "c", "c")                                # r1 took the other way, turning at d
+    assert not tm.reserve("r2", "b", "a", "d").granted             # so it keeps a until it is at c
+    tm.reserve("r1", "c", "", "c")
     assert tm.reserve("r2", "b", "a", "d").granted
 
 
@@ -296,7 +302,8 @@ def test_no_way_round_starts_with_a_u_turn_no_turn_can_make(loop):
         assert answer.granted and answer.route[:2] == ("j", "n"), answer
     else:
         assert not answer.granted and "a" not in answer.route, answer
-    assert ("post", "a") not in tm.holding("r1")
+    # a stays r1's only while it turns left to n (overshooting, it would be back on a's tape)
+    assert (("post", "a") in tm.holding("r1")) == loop
 
 
 def test_a_u_turn_one_turn_makes_is_still_a_way_round(tunnels, analogue):
@@ -310,3 +317,116 @@ def test_a_u_turn_one_turn_makes_is_still_a_way_round(tunnels, analogue):
     assert tm.reserve("r1", "post2", "post3", "post5").granted
     tm.reserve("r1", "post3", "", "post5")
     assert tm._no_way_back("r1", "post3") == {"post2"}
+
+
+def test_a_turn_overshoots_onto_the_tape_it_came_by_on_the_grid_and_a_straight_move_onto_none(tunnels):
+    # the fleet bench's two overshoots: turn(right) at t24 (from t23, for t14) and at t14 (from t24,
+    # for t13) each left back on the tape they came by
+    assert overshoot(tunnels, "t23", "t24", "t14") == "t23"
+    assert overshoot(tunnels, "t24", "t14", "t13") == "t24"
+    assert overshoot(tunnels, "t02", "t12", "t13") == "t02"     # the T at t12, from its stem
+    assert overshoot(tunnels, "t23", "t24", "t25") is None      # straight on
+    assert overshoot(tunnels, "t22", "t12", "t02") is None
+
+
+def test_a_robot_turning_at_a_post_keeps_the_tape_behind_until_it_reports_the_next_post(tunnels):
+    # fleet bench seed 0: mailbot1 waited at t14 to turn for t13, mailbot2 was let onto t24 behind it,
+    # and mailbot1's turn(right) swept past t13's tape and drove back into it
+    tm = TrafficManager(tunnels)
+    assert tm.reserve("r3", "t12", "t13", "t03").granted        # on its way through t13
+    assert tm.reserve("r1", "t24", "t14", "t00").granted
+    assert not tm.reserve("r1", "t14", "t13", "t00").granted    # waits to turn at t14
+    assert {post_resource("t24"), edge_resource("t14", "t24")} <= tm.holding("r1")
+    answer = tm.reserve("r2", "t23", "t24", "t12")
+    assert not answer.granted and "t24 is held by r1" in answer.reason
+    tm.reserve("r3", "t13", "t03", "t03")
+    tm.reserve("r3", "t03", "", "t03")                          # r3 is off t13: r1 turns, still keeping t24
+    assert tm.grant["r1"] == ("t14", "t13") and not tm.reserve("r2", "t23", "t24", "t12").granted
+    tm.reserve("r1", "t13", "", "t00")                          # r1 on t13: t24 is r2's
+    assert post_resource("t24") in tm.holding("r2")
+    assert tm.counts.strays == 0
+
+
+def test_a_robot_reporting_a_post_it_was_not_granted_is_counted_as_a_stray(tunnels):
+    tm = TrafficManager(tunnels)
+    assert tm.reserve("r1", "t14", "t13", "t00").granted
+    tm.reserve("r1", "t24", "", "t00")                          # its turn took it to t24 instead
+    assert tm.counts.strays == 1 and tm.holding("r1") == {post_resource("t24")}
+
+
+def test_two_robots_each_keeping_the_tape_the_other_needs_give_it_up_not_back_off_for_ever(tunnels):
+    tm = TrafficManager(tunnels)
+    assert tm.reserve("r4", "t03", "t02", "t32").granted
+    assert not tm.reserve("r1", "t12", "t13", "t04").granted    # t13 is beside r4's way out of t03
+    assert not tm.reserve("r4", "t02", "t12", "t32").granted    # turning at t02: keeps t03; r1 gets t13
+    assert tm.grant["r1"] == ("t12", "t13")
+    answer = tm.reserve("r1", "t13", "t03", "t04")              # turning at t13 keeps t12: a cycle
+    assert answer.granted and answer.next == "t03" and not answer.rerouted, answer
+    assert tm.counts.yields == 1 and tm.counts.deadlocks == 1 and tm.counts.backoffs == 0
+    assert tm.waits_for("r4") == {"r1"}                         # r4 waits for t03 again before it turns
+
+
+def test_a_robot_waiting_for_a_gridlocked_cycle_steps_aside_to_make_room(tunnels):
+    # round the T at t12: r2 on it and r5 on t22 want each other's post; neither can U-turn there
+    # (both turns meet another tape first) and t02 (r3) and t32 (r0) are taken
+    tm = TrafficManager(tunnels)
+    tm.reserve("r0", "t32")
+    tm.reserve("r3", "t02")
+    assert tm.reserve("r2", "t13", "t12", "t21").granted
+    assert tm.reserve("r5", "t21", "t22", "t13").granted
+    assert not tm.reserve("r2", "t12", "t22", "t21").granted
+    assert not tm.reserve("r5", "t22", "t12", "t13").granted
+    assert not tm.reserve("r2", "t12", "t22", "t21").granted and tm.counts.unbroken == 2
+    answer = tm.reserve("r3", "t02", "t12", "t22")              # waits for r2, in that cycle: steps aside
+    assert answer.granted and answer.route == ("t02", "t03"), answer
+    tm.reserve("r3", "t03", "", "t22")
+    answer = tm.reserve("r2", "t12", "t22", "t21")
+    assert answer.granted and answer.route == ("t12", "t02"), answer
+
+
+def test_the_posts_beside_a_robot_leaving_a_post_are_not_given_to_another_until_it_arrives(tunnels):
+    # fleet bench seed 2: mailbot2 granted t24 -> t14 left on t23's tape, and mailbot1 had just been
+    # let onto t23 from t33: they met there
+    tm = TrafficManager(tunnels)
+    assert tm.reserve("r2", "t25", "t24", "t41").granted
+    assert tm.reserve("r2", "t24", "t14", "t41").granted
+    answer = tm.reserve("r1", "t33", "t23", "t30")
+    assert not answer.granted and "t23 is held by r2" in answer.reason
+    tm.reserve("r2", "t14", "t13", "t41")
+    assert tm.reserve("r1", "t33", "t23", "t30").granted
+
+
+def test_a_robot_never_waits_for_the_posts_beside_its_way(tunnels):
+    tm = TrafficManager(tunnels)
+    tm.reserve("r3", "t23")                                     # stands beside t24
+    assert tm.reserve("r2", "t25", "t24", "t14").granted
+    assert tm.reserve("r2", "t24", "t14", "t14").granted
+    assert tm.holders[post_resource("t23")] == {"r3"}
+
+
+def test_a_way_round_goes_round_the_posts_other_robots_are_parked_on_too(tunnels):
+    # fleet bench seed 0: round one parked robot into another, then back round that one, to and fro
+    tm = TrafficManager(tunnels)
+    tm.reserve("parked", "t36")
+    tm.reserve("other", "t24")                                  # on the way round t36 by t25 and t24
+    answer = tm.reserve("carrier", "t26", "t36", "t35")
+    assert not answer.granted and "asked parked to give way" in answer.reason
+    tm = TrafficManager(tunnels)
+    tm.reserve("parked", "t31")
+    tm.reserve("other", "t21")
+    assert tm.reserve("r", "t22", "t32", "t01").granted
+    answer = tm.reserve("r", "t32", "t31", "t01")               # not back by t22 and t21, where other is
+    assert answer.granted and "t21" not in answer.route and answer.route[-1] == "t01", answer
+
+
+def test_a_parked_robot_is_not_sent_aside_into_a_dead_end_while_another_post_is_free(tunnels):
+    # fleet bench seed 0 (first idle): mailbot3 parked on t00 was sent into the mailroom (nearer than
+    # t10), and mailbot1, collecting at t00 for the mailroom, then waited there to the sim timeout
+    tm = TrafficManager(tunnels)
+    tm.reserve("mailbot3", "t00")
+    answer = tm.reserve("mailbot1", "t01", "t00", "t00")
+    assert not answer.granted and "asked mailbot3 to give way to t10" in answer.reason
+    tm = TrafficManager(tunnels)
+    tm.reserve("third", "t10")                                  # t10 taken: the dead end is all there is
+    tm.reserve("mailbot3", "t00")
+    assert "give way to mailroom" in tm.reserve("mailbot1", "t01", "t00", "t00").reason

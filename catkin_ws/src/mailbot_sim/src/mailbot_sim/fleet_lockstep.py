@@ -110,7 +110,7 @@ class FleetResult:
 
     @property
     def deadlocks_broken(self) -> int:
-        return 0 if self.traffic is None else self.traffic.reroutes + self.traffic.backoffs
+        return 0 if self.traffic is None else self.traffic.reroutes + self.traffic.backoffs + self.traffic.yields
 
     @property
     def delivered_once(self) -> int:
@@ -170,6 +170,9 @@ class FirstIdleDispatcher(Dispatcher):
             if decision is not None and decision[0] is robot and decision[1] is None:
                 return decision
         return super().choose(r, idle)   # nobody covers it: the real core's charging rule
+
+    def sooner_busy(self, r: Request, idle_robot: Robot, promised: set) -> Optional[str]:
+        return None   # the baseline never keeps a request for a busy robot
 
     def mail_delivered(self, name: str, post: str, now: float, sender: Optional[str] = None) -> List[Send]:
         self._mark(name, now)
