@@ -136,13 +136,23 @@ def test_conflicting_actions_during_a_turn_are_ignored_and_listed_in_the_log():
     assert t.on_action("drive(stop)", 0.1) == []
     assert t.on_action("drive(stop)", 0.2) == []
     assert t.on_action("drive(forward)", 0.3) == []
-    assert t.on_action("station(dock)", 0.3) == []
     assert t.on_action("setDestination(post4)", 0.35) == [SetDestination("post4")]  # no conflict
     assert t.tick(0.4) == [Velocity(0.0, S.turn_angular)]
     t.on_line("center", 1.1)
     t.tick(1.1 + S.turn_exit_time + 0.01)
     summary = logs[-1][1]
-    assert "drive(stop) x2" in summary and "drive(forward) x1" in summary and "station(dock) x1" in summary
+    assert "drive(stop) x2" in summary and "drive(forward) x1" in summary
+
+
+def test_station_during_a_turn_ends_the_turn_and_docks():
+    # ignored, the agent (which believes docked once it sent it) would wait on no dock for a charge
+    t, logs = make()
+    t.on_line("lost", 0.0)
+    t.on_action("turn(left)", 0.0)
+    t.on_action("drive(stop)", 0.1)
+    assert t.on_action("station(dock)", 0.3) == [STOP, Dock()]
+    assert not t.turning and "station(dock) came" in logs[-1][1] and "drive(stop) x1" in logs[-1][1]
+    assert t.tick(0.4) == []      # nothing left to repeat: the Create's Seek Dock drives
 
 
 def test_turn_gives_up_after_the_timeout():

@@ -154,3 +154,40 @@ def test_destination_is_a_post_name_bare_or_quoted_and_nothing_else():
     for bad in ("Post4", "post 4", "setDestination(post4)", ""):
         with pytest.raises(WireError):
             parse_destination(bad)
+
+
+def test_facing_on_the_first_post_is_snapped_to_its_nearest_tape(analogue):
+    nav = Navigator(analogue)
+    nav.set_destination("post4")                      # south of post3
+    nav.on_facing("facing(post3,172)")                # a few degrees off the tape west, to post2
+    assert nav.direction("post3").direction == "left"
+    nav.on_facing("facing(post3,95)")                 # north, to post5: post4 is behind it, and
+    assert nav.direction("post3").direction == "right"  # turn(right) reaches it, turn(left) finds post2
+    nav.on_facing("facing(post3,45)")                 # between two tapes: no tape it faces along
+    assert nav.direction("post3").direction == "forward"
+    nav.on_facing("facing(post2,180)")                # said of another post: not used at post3
+    assert nav.direction("post3").direction == "forward"
+    nav.on_facing("facing(post3,180)")                # west: left to post4, but...
+    assert nav.direction("post3", "post2").direction == "right"     # ...a known arrival (east) wins
+
+
+@pytest.mark.parametrize("text", ["facing(post9,90)", "facing(post3,west)", "facing(post3)", "postPoint(post3,post2)"])
+def test_malformed_facing_is_refused_and_the_old_one_kept(analogue, text):
+    nav = Navigator(analogue)
+    nav.on_facing("facing(post3,180)")
+    with pytest.raises((WireError, UnknownPost)):
+        nav.on_facing(text)
+    assert nav.facing == ("post3", math.pi)
+
+
+def test_a_u_turn_with_a_branch_on_the_left_only_turns_right():
+    # arriving at b heading +x, with a branch north (left) and the way back west: turn(left), the
+    # agent's U-turn, would stop on the branch; turn(right) sweeps south first, finds nothing, then west
+    doc = {"posts": [{"name": "a", "x": 0.0, "y": 0.0}, {"name": "b", "x": 2.0, "y": 0.0},
+                     {"name": "c", "x": 4.0, "y": 0.0}, {"name": "n", "x": 2.0, "y": 2.0}],
+           "edges": [{"from": "a", "to": "b"}, {"from": "b", "to": "c"}, {"from": "b", "to": "n"}]}
+    nav = Navigator(parse_map(doc))
+    nav.set_destination("a")
+    assert nav.direction("b", "a").direction == "right"     # came from a, dropped at b: back to a
+    nav.set_destination("c")
+    assert nav.direction("b", "c").direction == "behind"    # from c the branch is on the right: turn(left) reaches

@@ -18,7 +18,7 @@ so that it has left the post when the turn is over (the paper's turn was repeate
 drives, which left the post by themselves; turning in place does not, and a robot that finishes
 its turn still on the post is told to turn again, as the navigator only knows where it came from);
 meanwhile the motion actions the agent keeps sending
-(drive/turn/station) are ignored, as the paper's translator did, and listed in the log when the turn
+(drive/turn) are ignored (station(dock|undock) ends the turn), as the paper's translator did, and listed in the log when the turn
 ends. An unknown or malformed action stops the robot: it is never left driving on a stale command.
 Actions and perceptions are read with the agent's own parser (`jasonpy.wire`); a perception message
 that is not a line of ground literals is refused as a whole (`on_perceptions` raises WireError).
@@ -269,7 +269,9 @@ class Translator:
                    "station": self._station_action, "setDestination": self._destination_action}.get(lit.functor)
         if handler is None or len(lit.args) != 1:
             return self._refuse(f"unknown action '{lit}' (expected drive/1, turn/1, station/1, setDestination/1)")
-        if self._turn is not None and lit.functor != "setDestination":
+        # station(dock|undock) ends a turn: ignored, the agent would believe itself docked and wait
+        # on the dock for a charge that never comes
+        if self._turn is not None and lit.functor not in ("setDestination", "station"):
             if self._request is None:
                 self._turn.ignored[str(lit)] += 1
                 self.log("debug", f"ignored {lit} during {self._turn.action}")
@@ -368,6 +370,8 @@ class Translator:
             raise WireError(f"{lit}: station takes dock or undock")
         self._drive = None
         self._supersede(str(lit))
+        if self._turn is not None:
+            self._end_turn(now, f"{lit} came")
         if self._request is not None:
             self._station = _Station(self._request, str(lit), how == "dock", now + self.speeds.station_timeout)
             self.on_charging(bool(self.charging), now)   # already there: answered at once

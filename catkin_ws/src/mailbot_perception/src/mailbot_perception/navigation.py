@@ -4,7 +4,9 @@ The heading is the direction the robot arrived in (previous -> current), the nex
 it must leave in (current -> next post of the A* route). Where an edge has a curved tape, both are
 taken from the tape at the post (the line the robot actually follows), otherwise from the posts'
 coordinates. The clockwise angle from heading to leg gives the answer: within 45 degrees forward,
-45-135 right, 135-225 behind, else left.
+45-135 right, 135-225 behind, else left. At the first post seen (PREVIOUS `unknown`) the heading is
+the tape the robot faces along, told by the sensor node's ``facing(POST,DEG)`` (`on_facing`: read
+from the post's QR code); without it the answer is forward, as the paper's navigator said.
 """
 from __future__ import annotations
 
@@ -15,6 +17,7 @@ from typing import Collection, List, Optional, Tuple
 import astar
 from jasonpy import wire
 
+from .code_heading import parse_facing
 from .maps import Map, Point, bearing
 from .post_tracker import UNKNOWN
 
@@ -46,7 +49,10 @@ def turn_that_reaches(map_: Map, previous: str, current: str, target: str) -> Op
     """"left" or "right": the turn in place (the action translator's turn(D), which stops at the first
     tape it sweeps onto) that leaves `current` on the tape to `target`, arriving from `previous`;
     None when each turn meets another tape first (tapes on both sides of the way back)."""
-    heading = _arrival_heading(map_, previous, current)
+    return _turn_reaching(map_, _arrival_heading(map_, previous, current), current, target)
+
+
+def _turn_reaching(map_: Map, heading: float, current: str, target: str) -> Optional[str]:
     target_cw = None
     sweeps = []
     for n in map_.neighbours(current):
@@ -109,6 +115,21 @@ def _departure_bearing(map_: Map, current: str, nxt: str) -> float:
     return bearing(tape[0], tape[1])
 
 
+FACING_SNAP_DEG = 30.0   # a facing estimate farther than this from every tape of the post is not used
+
+
+def facing_tape(map_: Map, current: str, yaw: float) -> Optional[float]:
+    """The departure bearing of the tape at `current` nearest to `yaw` (the robot stands on a post
+    facing along one of its tapes), None when none is within FACING_SNAP_DEG."""
+    best = None
+    for n in map_.neighbours(current):
+        leg = _departure_bearing(map_, current, n)
+        off = abs(math.degrees(math.atan2(math.sin(leg - yaw), math.cos(leg - yaw))))
+        if off <= FACING_SNAP_DEG and (best is None or off < best[0]):
+            best = (off, leg)
+    return None if best is None else best[1]
+
+
 @dataclass(frozen=True)
 class Direction:
     destination: str
@@ -145,6 +166,14 @@ class Navigator:
         # a route the traffic manager chose (round a robot, or backing off): followed while the robot
         # is on it, before its last post; A* from there on
         self.detour: Optional[Tuple[str, ...]] = None
+        self.facing: Optional[Tuple[str, float]] = None   # (post, yaw) from the last facing(POST,DEG)
+
+    def on_facing(self, text: str) -> None:
+        """A ``facing(POST,DEG)`` message; WireError / UnknownPost for one that names no post."""
+        post, yaw = parse_facing(text)
+        if post not in self.map.posts:
+            raise UnknownPost(f"facing: '{post}' is not a post of map '{self.map.name}'")
+        self.facing = (post, yaw)
 
     def follow(self, route) -> None:
         self.detour = tuple(route) if len(route) >= 2 else None
@@ -176,10 +205,28 @@ class Navigator:
         if len(route) == 1:
             return Direction(self.destination, "arrived", route)
         if previous == UNKNOWN or previous not in self.map.posts or previous == current:
-            return Direction(self.destination, "forward", route)
-        heading = _arrival_heading(self.map, previous, current)
+            heading = self._facing_at(current)
+            if heading is None:
+                return Direction(self.destination, "forward", route)
+        else:
+            heading = _arrival_heading(self.map, previous, current)
         leg = _departure_bearing(self.map, current, route[1])
-        return Direction(self.destination, direction_for_turn(heading, leg), route)
+        answer = direction_for_turn(heading, leg)
+        if answer == "behind" and len(self.map.neighbours(current)) > 2 \
+                and _turn_reaching(self.map, heading, current, route[1]) == "right":
+            # the agent's U-turn is turn(left), which stops on the first tape it sweeps onto: with a
+            # branch on the left only, turn(right) is the one that reaches the way back
+            answer = "right"
+        return Direction(self.destination, answer, route)
+
+    def knows_facing(self, current: str) -> bool:
+        """Whether a facing(POST,DEG) for `current` was heard (answers there need no previous post)."""
+        return self._facing_at(current) is not None
+
+    def _facing_at(self, current: str) -> Optional[float]:
+        if self.facing is None or self.facing[0] != current:
+            return None
+        return facing_tape(self.map, current, self.facing[1])
 
     def _route(self, current: str) -> Tuple[str, ...]:
         if self.detour and current in self.detour[:-1]:

@@ -66,6 +66,9 @@ def to_grey(frame: np.ndarray, rgb: bool = False) -> np.ndarray:
 class Decoded:
     text: Optional[str]   # None: no QR code decoded in the frame
     ms: float             # time spent detecting and decoding
+    # the code's own top-left, top-right, bottom-right, bottom-left corners in the frame (pixels),
+    # which say which way the code is turned (code_heading); None when not decoded
+    corners: Optional[Tuple[Tuple[float, float], ...]] = None
 
 
 class QrDecoder:
@@ -86,24 +89,29 @@ class QrDecoder:
     def decode(self, grey: np.ndarray) -> Decoded:
         start = time.perf_counter()
         try:
-            text = self._decode(grey)
+            text, points = self._decode(grey)
         except self._cv2.error:
-            text = ""  # OpenCV raises on some degenerate detections: treat as "no code this frame"
-        return Decoded(text or None, (time.perf_counter() - start) * 1000.0)
+            text, points = "", None  # OpenCV raises on some degenerate detections: "no code this frame"
+        corners = None
+        if text and points is not None:
+            corners = tuple((float(u), float(v)) for u, v in np.asarray(points, dtype=float).reshape(-1, 2)[:4])
+        return Decoded(text or None, (time.perf_counter() - start) * 1000.0, corners)
 
-    def _decode(self, grey: np.ndarray) -> str:
+    def _decode(self, grey: np.ndarray):
+        """(text, corners): OpenCV gives the corners in the code's own order, top-left first."""
         width = grey.shape[1]
         if not self.detect_width or width <= self.detect_width:
-            return self._detector.detectAndDecode(grey)[0]
+            return self._detector.detectAndDecode(grey)[:2]
         scale = width / self.detect_width
         small = self._cv2.resize(grey, (self.detect_width, round(grey.shape[0] / scale)),
                                  interpolation=self._cv2.INTER_AREA)
         found, points = self._detector.detect(small)
         if not found or points is None:
-            return ""
-        text = self._detector.decode(grey, (points * scale).astype(np.float32))[0]
+            return "", None
+        points = (points * scale).astype(np.float32)
+        text = self._detector.decode(grey, points)[0]
         # a code was found but not read from the scaled corners: worth the full-size search
-        return text or self._detector.detectAndDecode(grey)[0]
+        return (text, points) if text else self._detector.detectAndDecode(grey)[:2]
 
 
 class ZxingQrDecoder:
@@ -121,8 +129,13 @@ class ZxingQrDecoder:
         start = time.perf_counter()
         found = zxingcpp.read_barcodes(grey, formats=zxingcpp.BarcodeFormat.QRCode, try_rotate=False,
                                        try_invert=False)
-        text = next((b.text for b in found if b.valid and b.text), None)
-        return Decoded(text, (time.perf_counter() - start) * 1000.0)
+        code = next((b for b in found if b.valid and b.text), None)
+        ms = (time.perf_counter() - start) * 1000.0
+        if code is None:
+            return Decoded(None, ms)
+        p = code.position
+        corners = tuple((float(c.x), float(c.y)) for c in (p.top_left, p.top_right, p.bottom_right, p.bottom_left))
+        return Decoded(code.text, ms, corners)
 
 
 DECODERS = ("zxing", "opencv")

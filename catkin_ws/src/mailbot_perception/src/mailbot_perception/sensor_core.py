@@ -2,7 +2,9 @@
 
 Each tick says ``line(X)`` (from a reading younger than `line_timeout`) and, while a post's code is in
 view (a frame younger than `frame_timeout`), ``postPoint(CURRENT,PREVIOUS)``, so the agent perceives
-both in the same reasoning cycle. The line is each diode's majority over its last `line_window` raw
+both in the same reasoning cycle. While the post is the first one seen (PREVIOUS `unknown`), the tick
+also says which way the robot faces on it, ``facing(CURRENT,DEG)`` (from the code's corners,
+`code_heading`), for the navigator alone: the agent's perceptions are the paper's. The line is each diode's majority over its last `line_window` raw
 readings (flicker is per sample). At most one frame is decoded per tick: the newest one, and only if
 it is new (a repeated frame reuses its answer). Frames are handed in as a function that gives the
 grey image, so a frame that is never decoded (replaced before the tick) is never converted.
@@ -19,9 +21,10 @@ import numpy as np
 
 from jasonpy import wire
 
+from .code_heading import facing_literal, robot_yaw
 from .line_sensor import BadReading, MajorityFilter, Reading, line_literal, parse_reading
 from .maps import Map
-from .post_tracker import PostTracker
+from .post_tracker import UNKNOWN, PostTracker
 from .qr_camera import BadFrame, LogOnce, to_grey
 
 Log = Callable[[str, str], None]   # (level: debug/info/warn/error, message)
@@ -36,6 +39,7 @@ def _no_log(level: str, message: str) -> None:
 class SensorTick:
     perceptions: Optional[str] = None   # the perceptions message, None when there is nothing to say
     post_point: Optional[str] = None    # the postPoint message, when a post is in view
+    facing: Optional[str] = None        # facing(CURRENT,DEG) with a post point whose PREVIOUS is unknown
 
 
 class SensorCore:
@@ -56,6 +60,7 @@ class SensorCore:
         self.frame_seq = 0                # identifies a frame: two may arrive at one ROS time
         self.decoded_seq = -1
         self.decoded_text: Optional[str] = None
+        self.decoded_corners = None       # the decoded code's corners in its frame
         self.camera_silent = False        # frames stopped coming: said once, and again when they are back
 
     # -- inputs: only stored, the tick does the work ----------------------------------------------
@@ -97,19 +102,20 @@ class SensorCore:
             return None
         if self.frame_seq != self.decoded_seq:
             self.decoded_seq = self.frame_seq
-            self.decoded_text = self._decode(self.frame)
+            self.decoded_text, self.decoded_corners = self._decode(self.frame)
         return self.decoded_text
 
-    def _decode(self, grey: GreyFrame) -> Optional[str]:
+    def _decode(self, grey: GreyFrame):
+        """(text, corners) of the frame's code, (None, None) for none."""
         try:
             image = grey()
         except BadFrame as exc:
             if self.once.first(exc.kind):
                 self.log("warn", f"camera: {exc}; such frames are skipped (logged once)")
-            return None
+            return None, None
         decoded = self.decoder.decode(image)
         self.log("debug", f"qr decode {decoded.ms:.1f} ms: {decoded.text!r}")
-        return decoded.text
+        return decoded.text, getattr(decoded, "corners", None)
 
     def tick(self, now: float, line: Optional[str] = None) -> SensorTick:
         """This tick's messages; `line` is a literal read elsewhere (GPIO) instead of the stored raw."""
@@ -120,7 +126,16 @@ class SensorCore:
         post_point = self._post_point(self.code_now(now))
         if post_point is not None:
             literals.append(post_point)
-        return SensorTick(wire.line(literals) if literals else None, post_point)
+        return SensorTick(wire.line(literals) if literals else None, post_point, self._facing(post_point))
+
+    def _facing(self, post_point: Optional[str]) -> Optional[str]:
+        tracker = self.tracker
+        if post_point is None or tracker.previous != UNKNOWN or not self.decoded_corners:
+            return None
+        try:
+            return facing_literal(tracker.current, robot_yaw(self.decoded_corners))
+        except wire.WireError:
+            return None
 
     def _post_point(self, code: Optional[str]) -> Optional[str]:
         if code is None:

@@ -310,6 +310,11 @@ class Lockstep:
                 self.post_points.append(str(current))
             if self.tap is not None:
                 self.tap("postPoint", out.post_point)
+            if out.facing is not None:                            # before postPoint, as the node
+                try:
+                    self.navigator.on_facing(out.facing)
+                except (wire.WireError, UnknownPost):
+                    pass
             self._bus.append(("/sensor_node", out.perceptions))   # published after postPoint...
             self._navigator(out.post_point)                       # ...which the navigator answers
         elif out.perceptions is not None:

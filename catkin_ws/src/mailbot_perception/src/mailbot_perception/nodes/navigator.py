@@ -10,6 +10,8 @@
         at the next post (the launch files set it to "" when they start, so that only a respawn resumes).
 :Subscribes:
     postPoint (std_msgs/String): ``postPoint(CURRENT,PREVIOUS)`` from sensor_node.
+    postFacing (std_msgs/String): ``facing(POST,DEG)`` from sensor_node, which way the robot faces on
+        its first post (PREVIOUS unknown); a post point answered before it came is answered again.
     setDestination (std_msgs/String): a post name, e.g. ``post4``; one that is not a post (or not a
         name) is logged and the old destination stays.
 :Publishes:
@@ -25,7 +27,8 @@ from std_msgs.msg import String
 from jasonpy.wire import WireError
 from mailbot_common.node_main import run_node
 from mailbot_perception.maps import MapError, default_map_path, load_map
-from mailbot_perception.navigation import Navigator, UnknownPost
+from mailbot_perception.navigation import Navigator, UnknownPost, parse_post_point
+from mailbot_perception.post_tracker import UNKNOWN
 from mailbot_perception.traffic_gate import Grant, TrafficGate
 
 
@@ -64,6 +67,8 @@ class NavigatorNode:
         self.pub = rospy.Publisher("perceptions", String, queue_size=10)
         rospy.Subscriber("setDestination", String, self.on_destination, queue_size=10)
         rospy.Subscriber("postPoint", String, self.on_post_point, queue_size=10)
+        rospy.Subscriber("postFacing", String, self.on_facing, queue_size=10)
+        self.answered_blind = None   # the last post point, when it was answered without knowing the facing
         rospy.loginfo(f"navigator: map '{self.nav.map.name}' with {len(self.nav.map.posts)} posts"
                       + (f"; robot {robot} asks {traffic} for each edge" if traffic else ""))
         if resumed:
@@ -92,10 +97,24 @@ class NavigatorNode:
         rospy.loginfo(f"destination: {name}")
         rospy.set_param("~resume", name)
 
+    def on_facing(self, msg: String) -> None:
+        with self.lock:
+            try:
+                self.nav.on_facing(msg.data)
+            except (WireError, UnknownPost) as exc:
+                rospy.logwarn(f"postFacing: {exc}; ignored")
+                return
+            again, self.answered_blind = self.answered_blind, None
+        if again is not None:   # the topics are not ordered: the answer it came too late for is redone
+            self.on_post_point(String(again))
+
     def on_post_point(self, msg: String) -> None:
         try:
             with self.lock:
                 answer = self.gate.on_post_point(msg.data) if self.gate else self.nav.on_post_point(msg.data)
+                current, previous = parse_post_point(msg.data)
+                blind = previous == UNKNOWN and not self.nav.knows_facing(current)
+                self.answered_blind = msg.data if blind else None
             text = answer.literal
         except (WireError, UnknownPost) as exc:
             rospy.logwarn(f"postPoint: {exc}; no direction")

@@ -29,6 +29,8 @@ frame is decoded per tick: the newest one, and only if it is new (a repeated fra
 :Publishes:
     perceptions (std_msgs/String): e.g. ``line(center) postPoint(post3,post2)``.
     postPoint (std_msgs/String): ``postPoint(post3,post2)`` whenever a post is in view.
+    postFacing (std_msgs/String): ``facing(post3,180)`` (degrees counter-clockwise from the map's +x,
+        read from the code) just before each postPoint whose PREVIOUS is ``unknown``, for the navigator.
 """
 import threading
 import time
@@ -66,6 +68,7 @@ class SensorNode:
 
         self.perceptions = rospy.Publisher("perceptions", String, queue_size=10)
         self.post_point = rospy.Publisher("postPoint", String, queue_size=10)
+        self.post_facing = rospy.Publisher("postFacing", String, queue_size=10)
 
         backend = rospy.get_param("~line_backend", "topic")
         self.gpio = None
@@ -128,6 +131,8 @@ class SensorNode:
             line = line_literal(self.gpio.read()) if self.gpio is not None else None
             out = self.core.tick(now, line)
         self._save()
+        if out.facing is not None:
+            self.post_facing.publish(String(out.facing))
         if out.post_point is not None:
             self.post_point.publish(String(out.post_point))
         if out.perceptions is not None:
