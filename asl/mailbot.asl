@@ -139,7 +139,7 @@ lostLimit(400).
 +!goTo(LOCATION,_)
 	:	direction(LOCATION,behind)
 	<-	.broadcast(tell, goTo(behind,LOCATION));
-		turn(left);
+		turn(around);   // changed from the listing's turn(left), which stops on a branch on the left
 		!followPath;
 		!goTo(LOCATION,1).
 

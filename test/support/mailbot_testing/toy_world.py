@@ -98,7 +98,9 @@ class ToyWorld:
 
     def _leave_post(self, side: str) -> None:
         # A turn keeps turning until the line is centred again: the first edge met sweeping that way.
-        sweep = {"left": ("left", "behind", "right"), "right": ("right", "behind", "left")}.get(side, (side,))
+        # turn(around) sweeps counter-clockwise past the left to the line behind
+        sweep = {"left": ("left", "behind", "right"), "right": ("right", "behind", "left"),
+                 "around": ("behind", "right")}.get(side, (side,))
         for s in sweep:
             nxt = self._edge_on_side(s)
             if nxt is not None:

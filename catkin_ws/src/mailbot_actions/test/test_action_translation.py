@@ -345,8 +345,34 @@ def test_a_turn_request_is_answered_only_once_the_post_is_out_of_sight():
     assert t.tick(end) == [Velocity(S.forward, 0.0)] and answers(t) == []   # still on the post: drive on
     t.on_perceptions("battery(ok)", end)                    # another node's message changes nothing
     assert t.tick(end + 0.1) == [Velocity(S.forward, 0.0)] and answers(t) == []
-    t.on_perceptions("line(center)", end + 0.2)
-    assert t.tick(end + 0.25) == [STOP] and answers(t) == [(1, True, False)]
+    t.on_perceptions("line(center)", end + 0.2)              # out of view: the agent's latched view lags
+    assert t.tick(end + 0.2 + S.post_clear_time - 0.01) == [Velocity(S.forward, 0.0)] and answers(t) == []
+    assert t.tick(end + 0.2 + S.post_clear_time) == [STOP] and answers(t) == [(1, True, False)]
+
+
+def test_a_turn_without_request_drives_off_the_post_too():
+    # the agent, still perceiving the post when told nothing, would turn again, off the line it found
+    t, _ = make()
+    t.on_perceptions("line(center) postPoint(post2,post1)", 0.0)
+    t.on_action("turn(left)", 0.0)
+    t.on_perceptions("line(left) postPoint(post2,post1)", 1.0)
+    t.on_perceptions("line(center) postPoint(post2,post1)", 1.5)   # past turn_min_angle
+    end = 1.5 + S.turn_exit_time + 0.01
+    assert t.tick(end) == [Velocity(S.forward, 0.0)]
+    assert t.on_action("turn(left)", end) == [] and t.turning     # the agent's repeat: ignored
+    t.on_perceptions("line(center)", end + 0.1)
+    assert t.tick(end + 0.1 + S.post_clear_time) == [STOP] and not t.turning
+
+
+def test_turn_around_passes_a_branch_on_its_left():
+    t = Translator(Speeds())      # the default timeout: a U-turn takes over 5 s
+    t.on_perceptions("line(center) postPoint(post3,post2)", 0.0)
+    t.on_action("turn(around)", 0.0)
+    assert t.tick(0.05) == [Velocity(0.0, S.turn_angular)]          # counter-clockwise, as turn(left)
+    t.on_line("left", 1.0)
+    assert t.on_line("center", 1.5) == [] and t.tick(1.6) == [Velocity(0.0, S.turn_angular)]  # the branch at 90 deg
+    t.on_line("right", 2.0)
+    assert t.on_line("center", S.turn_around_min_angle / S.turn_angular + 0.1) == [Velocity(S.forward, 0.0)]
 
 
 def test_a_turn_request_still_on_the_post_at_its_timeout_fails():

@@ -161,8 +161,8 @@ def test_facing_on_the_first_post_is_snapped_to_its_nearest_tape(analogue):
     nav.set_destination("post4")                      # south of post3
     nav.on_facing("facing(post3,172)")                # a few degrees off the tape west, to post2
     assert nav.direction("post3").direction == "left"
-    nav.on_facing("facing(post3,95)")                 # north, to post5: post4 is behind it, and
-    assert nav.direction("post3").direction == "right"  # turn(right) reaches it, turn(left) finds post2
+    nav.on_facing("facing(post3,95)")                 # north, to post5: post4 is behind it
+    assert nav.direction("post3").direction == "behind"
     nav.on_facing("facing(post3,45)")                 # between two tapes: no tape it faces along
     assert nav.direction("post3").direction == "forward"
     nav.on_facing("facing(post2,180)")                # said of another post: not used at post3
@@ -179,15 +179,3 @@ def test_malformed_facing_is_refused_and_the_old_one_kept(analogue, text):
         nav.on_facing(text)
     assert nav.facing == ("post3", math.pi)
 
-
-def test_a_u_turn_with_a_branch_on_the_left_only_turns_right():
-    # arriving at b heading +x, with a branch north (left) and the way back west: turn(left), the
-    # agent's U-turn, would stop on the branch; turn(right) sweeps south first, finds nothing, then west
-    doc = {"posts": [{"name": "a", "x": 0.0, "y": 0.0}, {"name": "b", "x": 2.0, "y": 0.0},
-                     {"name": "c", "x": 4.0, "y": 0.0}, {"name": "n", "x": 2.0, "y": 2.0}],
-           "edges": [{"from": "a", "to": "b"}, {"from": "b", "to": "c"}, {"from": "b", "to": "n"}]}
-    nav = Navigator(parse_map(doc))
-    nav.set_destination("a")
-    assert nav.direction("b", "a").direction == "right"     # came from a, dropped at b: back to a
-    nav.set_destination("c")
-    assert nav.direction("b", "c").direction == "behind"    # from c the branch is on the right: turn(left) reaches

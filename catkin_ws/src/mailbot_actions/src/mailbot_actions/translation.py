@@ -11,7 +11,8 @@ spent searching (not with the number of calls: the agent asks several times a se
 `spiral_pitch` between loops so that the sensor bar sweeps every strip of floor once, curving toward
 the side the line was last
 seen. `turn(D)` turns in place until the line sensor has seen the line leave the centre and come
-back to it, after at least `turn_min_angle` (or `turn_timeout` passes), then drives on along the
+back to it, after at least `turn_min_angle` (`turn(around)`, the U-turn: counter-clockwise and
+`turn_around_min_angle`, past any branch on the left to the line behind; or `turn_timeout` passes), then drives on along the
 line it found (following it, with
 drive(left|right)'s corrections) for `turn_exit_time`
 so that it has left the post when the turn is over (the paper's turn was repeated forward-creeping
@@ -101,6 +102,9 @@ class Speeds:
     turn_timeout: float = 8.0     # s before a turn that never finds the line gives up
     turn_exit_time: float = 0.75  # s driven forward along the found line to leave the post
     turn_min_angle: float = 0.6   # rad turned before the centred line counts as the new one
+    turn_around_min_angle: float = 2.6   # turn(around): the line behind, not a branch on the side
+    post_clear_time: float = 0.35  # s a turn drives on after the post left view: the agent's latched
+                                   # perception of it lags (0.25 s), and a post still perceived is turned at again
     station_timeout: float = 30.0  # s before a station(dock|undock) request the Create never confirms fails
 
 
@@ -129,6 +133,7 @@ class _Turn:
     ignored: Counter
     exit_until: Optional[float] = None  # set once the line is centred: driving off the post
     request: Optional[int] = None
+    min_angle: float = 0.6              # rad turned before a centred line ends the turn
 
 
 @dataclass
@@ -153,6 +158,7 @@ class Translator:
         self._turn: Optional[_Turn] = None
         self.charging: Optional[bool] = None   # the Create's last word; None: not heard yet
         self.on_post = False   # whether the line sensor's last message came with a post point
+        self.post_left_at = -math.inf   # when the post point last went out of view
         self._answers: List[Answer] = []
         self._drive_requests: List[Tuple[int, str]] = []   # answered when the drive under way ends
         self._station: Optional[_Station] = None
@@ -190,7 +196,7 @@ class Translator:
             return []
         if not turn.seen_off_centre:
             return []  # still on the line it started from
-        if (now - turn.started) * self.speeds.turn_angular < self.speeds.turn_min_angle:
+        if (now - turn.started) * self.speeds.turn_angular < turn.min_angle:
             # a wobble at the start (a crossing tape, the robot a centimetre off the line) takes the
             # line off the centre diode and back well before the bar has swept to another line
             return []
@@ -232,7 +238,10 @@ class Translator:
         lits = parse_line(text)
         states = _line_states(lits)
         if states:   # the sensor node's message: a post point is in it while one is in view
-            self.on_post = any(lit.functor == "postPoint" and not lit.neg for lit in lits)
+            on_post = any(lit.functor == "postPoint" and not lit.neg for lit in lits)
+            if self.on_post and not on_post:
+                self.post_left_at = now
+            self.on_post = on_post
         out: List[Command] = []
         for state in states:
             out += self.on_line(state, now)
@@ -292,9 +301,10 @@ class Translator:
                                             f"{self.speeds.station_timeout:g} s", timed_out=True)
         if self._turn is not None:
             if self._turn.exit_until is not None:
-                # a request is answered only once the sensor no longer sees the post: an agent told
-                # "done" while it still perceives the post would be told to turn again
-                leaving = self._turn.request is not None and self.on_post
+                # the turn ends (its request is answered) only once the sensor no longer sees the
+                # post: an agent that still perceives the post is told to turn again, and turns off
+                # the line it just found
+                leaving = self.on_post or now - self.post_left_at < self.speeds.post_clear_time
                 if now < self._turn.exit_until or (leaving and now - self._turn.started <= self.speeds.turn_timeout):
                     return [self._turn.velocity]
                 if leaving:
@@ -353,15 +363,17 @@ class Translator:
 
     def _turn_action(self, lit: Struct, now: float) -> List[Command]:
         how = atom_arg(lit, 0)
-        if how not in ("left", "right"):
-            raise WireError(f"{lit}: turn direction must be left or right")
-        rate = self.speeds.turn_angular if how == "left" else -self.speeds.turn_angular
+        if how not in ("left", "right", "around"):
+            raise WireError(f"{lit}: turn direction must be left, right or around")
+        rate = -self.speeds.turn_angular if how == "right" else self.speeds.turn_angular
+        # around (the navigator's behind) sweeps past the branches on its left to the line behind
+        min_angle = self.speeds.turn_around_min_angle if how == "around" else self.speeds.turn_min_angle
         self._drive = None
         self._supersede(str(lit))
         self.search_started = None
         self._turn = _Turn(str(lit), Velocity(0.0, rate), now,
                            seen_off_centre=self.line not in (None, "center"), ignored=Counter(),
-                           request=self._request)
+                           request=self._request, min_angle=min_angle)
         return [self._turn.velocity]
 
     def _station_action(self, lit: Struct, now: float) -> List[Command]:

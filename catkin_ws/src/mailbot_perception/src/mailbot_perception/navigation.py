@@ -49,10 +49,7 @@ def turn_that_reaches(map_: Map, previous: str, current: str, target: str) -> Op
     """"left" or "right": the turn in place (the action translator's turn(D), which stops at the first
     tape it sweeps onto) that leaves `current` on the tape to `target`, arriving from `previous`;
     None when each turn meets another tape first (tapes on both sides of the way back)."""
-    return _turn_reaching(map_, _arrival_heading(map_, previous, current), current, target)
-
-
-def _turn_reaching(map_: Map, heading: float, current: str, target: str) -> Optional[str]:
+    heading = _arrival_heading(map_, previous, current)
     target_cw = None
     sweeps = []
     for n in map_.neighbours(current):
@@ -211,13 +208,7 @@ class Navigator:
         else:
             heading = _arrival_heading(self.map, previous, current)
         leg = _departure_bearing(self.map, current, route[1])
-        answer = direction_for_turn(heading, leg)
-        if answer == "behind" and len(self.map.neighbours(current)) > 2 \
-                and _turn_reaching(self.map, heading, current, route[1]) == "right":
-            # the agent's U-turn is turn(left), which stops on the first tape it sweeps onto: with a
-            # branch on the left only, turn(right) is the one that reaches the way back
-            answer = "right"
-        return Direction(self.destination, answer, route)
+        return Direction(self.destination, direction_for_turn(heading, leg), route)
 
     def knows_facing(self, current: str) -> bool:
         """Whether a facing(POST,DEG) for `current` was heard (answers there need no previous post)."""
