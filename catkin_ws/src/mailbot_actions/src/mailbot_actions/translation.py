@@ -103,6 +103,8 @@ class Speeds:
     turn_exit_time: float = 0.75  # s driven forward along the found line to leave the post
     turn_min_angle: float = 0.6   # rad turned before the centred line counts as the new one
     turn_around_min_angle: float = 2.6   # turn(around): the line behind, not a branch on the side
+    post_lead: float = 0.055      # m before the axle is over a post that the camera first reads its code
+                                  # (the camera's view): a turn told sooner drives on that far first
     post_clear_time: float = 0.35  # s a turn drives on after the post left view: the agent's latched
                                    # perception of it lags (0.25 s), and a post still perceived is turned at again
     station_timeout: float = 30.0  # s before a station(dock|undock) request the Create never confirms fails
@@ -134,6 +136,8 @@ class _Turn:
     exit_until: Optional[float] = None  # set once the line is centred: driving off the post
     request: Optional[int] = None
     min_angle: float = 0.6              # rad turned before a centred line ends the turn
+    rate: float = 0.0                   # rad/s of the turn in place
+    approach_until: Optional[float] = None   # driving on to the post's centre before turning
 
 
 @dataclass
@@ -159,6 +163,12 @@ class Translator:
         self.charging: Optional[bool] = None   # the Create's last word; None: not heard yet
         self.on_post = False   # whether the line sensor's last message came with a post point
         self.post_left_at = -math.inf   # when the post point last went out of view
+        # metres driven forward as commanded (no encoders here), and the reading when the post in
+        # view came into view while driving: how far short of the post's centre a turn is told
+        self._odometer = 0.0
+        self._odometer_at: Optional[float] = None
+        self._linear = 0.0
+        self._post_seen_at_m: Optional[float] = None
         self._answers: List[Answer] = []
         self._drive_requests: List[Tuple[int, str]] = []   # answered when the drive under way ends
         self._station: Optional[_Station] = None
@@ -181,6 +191,10 @@ class Translator:
 
     # -- inputs -------------------------------------------------------------------------------
     def on_line(self, state: str, now: float) -> List[Command]:
+        self._advance(now)
+        return self._moved(self._on_line(state, now))
+
+    def _on_line(self, state: str, now: float) -> List[Command]:
         self.line = state
         if state in ("left", "right"):
             self.last_side = state
@@ -189,7 +203,7 @@ class Translator:
         turn = self._turn
         if turn is None:
             return self._keep_to_line(state, now)
-        if turn.exit_until is not None:
+        if turn.approach_until is not None or turn.exit_until is not None:
             return self._exit_along(turn, state)
         if state != "center":
             turn.seen_off_centre = True
@@ -205,6 +219,28 @@ class Translator:
         turn.exit_until = now + self.speeds.turn_exit_time
         turn.velocity = Velocity(self.speeds.forward, 0.0)
         return [turn.velocity]
+
+    # -- the approach to a post: how far the robot drove since it came into view ---------------------
+    def _advance(self, now: float) -> None:
+        if self._odometer_at is not None and now > self._odometer_at:
+            self._odometer += max(0.0, self._linear) * (now - self._odometer_at)
+        self._odometer_at = now
+
+    def _moved(self, commands: List[Command]) -> List[Command]:
+        for c in commands:
+            if isinstance(c, Velocity):
+                self._linear = c.linear
+                if c.linear <= 0.0:
+                    # at rest (or turning) on the post: arrived; what comes next starts from here
+                    self._post_seen_at_m = None
+        return commands
+
+    def _approach_left(self) -> Optional[float]:
+        """Metres still to drive before the axle is over the post in view; None when unknown (no
+        post in view, or one the robot was already on)."""
+        if not self.on_post or self._post_seen_at_m is None:
+            return None
+        return max(0.0, self.speeds.post_lead - (self._odometer - self._post_seen_at_m))
 
     def _along(self, state: Optional[str]) -> Optional[Velocity]:
         """Forward along the line: drive(left|right)'s correction while it is off-centre, else
@@ -238,9 +274,12 @@ class Translator:
         lits = parse_line(text)
         states = _line_states(lits)
         if states:   # the sensor node's message: a post point is in it while one is in view
+            self._advance(now)
             on_post = any(lit.functor == "postPoint" and not lit.neg for lit in lits)
             if self.on_post and not on_post:
                 self.post_left_at = now
+            if on_post and not self.on_post:   # seen while standing (put down on it): no approach
+                self._post_seen_at_m = self._odometer if self._linear > 0 else None
             self.on_post = on_post
         out: List[Command] = []
         for state in states:
@@ -264,8 +303,9 @@ class Translator:
     def on_action(self, text: str, now: float, request: Optional[int] = None) -> List[Command]:
         """One action; with a `request` id it is answered (`take_answers`), now or when it ends."""
         self._request = request
+        self._advance(now)
         try:
-            return self._action(text, now)
+            return self._moved(self._action(text, now))
         finally:
             self._request = None
 
@@ -293,6 +333,10 @@ class Translator:
 
     def tick(self, now: float) -> List[Command]:
         """What to send now: the active motion repeated, or the stop that ends it."""
+        self._advance(now)
+        return self._moved(self._tick(now))
+
+    def _tick(self, now: float) -> List[Command]:
         st = self._station
         if st is not None and now >= st.deadline:
             self._station = None
@@ -300,6 +344,14 @@ class Translator:
             self._answer(st.request, False, f"{st.action}: the Create did not report {state} within "
                                             f"{self.speeds.station_timeout:g} s", timed_out=True)
         if self._turn is not None:
+            turn = self._turn
+            if turn.approach_until is not None:
+                if now < turn.approach_until:
+                    return [turn.velocity]
+                turn.approach_until, turn.started = None, now     # on the post: the turn begins
+                turn.seen_off_centre = self.line not in (None, "center")
+                turn.velocity = Velocity(0.0, turn.rate)
+                return [turn.velocity]
             if self._turn.exit_until is not None:
                 # the turn ends (its request is answered) only once the sensor no longer sees the
                 # post: an agent that still perceives the post is told to turn again, and turns off
@@ -328,6 +380,11 @@ class Translator:
         how = atom_arg(lit, 0)
         s = self.speeds
         if how == "stop":
+            left = self._approach_left()
+            if self._drive is not None and left is not None:
+                # arriving: the drive under way ends over the post, not a short distance past it
+                # (at a tape's end the bar and the camera would lose the line and the code)
+                self._drive_until = min(self._drive_until, now + left / s.forward)
             if self._drive is not None and now < self._drive_until:
                 self.log("debug", f"ignored {lit}: the current drive completes first "
                                   f"({self._drive_until - now:.2f} s left)")
@@ -371,10 +428,16 @@ class Translator:
         self._drive = None
         self._supersede(str(lit))
         self.search_started = None
-        self._turn = _Turn(str(lit), Velocity(0.0, rate), now,
-                           seen_off_centre=self.line not in (None, "center"), ignored=Counter(),
-                           request=self._request, min_angle=min_angle)
-        return [self._turn.velocity]
+        self._turn = turn = _Turn(str(lit), Velocity(0.0, rate), now,
+                                  seen_off_centre=self.line not in (None, "center"), ignored=Counter(),
+                                  request=self._request, min_angle=min_angle, rate=rate)
+        lead = self._approach_left() or 0.0
+        if lead > 0:
+            # told as the code came into view, short of the post: turning there would meet the new
+            # tape off its start (a heading error, a detour) or sweep past a branch
+            turn.approach_until = now + lead / self.speeds.forward
+            turn.velocity = self._along(self.line) or Velocity(self.speeds.forward, 0.0)
+        return [turn.velocity]
 
     def _station_action(self, lit: Struct, now: float) -> List[Command]:
         how = atom_arg(lit, 0)
