@@ -92,8 +92,13 @@ Command = Union[Velocity, Dock, Undock, SetDestination]
 @dataclass(frozen=True)
 class Speeds:
     forward: float = 0.2          # drive(forward), m/s
-    correct_linear: float = 0.1   # drive(left|right): creep forward while correcting
-    correct_angular: float = 0.5  # rad/s
+    # drive(left|right): forward while correcting. Measured in lockstep trials (8 clean missions a
+    # map): 0.1 m/s at 0.5 rad/s spent a quarter of the tunnels' time at half speed (time 1.23x the
+    # bound); 0.15 at 0.35 corrects as surely (max cross-track 3 cm) at 1.12x; 0.2 at 0.35 overshoots
+    # past 5 cm
+    correct_linear: float = 0.15
+    correct_angular: float = 0.35  # rad/s
+    backward_linear: float = 0.1   # drive(backward): slowly, there are no sensors behind
     turn_angular: float = 0.6     # turn(left|right): in place, rad/s
     spiral_linear: float = 0.1
     spiral_angular: float = 1.0   # rad/s at the start of a search (radius spiral_linear/spiral_angular)
@@ -169,6 +174,8 @@ class Translator:
         self._odometer_at: Optional[float] = None
         self._linear = 0.0
         self._post_seen_at_m: Optional[float] = None
+        self._arriving = True    # False from a station action until the post is out of view: backed
+                                 # off the dock, the robot is on its post already
         self._answers: List[Answer] = []
         self._drive_requests: List[Tuple[int, str]] = []   # answered when the drive under way ends
         self._station: Optional[_Station] = None
@@ -278,8 +285,9 @@ class Translator:
             on_post = any(lit.functor == "postPoint" and not lit.neg for lit in lits)
             if self.on_post and not on_post:
                 self.post_left_at = now
+                self._arriving = True
             if on_post and not self.on_post:   # seen while standing (put down on it): no approach
-                self._post_seen_at_m = self._odometer if self._linear > 0 else None
+                self._post_seen_at_m = self._odometer if self._linear > 0 and self._arriving else None
             self.on_post = on_post
         out: List[Command] = []
         for state in states:
@@ -406,7 +414,7 @@ class Translator:
             self.search_started = None
         else:
             velocity = {# backing away from a cliff or an obstacle: slowly, there are no sensors behind
-                        "backward": Velocity(-s.correct_linear, 0.0),
+                        "backward": Velocity(-s.backward_linear, 0.0),
                         "left": Velocity(s.correct_linear, s.correct_angular),
                         "right": Velocity(s.correct_linear, -s.correct_angular)}.get(how)
             if velocity is None:
@@ -445,6 +453,7 @@ class Translator:
             raise WireError(f"{lit}: station takes dock or undock")
         self._drive = None
         self._supersede(str(lit))
+        self._arriving, self._post_seen_at_m = False, None
         if self._turn is not None:
             self._end_turn(now, f"{lit} came")
         if self._request is not None:

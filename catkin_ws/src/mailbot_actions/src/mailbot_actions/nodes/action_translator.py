@@ -7,7 +7,7 @@ either line sensor backend), not from the simulator's raw topic.
 :ROS Parameters:
     ~rate (float, 20.0): Hz at which the active motion is repeated on cmd_vel.
     ~forward_speed (float, 0.2): drive(forward), m/s.
-    ~correct_linear, ~correct_angular (float, 0.1, 0.5): drive(left|right), m/s and rad/s.
+    ~correct_linear, ~correct_angular (float, 0.15, 0.35): drive(left|right), m/s and rad/s.
     ~turn_angular (float, 0.6): turn(left|right) in place, rad/s.
     ~spiral_linear, ~spiral_angular, ~spiral_pitch (float, 0.1, 1.0, 0.08): drive(spiral): an
         Archimedean spiral from radius spiral_linear/spiral_angular, loops spiral_pitch m apart, widening
