@@ -24,10 +24,11 @@ destination(SENDER) :- (not charging) & mailMission(SENDER,_) & (not haveMail).
 // Added: cycles the line has been lost since it was last centred (followPath's creep and search plans).
 tapeEnd(0).
 
-// Added: a search that has not found the line after this many plans (some 40-80 s of spiral, which
-// by then sweeps farther than any corridor is wide) gives the mission up and says so, rather than
+// Added: a search that has not found the line after this many plans (some 30 s of spiral, which
+// by then has swept 30 cm round where the line was lost: a line not found by then is not near, and
+// further loops would reach the walls of a tunnel) gives the mission up and says so, rather than
 // wander on: mailUpdate(failed, lineLost) to the user and the dispatcher, which reassigns the mail.
-lostLimit(400).
+lostLimit(150).
 
 // ---- Listing 2. Collect and deliver mail plans
 +!collectAndDeliverMail(SENDER,RECEIVER)

@@ -113,7 +113,7 @@ def test_a_line_lost_for_good_ends_in_a_failure_report_not_a_search_without_end(
             break
     else:
         pytest.fail(f"no failure reported after 3000 cycles of a lost line ({searched} spirals)")
-    assert searched == 400 - 3                  # it did search, for lostLimit(400) plans (3 of them creeps)
+    assert searched == 150 - 3                  # it did search, for lostLimit(150) plans (3 of them creeps)
     assert m.actions[-1] == "drive(stop)"       # and stands still
     after = [a for _ in range(50) for a in m.step(["line(lost)"])]
     assert after == [], after                   # nothing more: the mission was dropped, not wandered on

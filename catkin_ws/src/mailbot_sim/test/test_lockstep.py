@@ -193,13 +193,13 @@ def test_the_driver_undock_turn_of_pi_ends_turned_round_not_at_its_timeout():
 
 
 def test_a_line_that_cannot_be_found_ends_in_a_reported_failure_within_a_bounded_time():
-    # started 60 cm off the tape: the search (lostLimit(400) plans) never meets it
+    # started 60 cm off the tape: the search (lostLimit(150) plans, some 30 s) never meets it
     r = run_trial(TrialSpec(missions=(("post1", "post3"),), start="post2", battery=0.9, sim_timeout=300.0,
                             start_offset_m=0.6))
     assert not r.delivered and r.failed_reported == 1 and r.reason == "mission failed: lineLost", r.line()
     assert [e.what for e in r.events][-1] == "failed"
-    assert r.sim_time < 150.0            # ended by the report, long before the sim timeout
-    assert r.spiral_actions > 300        # after a real search
+    assert r.sim_time < 60.0             # ended by the report, long before the sim timeout
+    assert r.spiral_actions > 120        # after a real search
 
 
 def test_garbage_battery_readings_below_a_third_never_make_a_battery_low_the_battery_did_not_have():
