@@ -8,7 +8,7 @@ either line sensor backend), not from the simulator's raw topic.
     ~rate (float, 20.0): Hz at which the active motion is repeated on cmd_vel.
     ~forward_speed (float, 0.2): drive(forward), m/s.
     ~correct_linear, ~correct_angular (float, 0.15, 0.35): drive(left|right), m/s and rad/s.
-    ~turn_angular (float, 0.6): turn(left|right) in place, rad/s.
+    ~turn_angular (float, 0.6): turn(left|right|around) in place, rad/s.
     ~spiral_linear, ~spiral_angular, ~spiral_pitch (float, 0.1, 1.0, 0.08): drive(spiral): an
         Archimedean spiral from radius spiral_linear/spiral_angular, loops spiral_pitch m apart, widening
         with the time searched, toward the side the line was last seen.
@@ -16,6 +16,10 @@ either line sensor backend), not from the simulator's raw topic.
     ~turn_timeout (float, 8.0): s before a turn that never finds the line centred gives up.
     ~turn_exit_time (float, 0.75): s driven on along the found line after a turn, to leave the post.
     ~turn_min_angle (float, 0.6): rad a turn turns before a centred line counts as the one it sought.
+    ~turn_around_min_angle (float, 2.6): the same for turn(around), the U-turn (past branches on its left).
+    ~post_lead (float, 0.055): m short of a post's centre where the camera first reads its code (its
+        mount): a turn or stop told as the code comes into view drives on that far first.
+    ~post_clear_time (float, 0.35): s a turn drives on after the post left view (the agent's view lags).
     ~action_feedback (bool, false): take the actions from action_requests and answer each on
         action_status (the reasoner's ~action_feedback), instead of reading actions.
     ~station_timeout (float, 30.0): s before a station(dock|undock) request fails when the Create
@@ -60,6 +64,8 @@ def speeds_from_params() -> Speeds:
                   turn_timeout=p("turn_timeout", d.turn_timeout),
                   turn_exit_time=p("turn_exit_time", d.turn_exit_time),
                   turn_min_angle=p("turn_min_angle", d.turn_min_angle),
+                  turn_around_min_angle=p("turn_around_min_angle", d.turn_around_min_angle),
+                  post_lead=p("post_lead", d.post_lead), post_clear_time=p("post_clear_time", d.post_clear_time),
                   station_timeout=p("station_timeout", d.station_timeout))
 
 
