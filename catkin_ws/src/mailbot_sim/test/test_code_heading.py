@@ -72,3 +72,17 @@ def test_facing_is_said_only_while_the_previous_post_is_unknown():
         out = core.tick(t + 0.05)
         t += 1.0
     assert out.post_point == "postPoint(post3,post2)" and out.facing is None
+
+
+def test_a_robot_standing_on_its_post_keeps_reading_the_code():
+    # a trial's robot at rest on post4 (its frames: this pose, this floor): zxing-cpp's binarizer
+    # read none of them, the robot lost its post point and crept off the tape's end
+    analogue = load_map(default_map_path())
+    post = analogue.post("post4")
+    renderer = CameraRenderer(seed=10)
+    dec = make_decoder("zxing")
+    arriving = Pose(1.4932, 0.0232, -1.5403)
+    standing = Pose(1.4931630779637808, 0.0031878160734004637, -1.5402675029923194)
+    assert dec.decode(renderer.render(arriving, post).copy()).text == "post4"
+    texts = [dec.decode(renderer.render(standing, post).copy()).text for _ in range(8)]
+    assert texts == ["post4"] * 8

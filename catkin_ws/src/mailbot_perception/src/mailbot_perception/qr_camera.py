@@ -123,19 +123,34 @@ class ZxingQrDecoder:
 
     def __init__(self) -> None:
         import zxingcpp  # noqa: F401 (fails here, at start-up, when it is missing)
+        self._had_code = False
 
     def decode(self, grey: np.ndarray) -> Decoded:
         import zxingcpp
         start = time.perf_counter()
-        found = zxingcpp.read_barcodes(grey, formats=zxingcpp.BarcodeFormat.QRCode, try_rotate=False,
-                                       try_invert=False)
-        code = next((b for b in found if b.valid and b.text), None)
+        code = self._read(grey)
+        scale = 1.0
+        if code is None and self._had_code:
+            # its local binarizer misses a sharp code in some warps, frame after frame while the robot
+            # stands on the post (seen in trials); at half size it reads. Only right after a code was
+            # read, so that frames of bare floor (most of them) cost one pass
+            import cv2
+            scale = 0.5
+            code = self._read(cv2.resize(grey, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA))
+        self._had_code = code is not None
         ms = (time.perf_counter() - start) * 1000.0
         if code is None:
             return Decoded(None, ms)
         p = code.position
-        corners = tuple((float(c.x), float(c.y)) for c in (p.top_left, p.top_right, p.bottom_right, p.bottom_left))
+        corners = tuple((c.x / scale, c.y / scale) for c in (p.top_left, p.top_right, p.bottom_right, p.bottom_left))
         return Decoded(code.text, ms, corners)
+
+    @staticmethod
+    def _read(grey: np.ndarray):
+        import zxingcpp
+        found = zxingcpp.read_barcodes(grey, formats=zxingcpp.BarcodeFormat.QRCode, try_rotate=False,
+                                       try_invert=False)
+        return next((b for b in found if b.valid and b.text), None)
 
 
 DECODERS = ("zxing", "opencv")
