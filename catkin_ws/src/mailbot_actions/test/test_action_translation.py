@@ -71,9 +71,14 @@ def test_spiral_widens_with_search_time_not_with_the_number_of_calls():
         turned += t.spiral_rate(time) * dt
         time += dt
     assert radius(time) - radius(30.0) == pytest.approx(S.spiral_pitch, rel=0.02)
-    t.on_line("left", 1.0)                               # found (left side), then lost again
-    t.on_line("lost", 1.1)
-    again = t.on_action("drive(spiral)", 1.2)[0]
+    t.on_line("left", 1.0)                               # a blip (one sample of a flickering diode)...
+    t.on_line("lost", 1.05)
+    blip = t.on_action("drive(spiral)", 1.1)[0]
+    assert blip.angular == pytest.approx(first * t.spiral_rate(1.1) / S.spiral_angular)  # ...goes on: same spiral
+    t.on_line("left", 2.0)                               # found (left side) and kept in view, then lost again
+    t.on_line("left", 2.05 + S.search_found_time)
+    t.on_line("lost", 2.5 + S.search_found_time)
+    again = t.on_action("drive(spiral)", 2.6 + S.search_found_time)[0]
     assert again.angular == pytest.approx(S.spiral_angular)  # tight again, and to the left now
 
 

@@ -112,6 +112,7 @@ class Speeds:
                                   # (the camera's view): a turn told sooner drives on that far first
     post_clear_time: float = 0.35  # s a turn drives on after the post left view: the agent's latched
                                    # perception of it lags (0.25 s), and a post still perceived is turned at again
+    search_found_time: float = 0.3   # s the line must stay in view to end a spiral search
     station_timeout: float = 30.0  # s before a station(dock|undock) request the Create never confirms fails
 
 
@@ -161,6 +162,8 @@ class Translator:
         self.line: Optional[str] = None        # last line(X) perceived
         self.last_side: str = "left"           # where the line was last seen off-centre
         self.search_started: Optional[float] = None   # when the current spiral search began
+        self._search_side = 1.0                # the side it curves to, fixed for the whole search
+        self._seen_since: Optional[float] = None   # since when the line is in view without a break
         self._drive: Optional[Velocity] = None
         self._along_line = False               # the drive under way is drive(forward): it keeps to the line
         self._drive_until = 0.0
@@ -205,8 +208,15 @@ class Translator:
         self.line = state
         if state in ("left", "right"):
             self.last_side = state
-        if state in ("center", "left", "right", "across"):
-            self.search_started = None  # the line is found: the next search starts tight again
+        # the line is found, and the next search starts tight again, once it stays in view: a
+        # flickering diode that lights for a sample must not restart the spiral where the robot is
+        # (the search walked off, a new tight spiral at each blip, into a tunnel's wall)
+        if state == "lost":
+            self._seen_since = None
+        elif self._seen_since is None:
+            self._seen_since = now
+        if self._seen_since is not None and now - self._seen_since >= self.speeds.search_found_time:
+            self.search_started = None
         turn = self._turn
         if turn is None:
             return self._keep_to_line(state, now)
@@ -405,13 +415,12 @@ class Translator:
             return [STOP]
         self._along_line = how == "forward"
         if how == "spiral":
-            side = 1.0 if self.last_side == "left" else -1.0
             if self.search_started is None:
                 self.search_started = now
-            velocity = Velocity(s.spiral_linear, side * self.spiral_rate(now - self.search_started))
+                self._search_side = 1.0 if self.last_side == "left" else -1.0
+            velocity = Velocity(s.spiral_linear, self._search_side * self.spiral_rate(now - self.search_started))
         elif how == "forward":
             velocity = self._along(self.line) or Velocity(s.forward, 0.0)
-            self.search_started = None
         else:
             velocity = {# backing away from a cliff or an obstacle: slowly, there are no sensors behind
                         "backward": Velocity(-s.backward_linear, 0.0),
@@ -419,7 +428,6 @@ class Translator:
                         "right": Velocity(s.correct_linear, -s.correct_angular)}.get(how)
             if velocity is None:
                 raise WireError(f"{lit}: drive direction must be forward, backward, left, right, stop or spiral")
-            self.search_started = None
         for n, action in self._drive_requests:
             self._answer(n, False, f"{action} superseded by {lit}")
         self._drive_requests = [] if self._request is None else [(self._request, str(lit))]
