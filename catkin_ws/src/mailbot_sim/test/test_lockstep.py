@@ -212,3 +212,13 @@ def test_garbage_battery_readings_below_a_third_never_make_a_battery_low_the_bat
     assert lock.faults.garbage_sent > 20 and lock.battery_dropped >= lock.faults.garbage_sent
     assert r.delivered, r.line()
     assert "batteryLow" not in [e.what for e in r.events] and "docked" not in [e.what for e in r.events]
+
+
+def test_put_down_facing_away_the_robot_turns_toward_its_sender_and_u_turns_past_a_branch():
+    # at post2 facing north (to post1), the sender post3 is east: the heading read from post2's code
+    # makes it turn right there, not drive to post1 and back; from post3 back to post2 (branches to
+    # post4 and post5 on both sides) turn(around) finds the way back, where turn(left) took post5
+    r = run_trial(TrialSpec(missions=(("post3", "post2"),), start="post2", battery=0.9, sim_timeout=120.0))
+    assert r.delivered, r.line()
+    assert r.post_points == ["post2", "post3", "post2"], r.post_points
+    assert r.spiral_searches == 0 and r.max_cross_track_m < 0.05
