@@ -108,9 +108,11 @@ class Speeds:
     turn_exit_time: float = 0.75  # s driven forward along the found line to leave the post
     turn_min_angle: float = 0.6   # rad turned before the centred line counts as the new one
     turn_around_min_angle: float = 2.6   # turn(around): the line behind, not a branch on the side
-    post_lead: float = 0.045      # m before the axle is over a post that the camera first reads its code
-                                  # (the camera's view: 4.4-7 cm in trials; the least, as a late first
-                                  # read would carry the turn past the post): a turn told then drives on first
+    post_lead: float = 0.05       # m before the axle is over a post that the camera first reads its code
+                                  # (the camera's view: 4.4-7 cm in trials; less than the mean, as a late
+                                  # first read carries the turn past the post): a turn told then drives on
+                                  # first. 40 clean missions a map: 5.5 cm left a corner 5.3 cm behind,
+                                  # 4.5 cm stopped short of dead ends and lost their code
     post_clear_time: float = 0.35  # s a turn drives on after the post left view: the agent's latched
                                    # perception of it lags (0.25 s), and a post still perceived is turned at again
     search_found_time: float = 0.3   # s the line must stay in view to end a spiral search

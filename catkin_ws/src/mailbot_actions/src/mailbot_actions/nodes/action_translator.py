@@ -17,7 +17,7 @@ either line sensor backend), not from the simulator's raw topic.
     ~turn_exit_time (float, 0.75): s driven on along the found line after a turn, to leave the post.
     ~turn_min_angle (float, 0.6): rad a turn turns before a centred line counts as the one it sought.
     ~turn_around_min_angle (float, 2.6): the same for turn(around), the U-turn (past branches on its left).
-    ~post_lead (float, 0.045): m short of a post's centre where the camera first reads its code (its
+    ~post_lead (float, 0.05): m short of a post's centre where the camera first reads its code (its
         mount): a turn or stop told as the code comes into view drives on that far first.
     ~post_clear_time (float, 0.35): s a turn drives on after the post left view (the agent's view lags).
     ~search_found_time (float, 0.3): s the line must stay in view to end a spiral search (a blip of a
