@@ -71,9 +71,14 @@ def test_spiral_widens_with_search_time_not_with_the_number_of_calls():
         turned += t.spiral_rate(time) * dt
         time += dt
     assert radius(time) - radius(30.0) == pytest.approx(S.spiral_pitch, rel=0.02)
-    t.on_line("left", 1.0)                               # found (left side), then lost again
-    t.on_line("lost", 1.1)
-    again = t.on_action("drive(spiral)", 1.2)[0]
+    t.on_line("left", 1.0)                               # a blip (one sample of a flickering diode)...
+    t.on_line("lost", 1.05)
+    blip = t.on_action("drive(spiral)", 1.1)[0]
+    assert blip.angular == pytest.approx(first * t.spiral_rate(1.1) / S.spiral_angular)  # ...goes on: same spiral
+    t.on_line("left", 2.0)                               # found (left side) and kept in view, then lost again
+    t.on_line("left", 2.05 + S.search_found_time)
+    t.on_line("lost", 2.5 + S.search_found_time)
+    again = t.on_action("drive(spiral)", 2.6 + S.search_found_time)[0]
     assert again.angular == pytest.approx(S.spiral_angular)  # tight again, and to the left now
 
 
@@ -136,13 +141,23 @@ def test_conflicting_actions_during_a_turn_are_ignored_and_listed_in_the_log():
     assert t.on_action("drive(stop)", 0.1) == []
     assert t.on_action("drive(stop)", 0.2) == []
     assert t.on_action("drive(forward)", 0.3) == []
-    assert t.on_action("station(dock)", 0.3) == []
     assert t.on_action("setDestination(post4)", 0.35) == [SetDestination("post4")]  # no conflict
     assert t.tick(0.4) == [Velocity(0.0, S.turn_angular)]
     t.on_line("center", 1.1)
     t.tick(1.1 + S.turn_exit_time + 0.01)
     summary = logs[-1][1]
-    assert "drive(stop) x2" in summary and "drive(forward) x1" in summary and "station(dock) x1" in summary
+    assert "drive(stop) x2" in summary and "drive(forward) x1" in summary
+
+
+def test_station_during_a_turn_ends_the_turn_and_docks():
+    # ignored, the agent (which believes docked once it sent it) would wait on no dock for a charge
+    t, logs = make()
+    t.on_line("lost", 0.0)
+    t.on_action("turn(left)", 0.0)
+    t.on_action("drive(stop)", 0.1)
+    assert t.on_action("station(dock)", 0.3) == [STOP, Dock()]
+    assert not t.turning and "station(dock) came" in logs[-1][1] and "drive(stop) x1" in logs[-1][1]
+    assert t.tick(0.4) == []      # nothing left to repeat: the Create's Seek Dock drives
 
 
 def test_turn_gives_up_after_the_timeout():
@@ -335,8 +350,34 @@ def test_a_turn_request_is_answered_only_once_the_post_is_out_of_sight():
     assert t.tick(end) == [Velocity(S.forward, 0.0)] and answers(t) == []   # still on the post: drive on
     t.on_perceptions("battery(ok)", end)                    # another node's message changes nothing
     assert t.tick(end + 0.1) == [Velocity(S.forward, 0.0)] and answers(t) == []
-    t.on_perceptions("line(center)", end + 0.2)
-    assert t.tick(end + 0.25) == [STOP] and answers(t) == [(1, True, False)]
+    t.on_perceptions("line(center)", end + 0.2)              # out of view: the agent's latched view lags
+    assert t.tick(end + 0.2 + S.post_clear_time - 0.01) == [Velocity(S.forward, 0.0)] and answers(t) == []
+    assert t.tick(end + 0.2 + S.post_clear_time) == [STOP] and answers(t) == [(1, True, False)]
+
+
+def test_a_turn_without_request_drives_off_the_post_too():
+    # the agent, still perceiving the post when told nothing, would turn again, off the line it found
+    t, _ = make()
+    t.on_perceptions("line(center) postPoint(post2,post1)", 0.0)
+    t.on_action("turn(left)", 0.0)
+    t.on_perceptions("line(left) postPoint(post2,post1)", 1.0)
+    t.on_perceptions("line(center) postPoint(post2,post1)", 1.5)   # past turn_min_angle
+    end = 1.5 + S.turn_exit_time + 0.01
+    assert t.tick(end) == [Velocity(S.forward, 0.0)]
+    assert t.on_action("turn(left)", end) == [] and t.turning     # the agent's repeat: ignored
+    t.on_perceptions("line(center)", end + 0.1)
+    assert t.tick(end + 0.1 + S.post_clear_time) == [STOP] and not t.turning
+
+
+def test_turn_around_passes_a_branch_on_its_left():
+    t = Translator(Speeds())      # the default timeout: a U-turn takes over 5 s
+    t.on_perceptions("line(center) postPoint(post3,post2)", 0.0)
+    t.on_action("turn(around)", 0.0)
+    assert t.tick(0.05) == [Velocity(0.0, S.turn_angular)]          # counter-clockwise, as turn(left)
+    t.on_line("left", 1.0)
+    assert t.on_line("center", 1.5) == [] and t.tick(1.6) == [Velocity(0.0, S.turn_angular)]  # the branch at 90 deg
+    t.on_line("right", 2.0)
+    assert t.on_line("center", S.turn_around_min_angle / S.turn_angular + 0.1) == [Velocity(S.forward, 0.0)]
 
 
 def test_a_turn_request_still_on_the_post_at_its_timeout_fails():

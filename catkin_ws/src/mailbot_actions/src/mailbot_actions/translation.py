@@ -11,14 +11,15 @@ spent searching (not with the number of calls: the agent asks several times a se
 `spiral_pitch` between loops so that the sensor bar sweeps every strip of floor once, curving toward
 the side the line was last
 seen. `turn(D)` turns in place until the line sensor has seen the line leave the centre and come
-back to it, after at least `turn_min_angle` (or `turn_timeout` passes), then drives on along the
+back to it, after at least `turn_min_angle` (`turn(around)`, the U-turn: counter-clockwise and
+`turn_around_min_angle`, past any branch on the left to the line behind; or `turn_timeout` passes), then drives on along the
 line it found (following it, with
 drive(left|right)'s corrections) for `turn_exit_time`
 so that it has left the post when the turn is over (the paper's turn was repeated forward-creeping
 drives, which left the post by themselves; turning in place does not, and a robot that finishes
 its turn still on the post is told to turn again, as the navigator only knows where it came from);
 meanwhile the motion actions the agent keeps sending
-(drive/turn/station) are ignored, as the paper's translator did, and listed in the log when the turn
+(drive/turn) are ignored (station(dock|undock) ends the turn), as the paper's translator did, and listed in the log when the turn
 ends. An unknown or malformed action stops the robot: it is never left driving on a stale command.
 Actions and perceptions are read with the agent's own parser (`jasonpy.wire`); a perception message
 that is not a line of ground literals is refused as a whole (`on_perceptions` raises WireError).
@@ -91,8 +92,13 @@ Command = Union[Velocity, Dock, Undock, SetDestination]
 @dataclass(frozen=True)
 class Speeds:
     forward: float = 0.2          # drive(forward), m/s
-    correct_linear: float = 0.1   # drive(left|right): creep forward while correcting
-    correct_angular: float = 0.5  # rad/s
+    # drive(left|right): forward while correcting. Measured in lockstep trials (8 clean missions a
+    # map): 0.1 m/s at 0.5 rad/s spent a quarter of the tunnels' time at half speed (time 1.23x the
+    # bound); 0.15 at 0.35 corrects as surely (max cross-track 3 cm) at 1.12x; 0.2 at 0.35 overshoots
+    # past 5 cm
+    correct_linear: float = 0.15
+    correct_angular: float = 0.35  # rad/s
+    backward_linear: float = 0.1   # drive(backward): slowly, there are no sensors behind
     turn_angular: float = 0.6     # turn(left|right): in place, rad/s
     spiral_linear: float = 0.1
     spiral_angular: float = 1.0   # rad/s at the start of a search (radius spiral_linear/spiral_angular)
@@ -101,6 +107,15 @@ class Speeds:
     turn_timeout: float = 8.0     # s before a turn that never finds the line gives up
     turn_exit_time: float = 0.75  # s driven forward along the found line to leave the post
     turn_min_angle: float = 0.6   # rad turned before the centred line counts as the new one
+    turn_around_min_angle: float = 2.6   # turn(around): the line behind, not a branch on the side
+    post_lead: float = 0.05       # m before the axle is over a post that the camera first reads its code
+                                  # (the camera's view: 4.4-7 cm in trials; less than the mean, as a late
+                                  # first read carries the turn past the post): a turn told then drives on
+                                  # first. 40 clean missions a map: 5.5 cm left a corner 5.3 cm behind,
+                                  # 4.5 cm stopped short of dead ends and lost their code
+    post_clear_time: float = 0.35  # s a turn drives on after the post left view: the agent's latched
+                                   # perception of it lags (0.25 s), and a post still perceived is turned at again
+    search_found_time: float = 0.3   # s the line must stay in view to end a spiral search
     station_timeout: float = 30.0  # s before a station(dock|undock) request the Create never confirms fails
 
 
@@ -129,6 +144,9 @@ class _Turn:
     ignored: Counter
     exit_until: Optional[float] = None  # set once the line is centred: driving off the post
     request: Optional[int] = None
+    min_angle: float = 0.6              # rad turned before a centred line ends the turn
+    rate: float = 0.0                   # rad/s of the turn in place
+    approach_until: Optional[float] = None   # driving on to the post's centre before turning
 
 
 @dataclass
@@ -147,12 +165,23 @@ class Translator:
         self.line: Optional[str] = None        # last line(X) perceived
         self.last_side: str = "left"           # where the line was last seen off-centre
         self.search_started: Optional[float] = None   # when the current spiral search began
+        self._search_side = 1.0                # the side it curves to, fixed for the whole search
+        self._seen_since: Optional[float] = None   # since when the line is in view without a break
         self._drive: Optional[Velocity] = None
         self._along_line = False               # the drive under way is drive(forward): it keeps to the line
         self._drive_until = 0.0
         self._turn: Optional[_Turn] = None
         self.charging: Optional[bool] = None   # the Create's last word; None: not heard yet
         self.on_post = False   # whether the line sensor's last message came with a post point
+        self.post_left_at = -math.inf   # when the post point last went out of view
+        # metres driven forward as commanded (no encoders here), and the reading when the post in
+        # view came into view while driving: how far short of the post's centre a turn is told
+        self._odometer = 0.0
+        self._odometer_at: Optional[float] = None
+        self._linear = 0.0
+        self._post_seen_at_m: Optional[float] = None
+        self._arriving = True    # False from a station action until the post is out of view: backed
+                                 # off the dock, the robot is on its post already
         self._answers: List[Answer] = []
         self._drive_requests: List[Tuple[int, str]] = []   # answered when the drive under way ends
         self._station: Optional[_Station] = None
@@ -175,22 +204,33 @@ class Translator:
 
     # -- inputs -------------------------------------------------------------------------------
     def on_line(self, state: str, now: float) -> List[Command]:
+        self._advance(now)
+        return self._moved(self._on_line(state, now))
+
+    def _on_line(self, state: str, now: float) -> List[Command]:
         self.line = state
         if state in ("left", "right"):
             self.last_side = state
-        if state in ("center", "left", "right", "across"):
-            self.search_started = None  # the line is found: the next search starts tight again
+        # the line is found, and the next search starts tight again, once it stays in view: a
+        # flickering diode that lights for a sample must not restart the spiral where the robot is
+        # (the search walked off, a new tight spiral at each blip, into a tunnel's wall)
+        if state == "lost":
+            self._seen_since = None
+        elif self._seen_since is None:
+            self._seen_since = now
+        if self._seen_since is not None and now - self._seen_since >= self.speeds.search_found_time:
+            self.search_started = None
         turn = self._turn
         if turn is None:
             return self._keep_to_line(state, now)
-        if turn.exit_until is not None:
+        if turn.approach_until is not None or turn.exit_until is not None:
             return self._exit_along(turn, state)
         if state != "center":
             turn.seen_off_centre = True
             return []
         if not turn.seen_off_centre:
             return []  # still on the line it started from
-        if (now - turn.started) * self.speeds.turn_angular < self.speeds.turn_min_angle:
+        if (now - turn.started) * self.speeds.turn_angular < turn.min_angle:
             # a wobble at the start (a crossing tape, the robot a centimetre off the line) takes the
             # line off the centre diode and back well before the bar has swept to another line
             return []
@@ -199,6 +239,28 @@ class Translator:
         turn.exit_until = now + self.speeds.turn_exit_time
         turn.velocity = Velocity(self.speeds.forward, 0.0)
         return [turn.velocity]
+
+    # -- the approach to a post: how far the robot drove since it came into view ---------------------
+    def _advance(self, now: float) -> None:
+        if self._odometer_at is not None and now > self._odometer_at:
+            self._odometer += max(0.0, self._linear) * (now - self._odometer_at)
+        self._odometer_at = now
+
+    def _moved(self, commands: List[Command]) -> List[Command]:
+        for c in commands:
+            if isinstance(c, Velocity):
+                self._linear = c.linear
+                if c.linear <= 0.0:
+                    # at rest (or turning) on the post: arrived; what comes next starts from here
+                    self._post_seen_at_m = None
+        return commands
+
+    def _approach_left(self) -> Optional[float]:
+        """Metres still to drive before the axle is over the post in view; None when unknown (no
+        post in view, or one the robot was already on)."""
+        if not self.on_post or self._post_seen_at_m is None:
+            return None
+        return max(0.0, self.speeds.post_lead - (self._odometer - self._post_seen_at_m))
 
     def _along(self, state: Optional[str]) -> Optional[Velocity]:
         """Forward along the line: drive(left|right)'s correction while it is off-centre, else
@@ -232,7 +294,14 @@ class Translator:
         lits = parse_line(text)
         states = _line_states(lits)
         if states:   # the sensor node's message: a post point is in it while one is in view
-            self.on_post = any(lit.functor == "postPoint" and not lit.neg for lit in lits)
+            self._advance(now)
+            on_post = any(lit.functor == "postPoint" and not lit.neg for lit in lits)
+            if self.on_post and not on_post:
+                self.post_left_at = now
+                self._arriving = True
+            if on_post and not self.on_post:   # seen while standing (put down on it): no approach
+                self._post_seen_at_m = self._odometer if self._linear > 0 and self._arriving else None
+            self.on_post = on_post
         out: List[Command] = []
         for state in states:
             out += self.on_line(state, now)
@@ -255,8 +324,9 @@ class Translator:
     def on_action(self, text: str, now: float, request: Optional[int] = None) -> List[Command]:
         """One action; with a `request` id it is answered (`take_answers`), now or when it ends."""
         self._request = request
+        self._advance(now)
         try:
-            return self._action(text, now)
+            return self._moved(self._action(text, now))
         finally:
             self._request = None
 
@@ -269,7 +339,9 @@ class Translator:
                    "station": self._station_action, "setDestination": self._destination_action}.get(lit.functor)
         if handler is None or len(lit.args) != 1:
             return self._refuse(f"unknown action '{lit}' (expected drive/1, turn/1, station/1, setDestination/1)")
-        if self._turn is not None and lit.functor != "setDestination":
+        # station(dock|undock) ends a turn: ignored, the agent would believe itself docked and wait
+        # on the dock for a charge that never comes
+        if self._turn is not None and lit.functor not in ("setDestination", "station"):
             if self._request is None:
                 self._turn.ignored[str(lit)] += 1
                 self.log("debug", f"ignored {lit} during {self._turn.action}")
@@ -282,6 +354,10 @@ class Translator:
 
     def tick(self, now: float) -> List[Command]:
         """What to send now: the active motion repeated, or the stop that ends it."""
+        self._advance(now)
+        return self._moved(self._tick(now))
+
+    def _tick(self, now: float) -> List[Command]:
         st = self._station
         if st is not None and now >= st.deadline:
             self._station = None
@@ -289,10 +365,19 @@ class Translator:
             self._answer(st.request, False, f"{st.action}: the Create did not report {state} within "
                                             f"{self.speeds.station_timeout:g} s", timed_out=True)
         if self._turn is not None:
+            turn = self._turn
+            if turn.approach_until is not None:
+                if now < turn.approach_until:
+                    return [turn.velocity]
+                turn.approach_until, turn.started = None, now     # on the post: the turn begins
+                turn.seen_off_centre = self.line not in (None, "center")
+                turn.velocity = Velocity(0.0, turn.rate)
+                return [turn.velocity]
             if self._turn.exit_until is not None:
-                # a request is answered only once the sensor no longer sees the post: an agent told
-                # "done" while it still perceives the post would be told to turn again
-                leaving = self._turn.request is not None and self.on_post
+                # the turn ends (its request is answered) only once the sensor no longer sees the
+                # post: an agent that still perceives the post is told to turn again, and turns off
+                # the line it just found
+                leaving = self.on_post or now - self.post_left_at < self.speeds.post_clear_time
                 if now < self._turn.exit_until or (leaving and now - self._turn.started <= self.speeds.turn_timeout):
                     return [self._turn.velocity]
                 if leaving:
@@ -316,6 +401,11 @@ class Translator:
         how = atom_arg(lit, 0)
         s = self.speeds
         if how == "stop":
+            left = self._approach_left()
+            if self._drive is not None and left is not None:
+                # arriving: the drive under way ends over the post, not a short distance past it
+                # (at a tape's end the bar and the camera would lose the line and the code)
+                self._drive_until = min(self._drive_until, now + left / s.forward)
             if self._drive is not None and now < self._drive_until:
                 self.log("debug", f"ignored {lit}: the current drive completes first "
                                   f"({self._drive_until - now:.2f} s left)")
@@ -328,21 +418,19 @@ class Translator:
             return [STOP]
         self._along_line = how == "forward"
         if how == "spiral":
-            side = 1.0 if self.last_side == "left" else -1.0
             if self.search_started is None:
                 self.search_started = now
-            velocity = Velocity(s.spiral_linear, side * self.spiral_rate(now - self.search_started))
+                self._search_side = 1.0 if self.last_side == "left" else -1.0
+            velocity = Velocity(s.spiral_linear, self._search_side * self.spiral_rate(now - self.search_started))
         elif how == "forward":
             velocity = self._along(self.line) or Velocity(s.forward, 0.0)
-            self.search_started = None
         else:
             velocity = {# backing away from a cliff or an obstacle: slowly, there are no sensors behind
-                        "backward": Velocity(-s.correct_linear, 0.0),
+                        "backward": Velocity(-s.backward_linear, 0.0),
                         "left": Velocity(s.correct_linear, s.correct_angular),
                         "right": Velocity(s.correct_linear, -s.correct_angular)}.get(how)
             if velocity is None:
                 raise WireError(f"{lit}: drive direction must be forward, backward, left, right, stop or spiral")
-            self.search_started = None
         for n, action in self._drive_requests:
             self._answer(n, False, f"{action} superseded by {lit}")
         self._drive_requests = [] if self._request is None else [(self._request, str(lit))]
@@ -351,16 +439,24 @@ class Translator:
 
     def _turn_action(self, lit: Struct, now: float) -> List[Command]:
         how = atom_arg(lit, 0)
-        if how not in ("left", "right"):
-            raise WireError(f"{lit}: turn direction must be left or right")
-        rate = self.speeds.turn_angular if how == "left" else -self.speeds.turn_angular
+        if how not in ("left", "right", "around"):
+            raise WireError(f"{lit}: turn direction must be left, right or around")
+        rate = -self.speeds.turn_angular if how == "right" else self.speeds.turn_angular
+        # around (the navigator's behind) sweeps past the branches on its left to the line behind
+        min_angle = self.speeds.turn_around_min_angle if how == "around" else self.speeds.turn_min_angle
         self._drive = None
         self._supersede(str(lit))
         self.search_started = None
-        self._turn = _Turn(str(lit), Velocity(0.0, rate), now,
-                           seen_off_centre=self.line not in (None, "center"), ignored=Counter(),
-                           request=self._request)
-        return [self._turn.velocity]
+        self._turn = turn = _Turn(str(lit), Velocity(0.0, rate), now,
+                                  seen_off_centre=self.line not in (None, "center"), ignored=Counter(),
+                                  request=self._request, min_angle=min_angle, rate=rate)
+        lead = self._approach_left() or 0.0
+        if lead > 0:
+            # told as the code came into view, short of the post: turning there would meet the new
+            # tape off its start (a heading error, a detour) or sweep past a branch
+            turn.approach_until = now + lead / self.speeds.forward
+            turn.velocity = self._along(self.line) or Velocity(self.speeds.forward, 0.0)
+        return [turn.velocity]
 
     def _station_action(self, lit: Struct, now: float) -> List[Command]:
         how = atom_arg(lit, 0)
@@ -368,6 +464,9 @@ class Translator:
             raise WireError(f"{lit}: station takes dock or undock")
         self._drive = None
         self._supersede(str(lit))
+        self._arriving, self._post_seen_at_m = False, None
+        if self._turn is not None:
+            self._end_turn(now, f"{lit} came")
         if self._request is not None:
             self._station = _Station(self._request, str(lit), how == "dock", now + self.speeds.station_timeout)
             self.on_charging(bool(self.charging), now)   # already there: answered at once

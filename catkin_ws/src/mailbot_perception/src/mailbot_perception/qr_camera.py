@@ -66,6 +66,9 @@ def to_grey(frame: np.ndarray, rgb: bool = False) -> np.ndarray:
 class Decoded:
     text: Optional[str]   # None: no QR code decoded in the frame
     ms: float             # time spent detecting and decoding
+    # the code's own top-left, top-right, bottom-right, bottom-left corners in the frame (pixels),
+    # which say which way the code is turned (code_heading); None when not decoded
+    corners: Optional[Tuple[Tuple[float, float], ...]] = None
 
 
 class QrDecoder:
@@ -86,24 +89,29 @@ class QrDecoder:
     def decode(self, grey: np.ndarray) -> Decoded:
         start = time.perf_counter()
         try:
-            text = self._decode(grey)
+            text, points = self._decode(grey)
         except self._cv2.error:
-            text = ""  # OpenCV raises on some degenerate detections: treat as "no code this frame"
-        return Decoded(text or None, (time.perf_counter() - start) * 1000.0)
+            text, points = "", None  # OpenCV raises on some degenerate detections: "no code this frame"
+        corners = None
+        if text and points is not None:
+            corners = tuple((float(u), float(v)) for u, v in np.asarray(points, dtype=float).reshape(-1, 2)[:4])
+        return Decoded(text or None, (time.perf_counter() - start) * 1000.0, corners)
 
-    def _decode(self, grey: np.ndarray) -> str:
+    def _decode(self, grey: np.ndarray):
+        """(text, corners): OpenCV gives the corners in the code's own order, top-left first."""
         width = grey.shape[1]
         if not self.detect_width or width <= self.detect_width:
-            return self._detector.detectAndDecode(grey)[0]
+            return self._detector.detectAndDecode(grey)[:2]
         scale = width / self.detect_width
         small = self._cv2.resize(grey, (self.detect_width, round(grey.shape[0] / scale)),
                                  interpolation=self._cv2.INTER_AREA)
         found, points = self._detector.detect(small)
         if not found or points is None:
-            return ""
-        text = self._detector.decode(grey, (points * scale).astype(np.float32))[0]
+            return "", None
+        points = (points * scale).astype(np.float32)
+        text = self._detector.decode(grey, points)[0]
         # a code was found but not read from the scaled corners: worth the full-size search
-        return text or self._detector.detectAndDecode(grey)[0]
+        return (text, points) if text else self._detector.detectAndDecode(grey)[:2]
 
 
 class ZxingQrDecoder:
@@ -115,14 +123,34 @@ class ZxingQrDecoder:
 
     def __init__(self) -> None:
         import zxingcpp  # noqa: F401 (fails here, at start-up, when it is missing)
+        self._had_code = False
 
     def decode(self, grey: np.ndarray) -> Decoded:
         import zxingcpp
         start = time.perf_counter()
+        code = self._read(grey)
+        scale = 1.0
+        if code is None and self._had_code:
+            # its local binarizer misses a sharp code in some warps, frame after frame while the robot
+            # stands on the post (seen in trials); at half size it reads. Only right after a code was
+            # read, so that frames of bare floor (most of them) cost one pass
+            import cv2
+            scale = 0.5
+            code = self._read(cv2.resize(grey, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA))
+        self._had_code = code is not None
+        ms = (time.perf_counter() - start) * 1000.0
+        if code is None:
+            return Decoded(None, ms)
+        p = code.position
+        corners = tuple((c.x / scale, c.y / scale) for c in (p.top_left, p.top_right, p.bottom_right, p.bottom_left))
+        return Decoded(code.text, ms, corners)
+
+    @staticmethod
+    def _read(grey: np.ndarray):
+        import zxingcpp
         found = zxingcpp.read_barcodes(grey, formats=zxingcpp.BarcodeFormat.QRCode, try_rotate=False,
                                        try_invert=False)
-        text = next((b.text for b in found if b.valid and b.text), None)
-        return Decoded(text, (time.perf_counter() - start) * 1000.0)
+        return next((b for b in found if b.valid and b.text), None)
 
 
 DECODERS = ("zxing", "opencv")
