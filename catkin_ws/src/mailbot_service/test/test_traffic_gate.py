@@ -134,3 +134,14 @@ def test_the_turn_that_reaches_a_tape_is_the_first_one_it_sweeps_onto():
     assert turn_that_reaches(tee, "c", "j", "c") == "left"      # from c, n is on the right
     assert turn_that_reaches(tee, "n", "j", "n") is None        # a and c on both sides of the way back
     assert turn_that_reaches(tee, "a", "j", "n") == "left" and turn_that_reaches(tee, "a", "j", "c") is None
+
+
+def test_a_u_turn_on_the_first_post_seen_is_sent_by_the_codes_facing_not_by_a_previous_post():
+    # put down on j facing c (east, the QR code's facing): a is behind it, and there is no previous
+    # post to reason about which turn finds a's tape (the gate used to look 'unknown' up on the map)
+    tm = TrafficManager(t_junction())
+    r1 = gate_for(tm, "r1", "a")
+    r1.nav.on_facing("facing(j,0)")
+    answer = r1.on_post_point("postPoint(j,unknown)")
+    assert (answer.direction, answer.route[1]) == ("behind", "a")
+    assert tm.reserve("r2", "a", "j", "c").granted is False       # r1 holds j -> a

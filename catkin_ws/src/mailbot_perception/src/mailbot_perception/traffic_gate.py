@@ -64,7 +64,8 @@ class TrafficGate:
     def _one_turn(self, current: str, previous: str, answer: Direction) -> Optional[Direction]:
         """`answer`, with a U-turn at a junction as the one turn that reaches the way back: behind
         (turn(left)) when it does, right when turn(right) does; None when neither does."""
-        if answer.direction != "behind" or len(self.nav.map.neighbours(current)) < 2:
+        if (answer.direction != "behind" or len(self.nav.map.neighbours(current)) < 2
+                or previous not in self.nav.map.posts):   # the first post: behind by its code's facing
             return answer
         turn = turn_that_reaches(self.nav.map, previous, current, answer.route[1])
         if turn == "right":
