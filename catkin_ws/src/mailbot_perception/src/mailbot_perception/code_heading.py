@@ -14,9 +14,10 @@ robot's axis, by under 10 degrees here); the navigator snaps the estimate to the
 from __future__ import annotations
 
 import math
-from typing import Optional, Sequence, Tuple
+from typing import Sequence, Tuple
 
 from jasonpy import wire
+from jasonpy.syntax.terms import Num
 
 CODE_UP_YAW = math.pi / 2.0    # map bearing of a code's top edge: the sheets are laid with it toward +y
 
@@ -46,11 +47,7 @@ def parse_facing(text: str) -> Tuple[str, float]:
     lit = wire.parse_literal(text)
     if lit.functor != "facing" or len(lit.args) != 2 or lit.neg:
         raise wire.WireError(f"expected facing(POST,DEGREES), got {text!r}")
-    deg: Optional[float] = None
-    try:
-        deg = float(str(lit.args[1]))
-    except ValueError:
-        pass
-    if deg is None or not math.isfinite(deg):
-        raise wire.WireError(f"facing: degrees must be a number, got {lit.args[1]} in {text!r}")
-    return wire.atom_arg(lit, 0), math.radians(deg)
+    deg = lit.args[1]
+    if not isinstance(deg, Num) or not math.isfinite(deg.val):
+        raise wire.WireError(f"facing: degrees must be a number, got {deg} in {text!r}")
+    return wire.atom_arg(lit, 0), math.radians(deg.val)

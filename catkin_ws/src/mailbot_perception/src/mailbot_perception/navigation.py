@@ -45,25 +45,35 @@ def direction_for_turn(heading: float, leg: float) -> str:
 TURN_MIN_DEG = 34.0
 
 
+def sweep_order(map_: Map, previous: str, current: str, turn: str) -> List[Tuple[float, str]]:
+    """The tapes at `current` (their far posts), arriving from `previous`, in the order a turn in
+    place to `turn` ("left" or "right") sweeps onto them, each with the degrees swept; a tape within
+    TURN_MIN_DEG of the start is met only after a full turn (+360)."""
+    heading = _arrival_heading(map_, previous, current)
+    order = []
+    for n in map_.neighbours(current):
+        cw = math.degrees(heading - _departure_bearing(map_, current, n)) % 360.0
+        swept = cw if turn == "right" else (360.0 - cw) % 360.0
+        order.append((swept + 360.0 if swept < TURN_MIN_DEG else swept, n))
+    return sorted(order)
+
+
 def turn_that_reaches(map_: Map, previous: str, current: str, target: str) -> Optional[str]:
     """"left" or "right": the turn in place (the action translator's turn(D), which stops at the first
     tape it sweeps onto) that leaves `current` on the tape to `target`, arriving from `previous`;
     None when each turn meets another tape first (tapes on both sides of the way back)."""
-    heading = _arrival_heading(map_, previous, current)
-    target_cw = None
-    sweeps = []
-    for n in map_.neighbours(current):
-        cw = math.degrees(heading - _departure_bearing(map_, current, n)) % 360.0
-        sweeps.append((n, cw))
-        if n == target:
-            target_cw = cw
-    if target_cw is None:
+    if target not in map_.neighbours(current):
         return None
-    for turn, angle in (("left", lambda cw: (360.0 - cw) % 360.0), ("right", lambda cw: cw)):
-        found = [(angle(cw), n) for n, cw in sweeps if angle(cw) >= TURN_MIN_DEG]
-        if found and min(found)[1] == target:
+    for turn in ("left", "right"):
+        swept, first = sweep_order(map_, previous, current, turn)[0]
+        if swept < 360.0 and first == target:
             return turn
     return None
+
+
+def turn_direction(map_: Map, previous: str, current: str, nxt: str) -> str:
+    """The navigator's forward/right/behind/left at `current`, arriving from `previous`, for `nxt`."""
+    return direction_for_turn(_arrival_heading(map_, previous, current), _departure_bearing(map_, current, nxt))
 
 
 class _MapSearch(astar.AStar):

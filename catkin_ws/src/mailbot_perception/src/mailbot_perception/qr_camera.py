@@ -126,7 +126,6 @@ class ZxingQrDecoder:
         self._had_code = False
 
     def decode(self, grey: np.ndarray) -> Decoded:
-        import zxingcpp
         start = time.perf_counter()
         code = self._read(grey)
         scale = 1.0

@@ -33,14 +33,12 @@ Nothing here knows ROS: the `traffic_manager` node is a shell around `TrafficMan
 from __future__ import annotations
 
 import heapq
-import math
 from collections import defaultdict
 from dataclasses import dataclass, field
 from typing import Dict, FrozenSet, List, Optional, Set, Tuple
 
-from mailbot_perception.maps import Map, bearing
-from mailbot_perception.navigation import (TURN_MIN_DEG, UnknownPost, direction_for_turn, plan_route,
-                                           turn_that_reaches)
+from mailbot_perception.maps import Map
+from mailbot_perception.navigation import UnknownPost, plan_route, sweep_order, turn_direction, turn_that_reaches
 
 Resource = Tuple[str, ...]   # ("post", NAME) or ("edge", A, B) with A < B
 
@@ -65,31 +63,14 @@ def overshoot(map_: Map, previous: str, current: str, target: str) -> Optional[s
     """The tape (its far post) a turn at `current` toward `target`, arriving from `previous`, meets
     next when it sweeps past target's: where the robot leaves when the turn overshoots. None for a
     move straight on (no turn) or at a post of one tape."""
-    edge = map_.edge(previous, current)
-    if edge is None or len(map_.neighbours(current)) < 2:
+    if map_.edge(previous, current) is None or len(map_.neighbours(current)) < 2:
         return None
-    tape = edge.tape_from(previous)
-    heading = bearing(tape[-2], tape[-1])
-
-    def leaving(n: str) -> float:
-        out = map_.edge(current, n).tape_from(current)
-        return bearing(out[0], out[1])
-
-    def clockwise(n: str) -> float:
-        return math.degrees(heading - leaving(n)) % 360.0
-
-    said = direction_for_turn(heading, leaving(target))
+    said = turn_direction(map_, previous, current, target)
     if said == "forward":
         return None
     # the navigator's left or right; its behind is turn(left) unless only turn(right) reaches (the gate)
     turn = said if said in ("left", "right") else (turn_that_reaches(map_, previous, current, target) or "left")
-    angle = (lambda cw: cw) if turn == "right" else (lambda cw: (360.0 - cw) % 360.0)
-
-    def swept_by(n: str) -> float:   # no tape within TURN_MIN_DEG of the start counts: a full turn on
-        a = angle(clockwise(n))
-        return a + 360.0 if a < TURN_MIN_DEG else a
-
-    order = sorted(map_.neighbours(current), key=lambda n: (swept_by(n), n))
+    order = [n for _, n in sweep_order(map_, previous, current, turn)]
     after = order[(order.index(target) + 1) % len(order)]
     return None if after == target else after
 
