@@ -416,45 +416,17 @@ def test_offer_leaves_the_perception_to_the_loop_while_a_cycle_runs(tmp_path):
     assert loop.step(timeout=1) is not None and actions == ["act(1)"]
 
 
-def test_offer_runs_the_keep_up_cycle_after_it_in_the_calling_thread(tmp_path):
+def test_offer_hands_a_keep_up_cycle_back_to_the_waiting_loop(tmp_path):
     loop, q, actions, _, _ = make(tmp_path, "+go(N) <- act(N).\n")
-    where, woken = [], []
-    loop.arch.publish_action = lambda a: (actions.append(a), where.append(threading.current_thread()))
-    loop.perceptions.wake = lambda: woken.append(True)
+    reports = []
+    runner = threading.Thread(target=lambda: reports.extend(r for r in iter(lambda: loop.step(timeout=2), None)))
     q.put("go(1) go(2)")
-    assert loop.offer() is not None
-    # one event per cycle, as Jason: the second trigger took a cycle of its own, with no perception
-    assert sorted(actions) == ["act(1)", "act(2)"] and where == [threading.current_thread()] * 2
-    assert loop.agent.cycle == 2 and woken == []    # nothing left for the loop's thread
-
-
-def test_offer_hands_what_is_due_back_to_the_loop_once_its_budget_is_spent(tmp_path):
-    loop, q, actions, _, _ = make(tmp_path, "+go(N) <- act(N).\n")
-    ticks = iter(range(0, 10000, 3))                       # every cycle takes 0.3 ms on this clock
-    loop.clock = lambda: next(ticks) / 10000.0
-    q.put(" ".join(f"go({n})" for n in range(10)))
-    assert loop.offer() is not None
-    assert len(actions) == 4                               # 4 x 0.3 ms reach the 1 ms budget
-    runner = threading.Thread(target=lambda: [None for _ in iter(lambda: loop.step(timeout=2), None)])
-    runner.start()                                         # the loop was woken for the rest
-    assert wait_for(lambda: len(actions) == 10, 5)
+    assert loop.offer() is not None and len(actions) == 1   # one event per cycle, as Jason
+    runner.start()                          # the loop was woken for the second, without a perception
+    assert wait_for(lambda: len(actions) == 2, 5)
     q.close()
     runner.join(5)
-    assert sorted(actions) == [f"act({n})" for n in range(10)]
-
-
-def test_offer_bounds_a_busy_agents_endless_cycling(tmp_path):
-    # cycle_while_busy with a recursive goal is continuous cycling: offer must return, not run it all
-    loop, q, actions, _, _ = make(tmp_path, "+go(N) <- !loop(N).\n+!loop(N) <- act(N); !loop(N).\n")
-    loop.cycle_while_busy = True
-    woken = []
-    loop.perceptions.wake = lambda: woken.append(True)
-    ticks = iter(range(0, 100000, 3))
-    loop.clock = lambda: next(ticks) / 10000.0
-    q.put("go(7)")
-    assert loop.offer() is not None
-    assert loop.agent.cycle == 4 and woken == [True]       # 4 x 0.3 ms, then the loop's thread goes on
-    assert actions and set(actions) == {"act(7)"}
+    assert sorted(actions) == ["act(1)", "act(2)"] and [r.messages for r in reports] == [0]
 
 
 def test_offered_and_looped_cycles_never_overlap_and_lose_nothing(tmp_path):

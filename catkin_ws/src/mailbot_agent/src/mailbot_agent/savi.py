@@ -355,7 +355,6 @@ class SaviLoop:
         self.arch.wake = perceptions.wake   # an action's status ends the wait for perceptions
         self._cycling = threading.Lock()    # one cycle at a time, in the loop's thread or in `offer`'s
         self.offer_max_ms = 1.0
-        self.offer_budget_ms = 1.0
         self._last_ms = 0.0
 
     def step(self, timeout: Optional[float] = None) -> Optional[CycleReport]:
@@ -392,25 +391,16 @@ class SaviLoop:
 
         Handing the perception to the loop's thread costs a second thread wake-up on the way from
         perception to action, which doubled the tail of the node's latency against a plain relay.
-        The cycles due after it (keep-up, busy cycling) run here too, until together they took
-        `offer_budget_ms`: woken for them, the loop's thread would compete for the GIL with the
-        next perception's thread (the busy node's 1 kHz tail). What is left then goes back to the
-        loop's thread. While cycles are slower than `offer_max_ms` they all stay in the loop's
-        thread: a cycle in a subscriber's thread holds up that publisher's next messages in its
-        socket, where they cannot join the next cycle's batch, and a slow agent would fall behind
-        its sensors.
+        Whatever is left for a further cycle (keep-up, busy cycling) goes back to the loop's thread.
+        While cycles are slower than `offer_max_ms` they all stay in the loop's thread: a cycle in a
+        subscriber's thread holds up that publisher's next messages in its socket, where they
+        cannot join the next cycle's batch, and a slow agent would fall behind its sensors.
         """
         if self._last_ms > self.offer_max_ms or not self._cycling.acquire(blocking=False):
             return None
         try:
             batch = self.perceptions.take_batch(0) if not self.perceptions.closed else None
             report = None if batch is None else self._cycle_on(batch)
-            spent = 0.0 if report is None else report.ms
-            while report is not None and spent < self.offer_budget_ms:
-                follow = self._due_cycle()
-                if follow is None:
-                    break
-                spent += follow.ms
             if ((self.keep_up and self.backlog()) or (self.cycle_while_busy and self.busy())
                     or self.arch.feedback_waiting()):
                 self.perceptions.wake()

@@ -8,8 +8,8 @@
         dropped with a warning naming the sender.
     ~accept_plans (bool, false): accept tellHow/untellHow/askHow from trusted senders.
     ~cycle_in_callback (bool, true): a perception's subscriber thread runs the cycle it makes due
-        itself, when no cycle is running (one thread wake-up less between perception and action),
-        and the keep-up or busy cycles due after it for up to 1 ms; false: every cycle runs in the node's main thread. Traces are the same either way.
+        itself, when no cycle is running (one thread wake-up less between perception and action);
+        false: every cycle runs in the node's main thread. Traces are the same either way.
     ~keep_up (bool, true): while external events or accepted inbox messages are still queued after
         a cycle, the next cycle runs at once, without waiting for a perception and with no belief
         update (Jason's loop); false is SAVI's, where they wait for the next perception.
