@@ -233,3 +233,67 @@ def test_the_reader_raises_only_wire_errors(text):
         wire.parse_line(text)
     except wire.WireError:
         pass
+
+
+# -- the plain-line reader: the parser's terms, only faster ----------------------------------------
+
+def _same_terms(a, b) -> bool:
+    """Equal, of the same types all the way down, printing the same (Num(-0.0) == Num(0.0) would pass ==)."""
+    if type(a) is not type(b) or repr(a) != repr(b):
+        return False
+    if type(a) is Struct:
+        return (a.functor == b.functor and a.neg == b.neg and a.ns == b.ns and len(a.args) == len(b.args)
+                and all(_same_terms(x, y) for x, y in zip(a.args + a.annots, b.args + b.annots)))
+    if type(a) is Num:
+        return a.val == b.val and str(a.val) == str(b.val)
+    return a == b
+
+
+def _both_readers(text):
+    """(plain reader's answer or None, parser's literals or the WireError's text)."""
+    try:
+        parsed = wire._parsed_line(text)
+    except wire.WireError as err:
+        parsed = str(err)
+    return wire._plain_line(text), parsed
+
+
+@pytest.mark.parametrize("text", [
+    "go(12)", "postPoint(post3, post2)  line(center)\tbattery(0.85)", "a", "  a  b  ", "",
+    "f(-1)", "f(-0)", "f(007)", "f(1.5e3)", "f(1E-3)", "f( a ,b )", "x_1(aB_9c, z)", "f(123456789012345678901234567890)",
+])
+def test_plain_lines_are_read_without_the_parser_into_the_same_terms(text):
+    plain, parsed = _both_readers(text)
+    assert plain is not None, "a plain line should not need the parser"
+    assert len(plain) == len(parsed) and all(_same_terms(a, b) for a, b in zip(plain, parsed))
+    assert wire.parse_line(text) == plain
+
+
+@pytest.mark.parametrize("text", [
+    'say("a")', "f([1])", "f(a)[source(x)]", "~f(a)", "f(1+2)", "f(- 2)", "f(.5)", "f(5.)", "f(X)", "f(_)",
+    "not(a)", "f(true)", "true", "f (a)", "a(1)b(2)", "math.pi", "f(a.b)", "m::f(a)", "f(a) // c", "f(1e)",
+    "f(a,)", "f()", "x(Ab, z)", "f(a\u00a0)", "\u00a0a", ".f(a)",
+])
+def test_lines_that_are_not_plain_go_to_the_parser(text):
+    plain, parsed = _both_readers(text)
+    assert plain is None
+    try:
+        got = wire.parse_line(text)
+    except wire.WireError as err:
+        assert str(err) == parsed
+    else:
+        assert not isinstance(parsed, str) and len(got) == len(parsed)
+        assert all(_same_terms(a, b) for a, b in zip(got, parsed))
+
+
+_pieces = st.sampled_from(["go", "a", "b1", "true", "not", "X", "_", "f.g", "0", "12", "-3", "1.5", ".5", "1e3",
+                           "2E-2", "-", "(", ")", ",", " ", "  ", "\t", "\n", "[", "]", '"s"', "~", "::", "+", "."])
+
+
+@settings(max_examples=2000, deadline=None)
+@given(st.lists(_pieces, max_size=12).map("".join))
+def test_the_plain_reader_agrees_with_the_parser_on_any_line(text):
+    plain, parsed = _both_readers(text)
+    if plain is not None:
+        assert not isinstance(parsed, str), f"{text!r}: the parser refuses it ({parsed})"
+        assert len(plain) == len(parsed) and all(_same_terms(a, b) for a, b in zip(plain, parsed)), text

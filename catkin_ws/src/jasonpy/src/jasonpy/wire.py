@@ -55,6 +55,12 @@ def parse_literal(text: str) -> Struct:
 
 def parse_line(text: str) -> Tuple[Struct, ...]:
     """The ground literals of a perception line, in order; an empty or blank line has none."""
+    plain = _plain_line(text)
+    return plain if plain is not None else _parsed_line(text)
+
+
+def _parsed_line(text: str) -> Tuple[Struct, ...]:
+    """parse_line by the interpreter's parser, for any line."""
     p = _parser(text)
     out = []
     end = -1
@@ -145,6 +151,44 @@ def line(literals: Iterable[Union[Struct, str]]) -> str:
 
 
 # -- internals ----------------------------------------------------------------------------------
+
+# The lines sensors send most: names with atom or number arguments (`go(12)`, `postPoint(post3, post2)`,
+# `battery(0.85)`). They are read without the parser's tokens (a fifth of its time, and a new
+# number is a new text every cycle); the terms are the ones the parser makes (test_wire checks that).
+# Anything else (strings, lists, annotations, expressions, comments, keywords) goes to the parser.
+_WS = "[ \t\r\n\f\v]"   # the lexer's whitespace, not str.isspace's
+_NAME = "[a-z][A-Za-z0-9_]*"
+_NUMBER = "-?[0-9]+(?:\\.[0-9]+)?(?:[eE][+-]?[0-9]+)?"
+_ARG = f"(?:{_NAME}|{_NUMBER})"
+_PLAIN_LITERAL = f"{_NAME}(?:\\({_WS}*{_ARG}(?:{_WS}*,{_WS}*{_ARG})*{_WS}*\\))?"
+_PLAIN_LINE = re.compile(f"{_WS}*(?:{_PLAIN_LITERAL}(?:{_WS}+{_PLAIN_LITERAL})*)?{_WS}*\\Z")
+_PLAIN_PIECE = re.compile(f"({_NAME})(?:\\({_WS}*([^)]*?){_WS}*\\))?")
+_ARG_SEPARATOR = re.compile(f"{_WS}*,{_WS}*")
+
+
+def _plain_line(text: str):
+    """The literals of a line that has only plain ones, else None (the parser reads it)."""
+    if type(text) is not str or not _PLAIN_LINE.match(text):
+        return None
+    out = []
+    for m in _PLAIN_PIECE.finditer(text):
+        functor, inside = m.group(1), m.group(2)
+        if functor in KEYWORDS:
+            return None
+        args: Tuple[Term, ...] = ()
+        if inside is not None:
+            parts = []
+            for a in _ARG_SEPARATOR.split(inside):
+                if a[0] in "-0123456789":
+                    parts.append(Num(float(a)))
+                elif a in KEYWORDS:
+                    return None
+                else:
+                    parts.append(Struct(a))
+            args = tuple(parts)
+        out.append(Struct(functor, args))
+    return tuple(out)
+
 
 def _parser(text: str) -> Parser:
     if not isinstance(text, str):
