@@ -30,6 +30,12 @@ PROGRAM = "+go(N) <- act(N).\n"
 # 10 Hz each), so a reasoner within it leaves the rest of a 2-core Raspberry Pi-class machine to the
 # perception nodes; measured here: 18-28 % (relay 4-7 %) on the shared 2-core bench machine.
 CPU_1KHZ_TARGET = 50.0
+SPIN_S = 0.0003
+# At 1 kHz the nodes run one at a time (they would compete for the 2 cores), in turns of BLOCK
+# triggers, so that a burst of load on this shared machine falls on all of them alike rather than
+# on whichever ran during it (a p99 of 1,000 samples is their 10th worst)
+BLOCK = 100
+WARM = 5   # triggers before each turn's, not measured: the first after an idle node is the slowest
 
 
 def relay_main() -> None:
@@ -65,6 +71,7 @@ class Target:
             self.pub = rospy.Publisher(f"/{ns}/perceptions", String, queue_size=None)
         self.sent, self.got, self.by_n = [], [], {}
         self.cycles = 0
+        self.unmeasured = set()   # trigger numbers not counted in the latencies
         self.sub = rospy.Subscriber(f"/{ns}/actions", String, self._on_action, queue_size=None, tcp_nodelay=True)
         self.perf = rospy.Subscriber(f"/{ns}/reasoningPerformance", String, self._on_cycle, queue_size=None)
 
@@ -86,12 +93,13 @@ class Target:
         self.pub.publish(self.String(f"go({n})"))
 
     def reset(self) -> None:
-        self.sent, self.got, self.by_n, self.cycles = [], [], {}, 0
+        self.sent, self.got, self.by_n, self.cycles, self.unmeasured = [], [], {}, 0, set()
 
     def latencies_ms(self):
+        skip = self.unmeasured
         if self.by_n:  # each trigger against its own action; one never answered counts as missing
-            return [(self.by_n[n] - s) * 1000.0 for n, s in enumerate(self.sent) if n in self.by_n]
-        return [(g - s) * 1000.0 for s, g in zip(self.sent, self.got)]
+            return [(self.by_n[n] - s) * 1000.0 for n, s in enumerate(self.sent) if n in self.by_n and n not in skip]
+        return [(g - s) * 1000.0 for n, (s, g) in enumerate(zip(self.sent, self.got)) if n not in skip]
 
 
 def wait_for(pred, timeout: float) -> bool:
@@ -113,8 +121,8 @@ def drain(t: Target, n: int, timeout: float = 10.0) -> bool:
     return len(t.by_n) >= n
 
 
-def run_rate(targets, hz: float, n: int, settle: bool = True) -> None:
-    """n triggers per target at `hz`, the targets' triggers spread evenly over each period."""
+def run_rate(targets, hz: float, n: int, settle: bool = True, first: int = 0) -> None:
+    """n triggers per target at `hz` (go(first) on), the targets' triggers spread evenly over each period."""
     period = 1.0 / hz
     start = time.perf_counter() + 0.05
     for i in range(n):
@@ -124,8 +132,10 @@ def run_rate(targets, hz: float, n: int, settle: bool = True) -> None:
                 left = due - time.perf_counter()
                 if left <= 0:
                     break
-                time.sleep(left if left > 0.002 else 0)
-            t.trigger(i)
+                # sleep to just before the trigger, then spin: a thread spinning longer keeps taking
+                # the GIL from this process's own subscribers, whose arrival times are the figures
+                time.sleep(left - SPIN_S if left > SPIN_S else 0)
+            t.trigger(first + i)
     if settle:
         for t in targets:
             wait_for(lambda: len(t.got) >= n, 2)
@@ -134,9 +144,9 @@ def run_rate(targets, hz: float, n: int, settle: bool = True) -> None:
 def report(card: Scorecard, label: str, reasoner: Target, relay: Target) -> None:
     r, f = reasoner.latencies_ms(), relay.latencies_ms()
     rp50, rp99, fp50, fp99 = pct(r, .5), pct(r, .99), pct(f, .5), pct(f, .99)
-    card.at_least(f"{label}_triggers", min(len(reasoner.sent), len(relay.sent)), 1000, fmt="{:d}",
-                  detail=f"{len(reasoner.sent)} reasoner / {len(relay.sent)} relay, "
-                         f"actions received {len(reasoner.got)} / {len(relay.got)}")
+    card.at_least(f"{label}_triggers", min(len(r), len(f)), 1000, fmt="{:d}",
+                  detail=f"measured {len(r)} reasoner / {len(f)} relay; sent {len(reasoner.sent)} / "
+                         f"{len(relay.sent)}, actions received {len(reasoner.got)} / {len(relay.got)}")
     card.info(f"{label}_relay_p50_ms", f"{fp50:.3f}", "the floor")
     card.info(f"{label}_relay_p99_ms", f"{fp99:.3f}", "the floor")
     card.at_most(f"{label}_reasoner_p50_ms", rp50, fp50 + 0.5, fmt="{:.3f}",
@@ -144,16 +154,17 @@ def report(card: Scorecard, label: str, reasoner: Target, relay: Target) -> None
     card.at_most(f"{label}_reasoner_p99_ms", rp99, 2 * fp99, fmt="{:.3f}", detail=f"2 x relay; ratio {rp99 / fp99:.2f}")
 
 
-def backlog(card: Scorecard, label: str, t: Target) -> bool:
-    """Whether the node kept up at 1 kHz (every trigger answered, latency not growing); prints the figures."""
+def backlog(label: str, t: Target) -> tuple:
+    """Whether the node kept up with a run at 1 kHz (every trigger answered, latency not growing):
+    the arguments of its Scorecard.expect line, printed after the latencies."""
     lat = t.latencies_ms()
     tenth = max(1, len(lat) // 10)
     first, last = statistics.median(lat[:tenth]), statistics.median(lat[-tenth:])
     answered = len(t.by_n)
     keeps_up = answered == len(t.sent) and last <= max(2 * first, first + 0.5)
-    return card.expect(f"{label}_keeps_up", "yes" if keeps_up else "NO", keeps_up, "yes",
-                       f"answered {answered}/{len(t.sent)}, p50 first tenth {first:.3f} ms, "
-                       f"last tenth {last:.3f} ms, {t.cycles} cycles")
+    return (f"{label}_keeps_up", "yes" if keeps_up else "NO", keeps_up, "yes",
+            f"answered {answered}/{len(t.sent)}, p50 first tenth {first:.3f} ms, "
+            f"last tenth {last:.3f} ms, {t.cycles} cycles")
 
 
 def main() -> int:
@@ -192,16 +203,36 @@ def main() -> int:
         report(card, "10hz", reasoner, relay)
         drain(reasoner, TRIGGERS)
 
-        for t in (relay, reasoner, busy):  # one at a time: at 1 kHz they would compete for the 2 cores
+        # keeping up: each reasoner alone, TRIGGERS in one go (a backlog grows over a run)
+        kept = {}
+        for label, t in (("1khz_reasoner", reasoner), ("1khz_cycle_while_busy", busy)):
             t.reset()
-            cpu0, wall0 = cpu_seconds(t.proc.pid), time.monotonic()
             run_rate([t], 1000.0, TRIGGERS, settle=False)
-            t.cpu = (cpu_seconds(t.proc.pid) - cpu0) / (time.monotonic() - wall0) * 100.0
             wait_for(lambda: len(t.got) >= TRIGGERS, 2)
+            kept[label] = backlog(label, t)
+            drain(t, TRIGGERS)
+        # latency and CPU: one node at a time, in turns of BLOCK triggers
+        for t in (relay, reasoner, busy):
+            t.reset()
+            t.cpu_s = t.wall_s = 0.0
+        for turn in range(0, TRIGGERS, BLOCK):
+            n = WARM + min(BLOCK, TRIGGERS - turn)
+            for t in (relay, reasoner, busy):
+                first = len(t.sent)
+                t.unmeasured.update(range(first, first + WARM))
+                cpu0, wall0 = cpu_seconds(t.proc.pid), time.monotonic()
+                run_rate([t], 1000.0, n, settle=False, first=first)
+                t.cpu_s += cpu_seconds(t.proc.pid) - cpu0
+                t.wall_s += time.monotonic() - wall0
+                wait_for(lambda: len(t.got) >= first + n, 2)
+                if t is not relay:
+                    drain(t, first + n)
+        for t in (relay, reasoner, busy):
+            t.cpu = t.cpu_s / t.wall_s * 100.0
         report(card, "1khz", reasoner, relay)
-        keeps_up = backlog(card, "1khz_reasoner", reasoner)
+        keeps_up = card.expect(*kept["1khz_reasoner"])
         report(card, "1khz_cycle_while_busy", busy, relay)
-        backlog(card, "1khz_cycle_while_busy", busy)
+        card.expect(*kept["1khz_cycle_while_busy"])
         card.at_most("1khz_reasoner_cpu_percent_of_one_core", reasoner.cpu, CPU_1KHZ_TARGET, fmt="{:.0f}",
                      target_fmt="{:g}", detail=f"relay {relay.cpu:.0f}")
         card.at_most("1khz_cycle_while_busy_cpu_percent_of_one_core", busy.cpu, CPU_1KHZ_TARGET, fmt="{:.0f}",

@@ -44,37 +44,53 @@ class PerceptionReader:
     """Perception messages -> their literals, each distinct text read once (sensors repeat themselves).
 
     A message that is not a line of ground literals gives none, and is warned about once per text:
-    a sensor that keeps sending the same bad line at 10 Hz must not flood the log.
+    a sensor that keeps sending the same bad line at 10 Hz must not flood the log. The literals'
+    printed texts (for CycleReport) are made only when asked, after the cycle has acted.
     """
 
     MAX_CACHED = 10000
 
     def __init__(self, warn: Warn = _log.warning) -> None:
         self.warn = warn
-        self._cache: Dict[str, Tuple[Tuple[Struct, ...], Tuple[str, ...]]] = {}
+        self._cache: Dict[str, Tuple[Struct, ...]] = {}
+        self._printed: Dict[str, Tuple[str, ...]] = {}
         self._warned: Set[str] = set()
         self.refused = 0
 
     def literals(self, text: str) -> Tuple[Struct, ...]:
-        return self.read(text)[0]
-
-    def read(self, text: str) -> Tuple[Tuple[Struct, ...], Tuple[str, ...]]:
-        """The message's literals and each one's text as the agent prints it (for CycleReport)."""
         got = self._cache.get(text)
         if got is not None:
             return got
         try:
-            lits = wire.parse_line(text)
+            got = wire.parse_line(text)
         except wire.WireError as err:
             self.refused += 1
             if len(self._warned) < self.MAX_CACHED and text not in self._warned:
                 self._warned.add(text)
                 self.warn(f"perceptions: message refused: {err} (warned once per message)")
-            return (), ()
-        got = (lits, tuple(str(lit) for lit in lits))
+            return ()
         if len(self._cache) < self.MAX_CACHED:
             self._cache[text] = got
         return got
+
+    def printed(self, text: str) -> Tuple[str, ...]:
+        """Each of the message's literals as the agent prints it (none for a refused message)."""
+        got = self._printed.get(text)
+        if got is None:
+            lits = self._cache.get(text)
+            if lits is None:   # refused (already counted and warned), or past MAX_CACHED
+                try:
+                    lits = wire.parse_line(text)
+                except wire.WireError:
+                    lits = ()
+            got = tuple(str(lit) for lit in lits)
+            if len(self._printed) < self.MAX_CACHED:
+                self._printed[text] = got
+        return got
+
+    def read(self, text: str) -> Tuple[Tuple[Struct, ...], Tuple[str, ...]]:
+        """The message's literals and their printed texts."""
+        return self.literals(text), self.printed(text)
 
 
 @dataclass(frozen=True)
@@ -430,13 +446,10 @@ class SaviLoop:
         `arrived` defaults to the number of messages (a replay hands each cycle what it took).
         """
         literals: Optional[List[Struct]] = None
-        printed: List[str] = []
         if messages is not None:
             literals = []
             for text in messages:
-                lits, texts = self.reader.read(text)
-                literals += lits
-                printed += texts
+                literals += self.reader.literals(text)
         self.arch.percepts = literals
         self.arch.settle_feedback()
         # Wall time on purpose: under /use_sim_time this is still the reasoning's own cost.
@@ -445,6 +458,9 @@ class SaviLoop:
         ms = (self.clock() - start) * 1000.0
         self._last_ms = ms
         arch = self.arch
+        printed: List[str] = []
+        for text in messages or ():   # after the cycle: not on the way from perception to action
+            printed += self.reader.printed(text)
         report = CycleReport(self.agent.cycle, len(messages or ()), tuple(printed),
                              tuple(str(m) for m in arch.mail),
                              tuple(arch.acted), tuple(arch.sent), ms,

@@ -57,6 +57,7 @@
 """
 import gc
 import json
+import time
 import warnings
 
 import rospy
@@ -104,10 +105,13 @@ class Reasoner:
         # Loaded before subscribing: a program that fails to load never sees a perception.
         agent = self._build_agent(accept_plans)
         mode = str(rospy.get_param("~perception_mode", "savi"))
+        # ROS time stamps arrivals; off /use_sim_time that is the wall clock, read without
+        # rospy.Time's objects (twice a perception, on its way to the action)
+        clock = time.time if rospy.rostime.is_wallclock() else rospy.get_time
         if mode == "savi":
-            self.queue = PerceptionQueue(rospy.get_time)
+            self.queue = PerceptionQueue(clock)
         elif mode == "latched":
-            self.queue = LatchedPerceptions(float(rospy.get_param("~latch_max_age", 0.25)), rospy.get_time)
+            self.queue = LatchedPerceptions(float(rospy.get_param("~latch_max_age", 0.25)), clock)
         else:
             raise ValueError(f"~perception_mode must be 'savi' or 'latched', not '{mode}'")
         self.mind = MindTopic(agent, rospy.get_param("~mind_rate", 2.0), rospy.get_param("~mind_keyframe", 20))
