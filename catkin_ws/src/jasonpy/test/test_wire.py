@@ -297,3 +297,16 @@ def test_the_plain_reader_agrees_with_the_parser_on_any_line(text):
     if plain is not None:
         assert not isinstance(parsed, str), f"{text!r}: the parser refuses it ({parsed})"
         assert len(plain) == len(parsed) and all(_same_terms(a, b) for a, b in zip(plain, parsed)), text
+
+
+@pytest.mark.parametrize("text", ["drive(forward)", " turn(left) ", "setDestination(post4)", "f(-1.5e3, a)", "a"])
+def test_a_plain_literal_reads_as_the_parser_reads_it(text):
+    [parsed] = wire._parsed_line(text)
+    assert _same_terms(wire.parse_literal(text), parsed)
+
+
+@pytest.mark.parametrize("text, what", [("", "expected a literal"), ("a b", "unexpected 'b' after the literal"),
+                                        ("f(X)", "variable X")])
+def test_parse_literal_still_refuses_what_is_not_one_literal(text, what):
+    with pytest.raises(wire.WireError, match=what):
+        wire.parse_literal(text)

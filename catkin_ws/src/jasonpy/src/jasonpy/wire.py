@@ -46,6 +46,9 @@ class WireError(ValueError):
 
 def parse_literal(text: str) -> Struct:
     """Exactly one ground literal, as Jason's parseLiteral reads it."""
+    plain = _plain_line(text)
+    if plain is not None and len(plain) == 1:
+        return plain[0]
     p = _parser(text)
     lit = _next_literal(p, text)
     if p.peek().kind != "eof":
