@@ -117,6 +117,12 @@ class Speeds:
                                    # perception of it lags (0.25 s), and a post still perceived is turned at again
     search_found_time: float = 0.3   # s the line must stay in view to end a spiral search
     station_timeout: float = 30.0  # s before a station(dock|undock) request the Create never confirms fails
+    undock_backoff_time: float = 2.5   # s the Create backs off its dock after station(undock) (create_driver's
+                                       # undock_backoff_m / undock_speed), taking no cmd_vel meanwhile. A turn
+                                       # told then (the U-turn at the dock's post, its code in view as the robot
+                                       # began backing) waits for it, drives back along the line to the post and
+                                       # turns there: 25 cm off, on bare tape, the agent saw the line lost
+                                       # through the turn and ran its search plans (a spiral search each undock)
 
 
 Log = Callable[[str, str], None]  # (level: debug/info/warn/error, message)
@@ -147,6 +153,8 @@ class _Turn:
     min_angle: float = 0.6              # rad turned before a centred line ends the turn
     rate: float = 0.0                   # rad/s of the turn in place
     approach_until: Optional[float] = None   # driving on to the post's centre before turning
+    hold_until: Optional[float] = None       # the Create still backing off its dock: not turning yet
+    seek_post: bool = False                  # then driving back along the line until the post is in view
 
 
 @dataclass
@@ -186,6 +194,7 @@ class Translator:
         self._drive_requests: List[Tuple[int, str]] = []   # answered when the drive under way ends
         self._station: Optional[_Station] = None
         self._request: Optional[int] = None     # the request of the action being handled
+        self._undock_until = -math.inf          # when the Create's back-off from its dock is over
 
     @property
     def turning(self) -> bool:
@@ -223,7 +232,9 @@ class Translator:
         turn = self._turn
         if turn is None:
             return self._keep_to_line(state, now)
-        if turn.approach_until is not None or turn.exit_until is not None:
+        if turn.hold_until is not None:
+            return []
+        if turn.seek_post or turn.approach_until is not None or turn.exit_until is not None:
             return self._exit_along(turn, state)
         if state != "center":
             turn.seen_off_centre = True
@@ -366,6 +377,20 @@ class Translator:
                                             f"{self.speeds.station_timeout:g} s", timed_out=True)
         if self._turn is not None:
             turn = self._turn
+            if turn.hold_until is not None:
+                if now < turn.hold_until:
+                    return []      # the driver's back-off owns the wheels
+                turn.hold_until, turn.started, turn.seek_post = None, now, True
+                turn.velocity = self._along(self.line) or Velocity(self.speeds.forward, 0.0)
+            if turn.seek_post:
+                if self.on_post:    # the code in view again: on to the post's centre, as arriving
+                    turn.seek_post = False
+                    turn.approach_until = now + self.speeds.post_lead / self.speeds.forward
+                elif now - turn.started > self.speeds.turn_timeout:
+                    return self._end_turn(now, f"the post did not come back into view within "
+                                               f"{self.speeds.turn_timeout:.1f} s of backing off the dock",
+                                          level="warn", ok=False)
+                return [turn.velocity]
             if turn.approach_until is not None:
                 if now < turn.approach_until:
                     return [turn.velocity]
@@ -451,12 +476,14 @@ class Translator:
                                   seen_off_centre=self.line not in (None, "center"), ignored=Counter(),
                                   request=self._request, min_angle=min_angle, rate=rate)
         lead = self._approach_left() or 0.0
-        if lead > 0:
+        if now < self._undock_until:
+            turn.hold_until = self._undock_until
+        elif lead > 0:
             # told as the code came into view, short of the post: turning there would meet the new
             # tape off its start (a heading error, a detour) or sweep past a branch
             turn.approach_until = now + lead / self.speeds.forward
             turn.velocity = self._along(self.line) or Velocity(self.speeds.forward, 0.0)
-        return [turn.velocity]
+        return [] if turn.hold_until is not None else [turn.velocity]
 
     def _station_action(self, lit: Struct, now: float) -> List[Command]:
         how = atom_arg(lit, 0)
@@ -471,7 +498,9 @@ class Translator:
             self._station = _Station(self._request, str(lit), how == "dock", now + self.speeds.station_timeout)
             self.on_charging(bool(self.charging), now)   # already there: answered at once
         if how == "dock":
+            self._undock_until = -math.inf
             return [STOP, Dock()]  # the Create's own docking behaviour must not fight a cmd_vel
+        self._undock_until = now + self.speeds.undock_backoff_time
         return [Undock()]
 
     def _destination_action(self, lit: Struct, now: float) -> List[Command]:
