@@ -353,6 +353,8 @@ class Translator:
         # station(dock|undock) ends a turn: ignored, the agent would believe itself docked and wait
         # on the dock for a charge that never comes
         if self._turn is not None and lit.functor not in ("setDestination", "station"):
+            if self._request is None and lit.functor == "turn" and self._rethink(lit, now):
+                return [self._turn.velocity]
             if self._request is None:
                 self._turn.ignored[str(lit)] += 1
                 self.log("debug", f"ignored {lit} during {self._turn.action}")
@@ -484,6 +486,31 @@ class Translator:
             turn.approach_until = now + lead / self.speeds.forward
             turn.velocity = self._along(self.line) or Velocity(self.speeds.forward, 0.0)
         return [] if turn.hold_until is not None else [turn.velocity]
+
+    def _rethink(self, lit: Struct, now: float) -> bool:
+        """Another turn told while one turns in place on the post: the agent changed its mind there
+        (a battery gone low, a new destination), as the same turn told again does not. It turns the
+        new way, as if told on arrival: the angle turned so far counts, the same way round it goes on,
+        the other way it must come back past where it started first. Once the new line is found
+        (driving off the post) it is too late: the turn ends and the agent turns at the next post."""
+        turn = self._turn
+        how = atom_arg(lit, 0)
+        if (str(lit) == turn.action or how not in ("left", "right", "around") or turn.hold_until is not None
+                or turn.seek_post or turn.approach_until is not None or turn.exit_until is not None):
+            return False
+        s = self.speeds
+        rate = -s.turn_angular if how == "right" else s.turn_angular
+        min_angle = s.turn_around_min_angle if how == "around" else s.turn_min_angle
+        turned = (now - turn.started) * abs(turn.rate)
+        self.log("info", f"{turn.action} turned {turned:.2f} rad when {lit} came: turning {how} instead")
+        turn.action, turn.ignored = str(lit), Counter()
+        if (rate > 0) == (turn.rate > 0):
+            turn.min_angle = min_angle                # from where it started, as told then
+        else:
+            turn.started, turn.rate, turn.min_angle = now, rate, min_angle + turned
+            turn.seen_off_centre = self.line not in (None, "center")
+            turn.velocity = Velocity(0.0, rate)
+        return True
 
     def _station_action(self, lit: Struct, now: float) -> List[Command]:
         how = atom_arg(lit, 0)

@@ -106,6 +106,7 @@ class Event:
     t: float
     what: str                   # gotMail, batteryLow, docked, undocked, resumingMission, delivered, ...
     args: Tuple[str, ...]
+    pose: Optional[Tuple[float, float, float]] = None   # the robot's true x, y, yaw then (the bound's Midway)
 
 
 @dataclass
@@ -377,8 +378,9 @@ class Lockstep:
         if progress.goal == "mailUpdate" and progress.what == "failed":
             self.failed_reported += 1
         if progress.level == MILESTONE:
+            pose = self.sim.pose
             self.events.append(Event(self.now, progress.what if progress.goal == "mailUpdate" else progress.goal,
-                                     progress.args))
+                                     progress.args, (pose.x, pose.y, pose.yaw)))
             self._say(progress.text)
             if progress.goal == "mailUpdate" and progress.what == "delivered" and progress.args:
                 self._check_delivery(progress.args[0])

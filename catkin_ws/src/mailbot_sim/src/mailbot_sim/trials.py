@@ -21,7 +21,7 @@ from mailbot_perception.maps import Map, load_map
 
 from .faults import Faults
 from .lockstep import TrialResult, TrialSpec, run_trial
-from .route_bound import mission_bound
+from .route_bound import Place, locate, mission_bound
 from .world import World
 
 FLICKER_LEVELS = (0.0, 0.01, 0.03, 0.05)
@@ -131,7 +131,12 @@ def run_row(job: Job) -> dict:
 def row(job: Job, r: TrialResult) -> dict:
     spec = r.spec
     map_ = load_map(str(spec.map))
-    places = [spec.start] + [e.args[0] for e in r.events if e.what in ("gotMail", "docked", "delivered") and e.args]
+    places: List[Place] = [spec.start]
+    for e in r.events:
+        if e.what in ("gotMail", "docked", "delivered") and e.args:
+            places.append(e.args[0])
+        elif e.what == "batteryLow" and e.pose is not None:   # the way from there to the dock is the mission's
+            places.append(locate(map_, *e.pose))
     heading = World(map_).start_pose(spec.start).yaw
     bound = mission_bound(map_, places, r.charging_s, sum(1 for e in r.events if e.what == "docked"),
                           spec.speeds, heading)
