@@ -5,7 +5,7 @@ ENV := source ./env.bash
 WS := catkin_ws
 BUILD_LOG := .ros_home/catkin_make.log
 
-.PHONY: test-fleet all setup build test demo bench report bags trials trials-docs clean
+.PHONY: test-fleet all setup build test demo bench report bags trials trials-docs trials-full clean
 
 all: test
 
@@ -60,6 +60,14 @@ trials: build
 trials-docs: build
 	@$(ENV); nice -n 10 python3 scripts/trials.py --check --missions 10 --grid-missions 2 --fault-missions 2 \
 	  --seed 0 --jobs $(or $(JOBS),1) --out docs/trials --quiet
+
+# The committed full matrix, docs/trials-full/: 200 clean missions a map, the issue's two noisy target
+# cells (flicker 0.03 + 30 % missed QR, flicker 0.05 + 50 %) and garbage battery readings, at one
+# job under nice (about 35 min of one core).
+trials-full: build
+	@$(ENV); nice -n 19 python3 scripts/trials.py --check --missions 200 --target-missions 100 --grid-missions 0 \
+	  --flicker 0 0.03 0.05 --missed-qr 0 0.3 0.5 --faults garbage_battery --fault-missions 10 \
+	  --seed 0 --jobs $(or $(JOBS),1) --out docs/trials-full --quiet
 
 # Regenerate the golden bags of the replay tests (test/bags/*.bag) from simulator missions: make bags [BAGS="name ..."]
 bags: build

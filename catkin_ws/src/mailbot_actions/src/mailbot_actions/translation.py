@@ -195,6 +195,7 @@ class Translator:
         self._station: Optional[_Station] = None
         self._request: Optional[int] = None     # the request of the action being handled
         self._undock_until = -math.inf          # when the Create's back-off from its dock is over
+        self._came_from: Optional[str] = None   # B of the postPoint(A,B) in view (unknown: put down there)
 
     @property
     def turning(self) -> bool:
@@ -306,7 +307,9 @@ class Translator:
         states = _line_states(lits)
         if states:   # the sensor node's message: a post point is in it while one is in view
             self._advance(now)
-            on_post = any(lit.functor == "postPoint" and not lit.neg for lit in lits)
+            posts = [lit for lit in lits if lit.functor == "postPoint" and not lit.neg]
+            on_post = bool(posts)
+            self._came_from = str(posts[0].args[1]) if posts and len(posts[0].args) == 2 else None
             if self.on_post and not on_post:
                 self.post_left_at = now
                 self._arriving = True
@@ -492,10 +495,12 @@ class Translator:
         (a battery gone low, a new destination), as the same turn told again does not. It turns the
         new way, as if told on arrival: the angle turned so far counts, the same way round it goes on,
         the other way it must come back past where it started first. Once the new line is found
-        (driving off the post) it is too late: the turn ends and the agent turns at the next post."""
+        (driving off the post) it is too late: the turn ends and the agent turns at the next post.
+        Not on the first post seen (postPoint(P,unknown)): there the navigator reads the robot's
+        heading from the code as it turns, and its answer changes with it."""
         turn = self._turn
         how = atom_arg(lit, 0)
-        if (str(lit) == turn.action or how not in ("left", "right", "around") or turn.hold_until is not None
+        if (str(lit) == turn.action or self._came_from in (None, "unknown") or how not in ("left", "right", "around") or turn.hold_until is not None
                 or turn.seek_post or turn.approach_until is not None or turn.exit_until is not None):
             return False
         s = self.speeds
