@@ -11,7 +11,7 @@ import pytest
 from mailbot_perception.maps import load_map
 from mailbot_report.report import parse_key_values
 from mailbot_sim import trials
-from mailbot_sim.route_bound import DOCK_MANOEUVRE_S, mission_bound, route_posts, route_seconds
+from mailbot_sim.route_bound import DOCK_MANOEUVRE_S, Midway, locate, mission_bound, route_posts, route_seconds
 
 REPO = Path(__file__).resolve().parents[1]
 ANALOGUE = REPO / "maps" / "analogue.yaml"
@@ -82,6 +82,32 @@ def test_the_route_bound_is_the_tape_at_forward_speed_plus_the_turns_and_the_doc
     assert back == pytest.approx(2 * m.edge("post1", "post2").length / 0.2 + 3.14159265 / 0.6)
     assert mission_bound(m, ["post1", "post2"], charging_s=10.0, dockings=1) == pytest.approx(
         m.edge("post1", "post2").length / 0.2 + 10.0 + DOCK_MANOEUVRE_S)
+
+
+def test_a_battery_low_between_posts_puts_the_way_from_there_to_the_dock_in_the_bound():
+    import math
+    m = load_map(str(ANALOGUE))
+    quarter = (math.pi / 2) / 0.6
+    # half way down post1 -> post2, dock post5: on to post2, left there, post3, left, post5
+    on = mission_bound(m, ["post1", Midway("post1", "post2", 0.75), "post5"], charging_s=0.0, dockings=0)
+    assert on == pytest.approx((0.75 + 0.75 + 1.5 + 1.5) / 0.2 + 2 * quarter)
+    # 30 cm out of post2 toward post1, the dead end: an about-turn there and back is shorter
+    back = mission_bound(m, ["post2", Midway("post2", "post1", 0.3), "post5"], charging_s=0.0, dockings=0)
+    assert back == pytest.approx((0.3 + 0.3 + 1.5 + 1.5) / 0.2 + math.pi / 0.6 + 2 * quarter)
+    # without it the bound went from post2 straight to the dock, as if the battery had run low there
+    assert back > mission_bound(m, ["post2", "post5"], charging_s=0.0, dockings=0) + 0.6 / 0.2
+    # a Midway that no post follows (the battery low again, the mission lost) adds nothing
+    assert mission_bound(m, ["post2", "post5", Midway("post5", "post3", 0.3)], 0.0, 0) == pytest.approx(
+        mission_bound(m, ["post2", "post5"], 0.0, 0))
+
+
+def test_locate_finds_the_edge_and_the_way_the_robot_drives_it():
+    import math
+    m = load_map(str(ANALOGUE))
+    down = locate(m, 0.01, 2.0, -math.pi / 2)
+    assert (down.a, down.b) == ("post1", "post2") and down.s == pytest.approx(1.0)
+    up = locate(m, -0.01, 2.0, math.pi / 2)
+    assert (up.a, up.b) == ("post2", "post1") and up.s == pytest.approx(0.5)
 
 
 def test_targets_say_miss_when_a_clean_mission_searched_for_its_line():

@@ -405,3 +405,80 @@ def test_drive_forward_keeps_to_the_line_while_it_lasts():
     assert t.on_line("left", 0.6) == []                       # the drive is over (drive_time)
     t.on_action("drive(left)", 0.7)
     assert t.on_line("right", 0.8) == []                      # only drive(forward) is steered
+
+
+def test_a_turn_told_as_the_create_backs_off_its_dock_turns_back_on_the_post():
+    # undocking, the Create backs off 25 cm and takes no cmd_vel; the agent, which saw the dock's
+    # post as it began backing, says turn(around). Turned there, on bare tape, the agent saw the line
+    # lost through the whole turn and ran its search plans
+    t, _ = make()
+    t.on_perceptions("line(lost) postPoint(post5,post3)", 0.0)
+    assert t.on_action("station(undock)", 0.0) == [Undock()]
+    t.on_perceptions("line(lost) postPoint(post5,post3)", 0.1)
+    assert t.on_action("turn(around)", 0.1) == [] and t.turning
+    t.on_perceptions("line(center)", 0.6)                                   # the code out of view
+    assert t.tick(S.undock_backoff_time - 0.01) == []                       # the back-off owns the wheels
+    t.on_perceptions("line(center)", S.undock_backoff_time)
+    assert t.on_line("center", S.undock_backoff_time) == []
+    back = S.undock_backoff_time + 0.02
+    assert t.tick(back) == [Velocity(S.forward, 0.0)]                       # back along the line...
+    assert t.on_perceptions("line(left)", back + 0.1) == [Velocity(S.correct_linear, S.correct_angular)]
+    t.on_perceptions("line(center) postPoint(post5,post3)", back + 1.0)    # ...until the code is in view
+    lead = S.post_lead / S.forward
+    assert t.tick(back + 1.0) == [Velocity(S.forward, 0.0)]
+    assert t.tick(back + 1.0 + lead + 0.01) == [Velocity(0.0, S.turn_angular)]   # then it turns, on the post
+    assert t.turning
+
+
+def test_a_turn_told_without_an_undock_starts_at_once():
+    t, _ = make()
+    t.on_perceptions("line(center) postPoint(post5,post3)", 0.0)
+    assert t.on_action("turn(around)", 0.0) == [Velocity(0.0, S.turn_angular)]
+    t.on_action("station(dock)", 1.0)
+    t.on_perceptions("line(center) postPoint(post5,post3)", 2.0)
+    assert t.on_action("turn(around)", 2.0) == [Velocity(0.0, S.turn_angular)]    # docking cleared it
+
+
+def test_another_turn_told_while_turning_on_a_post_turns_the_new_way_counting_the_angle_turned():
+    # the battery ran low as the robot turned right at post3: the dock is behind now
+    t, logs = make()
+    t.on_perceptions("line(center) postPoint(post3,post5)", 0.0)
+    t.on_action("turn(right)", 0.0)
+    t.on_perceptions("line(lost) postPoint(post3,post5)", 0.5)
+    assert t.on_action("turn(right)", 1.0) == []                    # told again: nothing new
+    assert t.on_action("turn(around)", 1.0) == [Velocity(0.0, S.turn_angular)]
+    assert "turning around instead" in logs[-1][1]
+    # back past where it started (0.6 rad turned right) before the U-turn's own minimum counts
+    t.on_perceptions("line(center) postPoint(post3,post5)", 1.5)
+    t.on_perceptions("line(lost) postPoint(post3,post5)", 1.6)
+    needed = (S.turn_around_min_angle + 1.0 * S.turn_angular) / S.turn_angular
+    assert t.on_perceptions("line(center) postPoint(post3,post5)", 1.0 + needed - 0.05) == []
+    t.on_perceptions("line(lost) postPoint(post3,post5)", 1.0 + needed - 0.02)
+    assert t.on_perceptions("line(center) postPoint(post3,post5)", 1.0 + needed + 0.05) == [Velocity(S.forward, 0.0)]
+
+
+def test_the_same_way_round_a_new_turn_goes_on_with_its_own_minimum_from_where_the_first_began():
+    t, _ = make()
+    t.on_perceptions("line(center) postPoint(post3,post5)", 0.0)
+    t.on_action("turn(left)", 0.0)
+    t.on_perceptions("line(lost) postPoint(post3,post5)", 0.5)
+    assert t.on_action("turn(around)", 1.0) == [Velocity(0.0, S.turn_angular)]
+    minimum = S.turn_around_min_angle / S.turn_angular
+    assert t.on_perceptions("line(center) postPoint(post3,post5)", minimum - 0.05) == []    # a branch
+    t.on_perceptions("line(lost) postPoint(post3,post5)", minimum - 0.02)
+    assert t.on_perceptions("line(center) postPoint(post3,post5)", minimum + 0.05) == [Velocity(S.forward, 0.0)]
+
+
+def test_no_change_of_turn_on_the_first_post_seen_nor_once_the_new_line_is_found():
+    # postPoint(P,unknown): the navigator reads the heading off the code as the robot turns, its answer
+    # follows it; and off the line found, the turn is as good as done
+    t, _ = make()
+    t.on_perceptions("line(center) postPoint(t12,unknown)", 0.0)
+    t.on_action("turn(around)", 0.0)
+    t.on_perceptions("line(lost) postPoint(t12,unknown)", 0.5)
+    assert t.on_action("turn(left)", 1.0) == [] and t._turn.action == "turn(around)"
+    t2, _ = make()
+    t2.on_perceptions("line(lost) postPoint(post3,post5)", 0.0)
+    t2.on_action("turn(right)", 0.0)
+    t2.on_perceptions("line(center) postPoint(post3,post5)", 1.5)            # found: driving off
+    assert t2.on_action("turn(around)", 1.6) == [] and t2._turn.action == "turn(right)"
