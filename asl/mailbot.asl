@@ -105,6 +105,8 @@ lostLimit(150).
 	<-	.broadcast(tell, chargeBattery(undock));
 		station(undock);
 		-docked;
+		-+tapeEnd(0);   // added: the count left from the way onto the dock (the line lost under it) cut the
+		                // creep short as the robot backed off, the line again lost under it: a spiral search
 		.broadcast(tell, mailUpdate(undocked)).
 
 // ---- Listing 4. Navigation plans

@@ -108,6 +108,7 @@ tapeEnd(0).
 	<-	.broadcast(tell, chargeBattery(undock));
 		station(undock);
 		-docked;
+		-+tapeEnd(0);   // the count left from the way onto the dock (mailbot.asl)
 		.broadcast(tell, mailUpdate(undocked)).
 
 // ---- Listing 4. Navigation plans
