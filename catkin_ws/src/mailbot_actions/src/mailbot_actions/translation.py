@@ -118,7 +118,7 @@ class Speeds:
     search_found_time: float = 0.3   # s the line must stay in view to end a spiral search
     station_timeout: float = 30.0  # s before a station(dock|undock) request the Create never confirms fails
     undock_backoff_time: float = 2.5   # s the Create backs off its dock after station(undock) (create_driver's
-                                       # undock_backoff_m / undock_speed), taking no cmd_vel meanwhile. A turn
+                                       # ~undock_distance / ~undock_speed), taking no cmd_vel meanwhile. A turn
                                        # told then (the U-turn at the dock's post, its code in view as the robot
                                        # began backing) waits for it, drives back along the line to the post and
                                        # turns there: 25 cm off, on bare tape, the agent saw the line lost

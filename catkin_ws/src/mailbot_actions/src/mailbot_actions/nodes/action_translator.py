@@ -20,6 +20,8 @@ either line sensor backend), not from the simulator's raw topic.
     ~post_lead (float, 0.05): m short of a post's centre where the camera first reads its code (its
         mount): a turn or stop told as the code comes into view drives on that far first.
     ~post_clear_time (float, 0.35): s a turn drives on after the post left view (the agent's view lags).
+    ~undock_backoff_time (float, 2.5): s the Create backs off its dock after station(undock)
+        (create_driver's ~undock_distance / ~undock_speed); a turn told meanwhile turns on the post after.
     ~search_found_time (float, 0.3): s the line must stay in view to end a spiral search (a blip of a
         flickering diode goes on with the same spiral instead of starting a new one where the robot is).
     ~action_feedback (bool, false): take the actions from action_requests and answer each on
@@ -69,7 +71,8 @@ def speeds_from_params() -> Speeds:
                   turn_around_min_angle=p("turn_around_min_angle", d.turn_around_min_angle),
                   post_lead=p("post_lead", d.post_lead), post_clear_time=p("post_clear_time", d.post_clear_time),
                   search_found_time=p("search_found_time", d.search_found_time),
-                  station_timeout=p("station_timeout", d.station_timeout))
+                  station_timeout=p("station_timeout", d.station_timeout),
+                  undock_backoff_time=p("undock_backoff_time", d.undock_backoff_time))
 
 
 class ActionTranslatorNode:
