@@ -14,6 +14,8 @@
   <arg name="action_feedback" default="false"/>
   <arg name="feedback_drive_time" default="0.15" doc="s one drive lasts with action_feedback"/>
   <arg name="traffic" default="" doc="the traffic manager the navigator asks for each edge (/traffic_manager), empty: none"/>
+  <arg name="undock_backoff_time" default="2.5"
+       doc="s the Create backs off its dock, facing it (create_driver's undock_turn 0); 0 where the driver turns it round itself"/>
 
   <!-- Checked while roslaunch reads this file, so a missing or broken map or program stops the
        launch with file:line: reason before any node starts (the same pattern as xacro). -->
@@ -39,6 +41,7 @@
     <!-- With feedback the agent corrects its course only when a drive is done (without, each cycle's
          drive replaces the last one at once): shorter drives keep the line in the sensor's view. -->
     <param if="$(arg action_feedback)" name="drive_time" value="$(arg feedback_drive_time)"/>
+    <param name="undock_backoff_time" value="$(arg undock_backoff_time)"/>
   </node>
   <!-- The Create's bumpers, cliffs and wheel drops as percepts; the LEDs and songs for people. -->
   <node pkg="mailbot_perception" type="hazard_translator" name="hazard_translator" respawn="true"/>

@@ -29,6 +29,8 @@
     <arg name="agent_name" value="$(eval arg('robot') or '0')"/>
     <arg name="traffic" value="$(arg traffic)"/>
     <arg name="respawn_reasoner" value="$(arg respawn_reasoner)"/>
+    <!-- its create_driver turns the robot round after backing off (undock_turn): no U-turn to wait for -->
+    <arg name="undock_backoff_time" value="0.0"/>
   </include>
 
   <node pkg="create_driver" type="create_driver" name="create_driver" respawn="true">

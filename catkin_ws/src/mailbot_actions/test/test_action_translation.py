@@ -482,3 +482,11 @@ def test_no_change_of_turn_on_the_first_post_seen_nor_once_the_new_line_is_found
     t2.on_action("turn(right)", 0.0)
     t2.on_perceptions("line(center) postPoint(post3,post5)", 1.5)            # found: driving off
     assert t2.on_action("turn(around)", 1.6) == [] and t2._turn.action == "turn(right)"
+
+
+def test_without_a_back_off_to_wait_for_a_turn_after_undocking_starts_at_once():
+    # robot.launch: its create_driver turns the robot round itself after backing off
+    t = Translator(Speeds(undock_backoff_time=0.0))
+    t.on_perceptions("line(center) postPoint(post5,post3)", 0.0)
+    t.on_action("station(undock)", 0.0)
+    assert t.on_action("turn(around)", 0.1) == [Velocity(0.0, S.turn_angular)]

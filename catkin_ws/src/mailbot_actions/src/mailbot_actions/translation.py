@@ -122,7 +122,8 @@ class Speeds:
                                        # told then (the U-turn at the dock's post, its code in view as the robot
                                        # began backing) waits for it, drives back along the line to the post and
                                        # turns there: 25 cm off, on bare tape, the agent saw the line lost
-                                       # through the turn and ran its search plans (a spiral search each undock)
+                                       # through the turn and ran its search plans (a spiral search each undock).
+                                       # 0: none (robot.launch, whose driver turns the robot round itself)
 
 
 Log = Callable[[str, str], None]  # (level: debug/info/warn/error, message)

@@ -21,7 +21,8 @@ either line sensor backend), not from the simulator's raw topic.
         mount): a turn or stop told as the code comes into view drives on that far first.
     ~post_clear_time (float, 0.35): s a turn drives on after the post left view (the agent's view lags).
     ~undock_backoff_time (float, 2.5): s the Create backs off its dock after station(undock)
-        (create_driver's ~undock_distance / ~undock_speed); a turn told meanwhile turns on the post after.
+        (create_driver's ~undock_distance / ~undock_speed, facing the dock: ~undock_turn 0); a turn told
+        meanwhile turns on the post after it. 0 where the driver turns the robot round itself (robot.launch).
     ~search_found_time (float, 0.3): s the line must stay in view to end a spiral search (a blip of a
         flickering diode goes on with the same spiral instead of starting a new one where the robot is).
     ~action_feedback (bool, false): take the actions from action_requests and answer each on
