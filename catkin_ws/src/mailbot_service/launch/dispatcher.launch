@@ -7,6 +7,11 @@
   <arg name="db" default="" doc="the request store (default: $ROS_HOME/mailbot_service/requests.db)"/>
   <arg name="robot_timeout" default="60.0"/>
   <arg name="drain_per_cost" default="0.02" doc="charge ratio a robot uses per unit of A* cost (the battery check)"/>
+  <!-- the choice of robot (mailbot_service.dispatch.Config; the node's ~params of the same names) -->
+  <arg name="in_the_way" default="4.0" doc="A* cost added per other robot standing on a robot's way to the sender"/>
+  <arg name="wait_for_busy" default="true" doc="a request waits for a busy robot that gets to its sender sooner"/>
+  <arg name="stop_cost" default="2.0" doc="cost of a stop at a post, for a busy robot's time left"/>
+  <arg name="lookahead" default="4" doc="queued requests looked at when the oldest waits for a busy robot"/>
 
   <node pkg="mailbot_service" type="dispatcher" name="dispatcher" respawn="true" output="screen">
     <param name="map" value="$(arg map)"/>
@@ -14,5 +19,9 @@
     <param if="$(eval arg('db') != '')" name="db" value="$(arg db)"/>
     <param name="robot_timeout" value="$(arg robot_timeout)"/>
     <param name="drain_per_cost" value="$(arg drain_per_cost)"/>
+    <param name="in_the_way" value="$(arg in_the_way)"/>
+    <param name="wait_for_busy" value="$(arg wait_for_busy)"/>
+    <param name="stop_cost" value="$(arg stop_cost)"/>
+    <param name="lookahead" value="$(arg lookahead)"/>
   </node>
 </launch>

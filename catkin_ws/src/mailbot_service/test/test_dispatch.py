@@ -464,3 +464,25 @@ def test_a_busy_robot_whose_battery_does_not_cover_both_trips_is_not_waited_for(
     d.robot_seen("busy", 4.5, battery=0.16)
     _, sends = d.request("t01", "t02", "u", NORMAL, 5.0)
     assert achieves(sends, "idle") == ["collectAndDeliverMail(t01,t02)"]
+
+
+def test_config_from_params_reads_every_field_but_the_fixed_ones_and_refuses_a_wrong_type():
+    asked = []
+
+    def get(name, default):
+        asked.append(name)
+        return {"in_the_way": 7.5, "wait_for_busy": False, "stop_cost": 3, "lookahead": 2}.get(name, default)
+
+    c = Config.from_params(get, track_reasoners=True)
+    assert (c.in_the_way, c.wait_for_busy, c.stop_cost, c.lookahead) == (7.5, False, 3.0, 2)
+    assert c.track_reasoners is True and "track_reasoners" not in asked
+    assert {"robot_timeout", "full", "aside_timeout", "max_attempts"} <= set(asked)
+    assert c.robot_timeout == Config().robot_timeout               # not given: the default
+    with pytest.raises(ServiceError, match=r"~in_the_way must be a float, not 'far'"):
+        Config.from_params(lambda name, default: "far" if name == "in_the_way" else default)
+    with pytest.raises(ServiceError, match=r"~lookahead must be an int, not True"):
+        Config.from_params(lambda name, default: True if name == "lookahead" else default)
+    with pytest.raises(ServiceError, match=r"~wait_for_busy must be a bool, not 1"):
+        Config.from_params(lambda name, default: 1 if name == "wait_for_busy" else default)
+    with pytest.raises(ServiceError, match=r"lookahead must be >= 0, not -1"):
+        Config.from_params(lambda name, default: -1 if name == "lookahead" else default)

@@ -212,3 +212,20 @@ def test_a_cancel_before_pickup_frees_the_robot_for_the_next_request(graph, tmp_
     assert wait_for(lambda: _state(db, 2) in (State.DELIVERED, State.FAILED), 300), RequestStore(db).get(2)
     second = RequestStore(db).get(2)
     assert second.state is State.DELIVERED and second.robot == "mailbot1", second.history
+
+
+def test_the_choice_settings_are_private_params_that_reach_the_core(graph, tmp_path):
+    proc = start_dispatcher(graph, tmp_path / "requests.db", in_the_way=7.5, wait_for_busy="false", stop_cost=3,
+                            lookahead=2)
+    assert mail(graph, "list").returncode == 0   # up
+    log = proc.log_path.read_text()
+    assert "in_the_way=7.5, wait_for_busy=False, stop_cost=3.0, lookahead=2" in log, log
+    assert "robot_timeout=60.0," in log          # not given: the core's default
+
+
+@pytest.mark.parametrize("param, value, why", [("in_the_way", "far", "~in_the_way must be a float, not 'far'"),
+                                               ("lookahead", -1, "lookahead must be >= 0, not -1")])
+def test_a_bad_choice_setting_stops_the_dispatcher_naming_it(graph, tmp_path, param, value, why):
+    proc = start_dispatcher(graph, tmp_path / "requests.db", **{param: value})
+    assert proc.wait(timeout=60) == 1
+    assert why in proc.log_path.read_text()

@@ -20,8 +20,8 @@ to 6.5 posts to the sender, first idle 5.6 to 6.3): most requests came while one
 from __future__ import annotations
 
 import heapq
-from dataclasses import dataclass
-from typing import Dict, List, Optional, Sequence, Tuple
+from dataclasses import dataclass, fields
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 from jasonpy import wire
 
@@ -70,6 +70,32 @@ class Config:
             raise ServiceError(f"reserve and full must be 0 <= reserve < full <= 1, not {self.reserve} and {self.full}")
         if self.max_attempts < 1:
             raise ServiceError(f"max_attempts must be >= 1, not {self.max_attempts}")
+        if self.lookahead < 0:
+            raise ServiceError(f"lookahead must be >= 0, not {self.lookahead}")
+        for name in ("aside_timeout", "in_the_way", "stop_cost"):
+            if not getattr(self, name) >= 0:
+                raise ServiceError(f"{name} must be >= 0, not {getattr(self, name)}")
+
+    @classmethod
+    def from_params(cls, get: Callable[[str, Any], Any], **fixed: Any) -> "Config":
+        """A Config from `get(name, default)` (the node's private params, ~NAME) for every field not
+        in `fixed`; a value of the wrong type is refused naming the param (ServiceError)."""
+        values = dict(fixed)
+        for f in fields(cls):
+            if f.name not in values:
+                kind = f.type if isinstance(f.type, str) else f.type.__name__
+                values[f.name] = _param_value(f.name, kind, get(f.name, f.default))
+        return cls(**values)
+
+
+def _param_value(name: str, kind: str, value: Any) -> Any:
+    # a YAML param arrives typed; a bool is refused where a number is due (True is an int to Python)
+    ok = {"bool": isinstance(value, bool),
+          "int": isinstance(value, int) and not isinstance(value, bool),
+          "float": isinstance(value, (int, float)) and not isinstance(value, bool)}[kind]
+    if not ok:
+        raise ServiceError(f"~{name} must be {'a ' + kind if kind != 'int' else 'an int'}, not {value!r}")
+    return float(value) if kind == "float" else value
 
 
 @dataclass

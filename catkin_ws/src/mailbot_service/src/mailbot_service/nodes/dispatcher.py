@@ -13,6 +13,14 @@ fatal line naming the file and why; it never starts over with an empty queue.
     ~reserve (float, 0.15): charge ratio that must be left after a trip and the way to the nearest dock.
     ~speed (float, 0.25): A* cost units per second, for the estimated times of pick-up and delivery.
     ~max_attempts (int, 3): assignments of one request before it is failed.
+    ~full (float, 0.99): where a charge ends (the battery translator's battery(full)).
+    ~aside_timeout (float, 300.0): s a robot sent off another's way may take before it has missions again.
+    ~in_the_way (float, 4.0): A* cost added per other robot standing on a robot's way to the sender.
+    ~wait_for_busy (bool, true): a request waits for a busy robot that gets to its sender sooner.
+    ~stop_cost (float, 2.0): cost of a stop at a post (pick-up, delivery), for a busy robot's time left.
+    ~lookahead (int, 4): queued requests looked at when the oldest waits for a busy robot.
+    (Each is mailbot_service.dispatch.Config's field of that name; a value of the wrong type or out of
+    range stops the node with the reason.)
     ~traffic (str, /traffic_manager): the traffic manager whose give-way asks it follows ("": none).
 :Subscribes:
     /R/outbox (std_msgs/String): the robot's progress broadcasts and answers to the dispatcher's askOne.
@@ -31,6 +39,7 @@ import os
 import time
 import warnings
 from collections import defaultdict, deque
+from dataclasses import fields
 from pathlib import Path
 from typing import Deque, Dict, List
 
@@ -77,11 +86,7 @@ def _string_list(value) -> List[str]:
 
 class DispatcherNode:
     def __init__(self) -> None:
-        config = Config(robot_timeout=float(rospy.get_param("~robot_timeout", 60.0)),
-                        drain_per_cost=float(rospy.get_param("~drain_per_cost", 0.02)),
-                        reserve=float(rospy.get_param("~reserve", 0.15)),
-                        speed=float(rospy.get_param("~speed", 0.25)),
-                        max_attempts=int(rospy.get_param("~max_attempts", 3)), track_reasoners=True)
+        config = Config.from_params(lambda name, default: rospy.get_param(f"~{name}", default), track_reasoners=True)
         world = load_map(rospy.get_param("~map", str(default_map_path())))
         self.db_path = str(rospy.get_param("~db", default_db()))
         robots = _string_list(rospy.get_param("~robots", ["mailbot1"]))
@@ -113,6 +118,7 @@ class DispatcherNode:
         rospy.Service("~cancel", Cancel, self._cancel)
         rospy.Service("~list", ListSrv, self._list)
         rospy.loginfo(f"dispatcher: {len(self.core.open)} open requests in {self.db_path}; fleet {', '.join(robots)}")
+        rospy.loginfo("dispatcher: " + ", ".join(f"{f.name}={getattr(self.core.config, f.name)}" for f in fields(config)))
 
     # -- events: run one at a time by the batcher, committed, then their messages go out -------------
     def _deliver(self, sends: List[Send]) -> None:
