@@ -486,3 +486,38 @@ def test_config_from_params_reads_every_field_but_the_fixed_ones_and_refuses_a_w
         Config.from_params(lambda name, default: 1 if name == "wait_for_busy" else default)
     with pytest.raises(ServiceError, match=r"lookahead must be >= 0, not -1"):
         Config.from_params(lambda name, default: -1 if name == "lookahead" else default)
+
+
+def test_one_idle_robot_takes_the_queued_request_whose_sender_is_nearest_an_older_one_passed_over_at_most_max_skips(
+        db, tunnels):
+    d = make(db, tunnels, robots=("r",), max_skips=1)   # not reported yet: requests queue up
+    far, _ = d.request("t46", "t45", "u", NORMAL, 1.0)
+    near, _ = d.request("t02", "t03", "u", NORMAL, 2.0)
+    near2, _ = d.request("t01", "t11", "u", NORMAL, 3.0)
+    urgent_far, _ = d.request("t44", "t45", "u", URGENT, 3.5)
+    sends = d.robot_seen("r", 4.0, post="t00", battery=0.95)
+    assert achieves(sends) == ["collectAndDeliverMail(t44,t45)"]     # urgent first, wherever it is
+    d.robot_seen("r", 9.0, post="t45")
+    sends = d.mail_delivered("r", "t45", 10.0)
+    # from t45, t46's sender is nearest: far, the oldest, goes first anyway
+    assert achieves(sends) == ["collectAndDeliverMail(t46,t45)"]
+    d.robot_seen("r", 19.0, post="t00")
+    sends = d.mail_delivered("r", "t45", 20.0)
+    # from t00 (where it was seen last): t01 is nearer than t02, so near2 goes before near
+    assert achieves(sends) == ["collectAndDeliverMail(t01,t11)"]
+    assert d._skipped == {near.id: 1}
+    d.robot_seen("r", 29.0, post="t00")
+    d.request("t00", "t10", "u", NORMAL, 29.5)
+    sends = d.mail_delivered("r", "t11", 30.0)
+    # near was passed over once (max_skips): it goes now, though the newer t00 is nearer still
+    assert achieves(sends) == ["collectAndDeliverMail(t02,t03)"]
+
+
+def test_with_several_robots_idle_the_oldest_request_goes_first(db, tunnels):
+    d = make(db, tunnels, robots=("a", "b"))
+    old, _ = d.request("t46", "t45", "u", NORMAL, 1.0)
+    d.request("t02", "t03", "u", NORMAL, 2.0)
+    a, b = d.robots["a"], d.robots["b"]
+    a.post, a.battery, b.post, b.battery = "t00", 0.95, "t01", 0.95
+    assert d.pick_request(old, [a, b]) is old
+    assert d.pick_request(old, [a]).sender == "t02"

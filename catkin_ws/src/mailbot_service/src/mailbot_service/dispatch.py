@@ -11,6 +11,10 @@ each other robot standing on its way to the sender (parked after a delivery, cha
 the traffic manager sends it round or waits). When none covers it, idle robots go to charge first,
 each at the nearest free dock (one robot per dock).
 
+When one robot only is idle and several requests wait (of the head's priority), it takes the one of
+the first `lookahead` + 1 whose sender it reaches soonest, an older one passed over at most
+`max_skips` times: a busy fleet otherwise drove each robot to the oldest request wherever it was.
+
 A busy robot whose trip ends near the sender may get there sooner than the best idle one: then the
 request waits for it (`wait_for_busy`; each busy robot waited for by one request at a time), and the
 requests behind it may go to the idle robots. With three robots half busy on the tunnels map, the
@@ -61,6 +65,9 @@ class Config:
     wait_for_busy: bool = True      # a request waits for a busy robot that gets to its sender sooner
     stop_cost: float = 2.0          # cost for a stop at a post (pick-up, delivery), for a busy robot's time left
     lookahead: int = 4              # queued requests looked at when the oldest waits for a busy robot
+    # one idle robot and several queued requests of the head's priority: it takes the one whose sender
+    # is nearest among the first `lookahead` + 1, the older ones passed over at most `max_skips` times
+    max_skips: int = 2
 
     def __post_init__(self) -> None:
         for name in ("robot_timeout", "drain_per_cost", "speed"):
@@ -72,6 +79,8 @@ class Config:
             raise ServiceError(f"max_attempts must be >= 1, not {self.max_attempts}")
         if self.lookahead < 0:
             raise ServiceError(f"lookahead must be >= 0, not {self.lookahead}")
+        if self.max_skips < 0:
+            raise ServiceError(f"max_skips must be >= 0, not {self.max_skips}")
         for name in ("aside_timeout", "in_the_way", "stop_cost"):
             if not getattr(self, name) >= 0:
                 raise ServiceError(f"{name} must be >= 0, not {getattr(self, name)}")
@@ -142,6 +151,7 @@ class Dispatcher:
         self.open: Dict[int, Request] = {}
         self.changed: List[Request] = []       # committed since the caller last took them (take_changed)
         self._queue: List[Tuple[Tuple[int, float, int], int]] = []
+        self._skipped: Dict[int, int] = {}     # request -> times a newer one went first (pick_request)
         self._reasoners = store.reasoners()
         for r in store.all([s for s in State if s not in TERMINAL]):
             self._load(r, now)
@@ -469,9 +479,9 @@ class Dispatcher:
                 if r.available and (r.same_reasoner is not None or not self.config.track_reasoners)]
         if head is None or not idle:
             return None
+        oldest, head = head, self.pick_request(head, idle)
         decision = self.choose(head, idle)
         if decision is None:
-            heapq.heappop(self._queue)
             self._move(head, State.FAILED, "no robot's full battery covers this trip "
                                            f"({head.sender} -> {head.receiver}) with the reserve", now)
             return []
@@ -485,10 +495,39 @@ class Dispatcher:
         promised: set = set()
         busy = self.sooner_busy(head, robot, promised)
         if busy is None:
-            heapq.heappop(self._queue)
-            return self._assign(head, robot, now)
+            if head is not oldest:
+                self._passed_over(head)
+            return self._assign(head, robot, now)   # its heap entry is skipped once assigned (_head)
         promised.add(busy)
         return self._behind_the_head(idle, promised, now)
+
+    def pick_request(self, head: Request, idle: Sequence[Robot]) -> Request:
+        """The request the one idle robot takes: of the first `lookahead` + 1 queued of the head's
+        priority, the one whose sender it reaches at the least cost (ties: the oldest), when it covers
+        it; the head when several robots are idle or a request ahead was passed over `max_skips`
+        times. Busy, three robots on the tunnels map were each sent to the oldest request whatever
+        its distance (fleet bench seed 0: 16 requests queued, empty legs as long as first idle's)."""
+        if len(idle) != 1:
+            return head
+        robot = idle[0]
+        firsts = [self.open.get(rid) for _, rid in heapq.nsmallest(self.config.lookahead + 1, self._queue)]
+        firsts = [r for r in firsts if r is not None and r.state is State.QUEUED and r.priority is head.priority]
+        best = head
+        for r in firsts:
+            if self._skipped.get(r.id, 0) >= self.config.max_skips:
+                break               # it, or one ahead, has waited long enough: the oldest of them goes
+            if (self.costs.cost(robot.post, r.sender) + self.in_the_way(robot, r.sender)
+                    < self.costs.cost(robot.post, best.sender) + self.in_the_way(robot, best.sender)
+                    and self.choose(r, idle) == (robot, None)):
+                best = r
+        return best
+
+    def _passed_over(self, taken: Request) -> None:
+        """Count a pass for each queued request of the window older than `taken`."""
+        for _, rid in heapq.nsmallest(self.config.lookahead + 1, self._queue):
+            r = self.open.get(rid)
+            if r is not None and r.state is State.QUEUED and r.queue_key() < taken.queue_key():
+                self._skipped[r.id] = self._skipped.get(r.id, 0) + 1
 
     def _behind_the_head(self, idle: Sequence[Robot], promised: set, now: float) -> Optional[List[Send]]:
         """The oldest request after the head that an idle robot should take now (none waits for a
@@ -594,6 +633,7 @@ class Dispatcher:
                        attempts=r.attempts + 1, eta_pickup=pickup,
                        eta_delivery=pickup + self.costs.cost(r.sender, r.destination) / self.config.speed)
         robot.request = r.id
+        self._skipped.pop(r.id, None)
         return self._mission_messages(robot.name, r, False)
 
     def _mission_messages(self, name: str, r: Request, have_mail: bool) -> List[Send]:

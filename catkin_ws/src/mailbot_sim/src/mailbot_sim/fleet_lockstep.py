@@ -174,6 +174,9 @@ class FirstIdleDispatcher(Dispatcher):
     def sooner_busy(self, r: Request, idle_robot: Robot, promised: set) -> Optional[str]:
         return None   # the baseline never keeps a request for a busy robot
 
+    def pick_request(self, head: Request, idle: Sequence[Robot]) -> Request:
+        return head   # the baseline takes the oldest request, wherever its sender
+
     def mail_delivered(self, name: str, post: str, now: float, sender: Optional[str] = None) -> List[Send]:
         self._mark(name, now)
         return super().mail_delivered(name, post, now, sender=sender)
