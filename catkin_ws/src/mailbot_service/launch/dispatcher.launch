@@ -12,6 +12,7 @@
   <arg name="wait_for_busy" default="true" doc="a request waits for a busy robot that gets to its sender sooner"/>
   <arg name="stop_cost" default="2.0" doc="cost of a stop at a post, for a busy robot's time left"/>
   <arg name="lookahead" default="4" doc="queued requests looked at when the oldest waits for a busy robot"/>
+  <arg name="max_skips" default="2" doc="times an older request may be passed over for one nearer the one idle robot"/>
 
   <node pkg="mailbot_service" type="dispatcher" name="dispatcher" respawn="true" output="screen">
     <param name="map" value="$(arg map)"/>
@@ -23,5 +24,6 @@
     <param name="wait_for_busy" value="$(arg wait_for_busy)"/>
     <param name="stop_cost" value="$(arg stop_cost)"/>
     <param name="lookahead" value="$(arg lookahead)"/>
+    <param name="max_skips" value="$(arg max_skips)"/>
   </node>
 </launch>

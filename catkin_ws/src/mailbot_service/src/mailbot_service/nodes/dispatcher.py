@@ -18,7 +18,9 @@ fatal line naming the file and why; it never starts over with an empty queue.
     ~in_the_way (float, 4.0): A* cost added per other robot standing on a robot's way to the sender.
     ~wait_for_busy (bool, true): a request waits for a busy robot that gets to its sender sooner.
     ~stop_cost (float, 2.0): cost of a stop at a post (pick-up, delivery), for a busy robot's time left.
-    ~lookahead (int, 4): queued requests looked at when the oldest waits for a busy robot.
+    ~lookahead (int, 4): queued requests looked at when the oldest waits for a busy robot, or when one
+        robot only is idle (it takes the one whose sender is nearest).
+    ~max_skips (int, 2): times an older request may be passed over for a nearer one.
     (Each is mailbot_service.dispatch.Config's field of that name; a value of the wrong type or out of
     range stops the node with the reason.)
     ~traffic (str, /traffic_manager): the traffic manager whose give-way asks it follows ("": none).
