@@ -189,6 +189,10 @@ class Translator:
         self._odometer_at: Optional[float] = None
         self._linear = 0.0
         self._post_seen_at_m: Optional[float] = None
+        # the approach that a code dropped out of view for a frame or two interrupted: (post, reading);
+        # the post back in view goes on with it, the lead counted from the first read (restarted
+        # from the second, a turn told then was carried some 5 cm past a corner's post, off the tape)
+        self._dropped_approach: Optional[Tuple[str, float]] = None
         self._arriving = True    # False from a station action until the post is out of view: backed
                                  # off the dock, the robot is on its post already
         self._answers: List[Answer] = []
@@ -197,6 +201,7 @@ class Translator:
         self._request: Optional[int] = None     # the request of the action being handled
         self._undock_until = -math.inf          # when the Create's back-off from its dock is over
         self._came_from: Optional[str] = None   # B of the postPoint(A,B) in view (unknown: put down there)
+        self._post_name: Optional[str] = None   # A of it
 
     @property
     def turning(self) -> bool:
@@ -266,6 +271,7 @@ class Translator:
                 if c.linear <= 0.0:
                     # at rest (or turning) on the post: arrived; what comes next starts from here
                     self._post_seen_at_m = None
+                    self._dropped_approach = None
         return commands
 
     def _approach_left(self) -> Optional[float]:
@@ -311,11 +317,19 @@ class Translator:
             posts = [lit for lit in lits if lit.functor == "postPoint" and not lit.neg]
             on_post = bool(posts)
             self._came_from = str(posts[0].args[1]) if posts and len(posts[0].args) == 2 else None
+            post = str(posts[0].args[0]) if posts and posts[0].args else None
             if self.on_post and not on_post:
                 self.post_left_at = now
                 self._arriving = True
+                self._dropped_approach = (self._post_name, self._post_seen_at_m) \
+                    if self._post_seen_at_m is not None and self._post_name is not None else None
             if on_post and not self.on_post:   # seen while standing (put down on it): no approach
                 self._post_seen_at_m = self._odometer if self._linear > 0 and self._arriving else None
+                dropped = self._dropped_approach
+                if self._post_seen_at_m is not None and dropped is not None and dropped[0] == post:
+                    self._post_seen_at_m = dropped[1]
+                self._dropped_approach = None
+            self._post_name = post if on_post else None
             self.on_post = on_post
         out: List[Command] = []
         for state in states:
