@@ -115,6 +115,7 @@ class Speeds:
                                   # 4.5 cm stopped short of dead ends and lost their code
     post_clear_time: float = 0.35  # s a turn drives on after the post left view: the agent's latched
                                    # perception of it lags (0.25 s), and a post still perceived is turned at again
+    post_reseen_m: float = 0.10   # m past a post within which its code back in view is the same arrival
     search_found_time: float = 0.3   # s the line must stay in view to end a spiral search
     station_timeout: float = 30.0  # s before a station(dock|undock) request the Create never confirms fails
     undock_backoff_time: float = 2.5   # s the Create backs off its dock after station(undock) (create_driver's
@@ -189,10 +190,11 @@ class Translator:
         self._odometer_at: Optional[float] = None
         self._linear = 0.0
         self._post_seen_at_m: Optional[float] = None
-        # the approach that a code dropped out of view for a frame or two interrupted: (post, reading);
-        # the post back in view goes on with it, the lead counted from the first read (restarted
-        # from the second, a turn told then was carried some 5 cm past a corner's post, off the tape)
-        self._dropped_approach: Optional[Tuple[str, float]] = None
+        # (post, reading the approach to it is counted from) of the post last in view: the same code
+        # back after dropping out of view for a frame or two is the same arrival, not a new one (a new
+        # one restarted the lead: a turn told then was carried some 5 cm past the post, off a corner's
+        # tape, or, told on the post where the robot had stopped, started beyond the code's view)
+        self._sighting: Optional[Tuple[str, float]] = None
         self._arriving = True    # False from a station action until the post is out of view: backed
                                  # off the dock, the robot is on its post already
         self._answers: List[Answer] = []
@@ -271,7 +273,8 @@ class Translator:
                 if c.linear <= 0.0:
                     # at rest (or turning) on the post: arrived; what comes next starts from here
                     self._post_seen_at_m = None
-                    self._dropped_approach = None
+                    if self.on_post and self._post_name is not None:   # the lead is used up here
+                        self._sighting = (self._post_name, self._odometer - self.speeds.post_lead)
         return commands
 
     def _approach_left(self) -> Optional[float]:
@@ -321,14 +324,16 @@ class Translator:
             if self.on_post and not on_post:
                 self.post_left_at = now
                 self._arriving = True
-                self._dropped_approach = (self._post_name, self._post_seen_at_m) \
-                    if self._post_seen_at_m is not None and self._post_name is not None else None
             if on_post and not self.on_post:   # seen while standing (put down on it): no approach
                 self._post_seen_at_m = self._odometer if self._linear > 0 and self._arriving else None
-                dropped = self._dropped_approach
-                if self._post_seen_at_m is not None and dropped is not None and dropped[0] == post:
-                    self._post_seen_at_m = dropped[1]
-                self._dropped_approach = None
+                again = self._sighting
+                if (self._post_seen_at_m is not None and again is not None and again[0] == post
+                        and self._odometer - again[1] <= self.speeds.post_lead + self.speeds.post_reseen_m):
+                    self._post_seen_at_m = again[1]
+                if self._post_seen_at_m is not None:
+                    self._sighting = (post, self._post_seen_at_m)
+                elif again is not None and again[0] != post:
+                    self._sighting = None
             self._post_name = post if on_post else None
             self.on_post = on_post
         out: List[Command] = []
