@@ -490,3 +490,43 @@ def test_without_a_back_off_to_wait_for_a_turn_after_undocking_starts_at_once():
     t.on_perceptions("line(center) postPoint(post5,post3)", 0.0)
     t.on_action("station(undock)", 0.0)
     assert t.on_action("turn(around)", 0.1) == [Velocity(0.0, S.turn_angular)]
+
+
+def test_a_code_out_of_view_for_a_frame_on_the_approach_does_not_restart_the_post_lead():
+    # tunnels mission 183: the code first read, lost for a frame, read again; the lead restarted from
+    # the second read carried the turn 5 cm past a corner's post, off the tape
+    t, _ = make()
+    t.on_action("drive(forward)", 0.9)
+    t.on_perceptions("line(center) postPoint(post3,post2)", 1.0)      # first read: 5 cm to go
+    t.on_perceptions("line(center)", 1.1)                             # out of view for a frame
+    t.on_perceptions("line(center) postPoint(post3,post2)", 1.2)      # 4 cm driven since the first read
+    assert t.on_action("turn(right)", 1.2) == [Velocity(S.forward, 0.0)]
+    left = S.post_lead - 0.2 * S.forward
+    assert t.tick(1.2 + left / S.forward + 0.01) == [Velocity(0.0, -S.turn_angular)]
+
+
+def test_the_code_back_in_view_just_past_the_post_the_robot_stopped_on_is_no_new_arrival():
+    # tunnels mission 65: stopped on the sender's post, the code dropped out of view as the agent
+    # took the mail; it drove on 2 cm and read the code again. Taken for a new arrival, the U-turn
+    # told then drove 5 cm on first, beyond the code's view, and the agent searched for the line
+    t, _ = make()
+    t.on_action("drive(forward)", 0.0)
+    t.on_perceptions("line(center) postPoint(post3,post2)", 0.1)
+    t.on_action("drive(stop)", 0.2)
+    assert t.tick(0.36) == [STOP]                                     # over the post
+    t.on_perceptions("line(center)", 0.5)
+    t.on_action("drive(forward)", 0.6)
+    t.on_perceptions("line(center) postPoint(post3,post2)", 0.7)
+    assert t.on_action("turn(around)", 0.7) == [Velocity(0.0, S.turn_angular)]   # on the post: at once
+
+
+def test_another_post_coming_into_view_is_a_new_arrival_with_its_lead():
+    t, _ = make()
+    t.on_action("drive(forward)", 0.0)
+    t.on_perceptions("line(center) postPoint(post3,post2)", 0.1)
+    t.on_action("drive(stop)", 0.2)
+    assert t.tick(0.36) == [STOP]
+    t.on_perceptions("line(center)", 0.5)
+    t.on_action("drive(forward)", 0.6)
+    t.on_perceptions("line(center) postPoint(post4,post3)", 0.7)
+    assert t.on_action("turn(right)", 0.7) == [Velocity(S.forward, 0.0)]          # drives on to it first
