@@ -131,11 +131,16 @@ class ZxingQrDecoder:
         scale = 1.0
         if code is None and self._had_code:
             # its local binarizer misses a sharp code in some warps, frame after frame while the robot
-            # stands on the post (seen in trials); at half size it reads. Only right after a code was
+            # stands on the post (seen in trials). Of 2058 rendered frames of codes in view (7 posts,
+            # 8 headings, +-6 cm), it missed 89; a global-histogram pass then reads all but 18, a
+            # half-size one all but 16 of those (half size alone: all but 62, which left a dead
+            # end's code out of view as the robot drove onto its post). Only right after a code was
             # read, so that frames of bare floor (most of them) cost one pass
-            import cv2
-            scale = 0.5
-            code = self._read(cv2.resize(grey, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA))
+            code = self._read(grey, binarizer="GlobalHistogram")
+            if code is None:
+                import cv2
+                scale = 0.5
+                code = self._read(cv2.resize(grey, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA))
         self._had_code = code is not None
         ms = (time.perf_counter() - start) * 1000.0
         if code is None:
@@ -145,10 +150,10 @@ class ZxingQrDecoder:
         return Decoded(code.text, ms, corners)
 
     @staticmethod
-    def _read(grey: np.ndarray):
+    def _read(grey: np.ndarray, binarizer: str = "LocalAverage"):
         import zxingcpp
         found = zxingcpp.read_barcodes(grey, formats=zxingcpp.BarcodeFormat.QRCode, try_rotate=False,
-                                       try_invert=False)
+                                       try_invert=False, binarizer=getattr(zxingcpp.Binarizer, binarizer))
         return next((b for b in found if b.valid and b.text), None)
 
 
