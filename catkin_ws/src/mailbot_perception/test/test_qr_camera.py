@@ -135,3 +135,30 @@ def test_large_frames_are_searched_scaled_down_and_read_at_full_size(detect_widt
         frame = draw_qr_frame("library", 640, 480, size=180, rotation_deg=angle, tilt=0.3, seed=angle + 40)
         assert d.decode(frame).text == "library"
     assert d.decode(draw_qr_frame(None, 640, 480)).text is None
+
+
+
+def test_zxing_misses_a_dead_ends_code_in_at_most_one_frame_as_the_robot_drives_onto_its_post():
+    # tunnels mission 16: driving onto the mailroom's post (a dead end), zxing's local binarizer and
+    # then its half-size pass missed the code in 3 of the frames with the axle within 3 cm of the
+    # post; the agent, seeing no post, drove on 5 cm past the tape's end. With the global-histogram
+    # pass between them one frame (1 cm short) is still missed. The frames are the simulator's camera's
+    # (the robot's camera model, its floor textures in turn, the code drawn in perspective)
+    import math
+    from mailbot_perception.maps import default_map_path, load_map
+    from mailbot_perception.qr_camera import ZxingQrDecoder
+    from mailbot_sim.camera import CameraModel, CameraRenderer
+    from mailbot_sim.kinematics import Pose
+    post = load_map(str(default_map_path().parent / "tunnels.yaml")).posts["mailroom"]
+    camera = CameraRenderer(CameraModel(), 0.12, seed=0)
+    zxing = ZxingQrDecoder()
+    read = []
+    for cm in range(10, -10, -1):    # 10 cm short of the post to 9 cm past it, heading down the tape
+        pose = Pose(post.x - 0.01, post.y + cm / 100.0, math.radians(-92.18))
+        in_view = camera.fully_in_view(pose, post)
+        frame = camera.render(pose, post if in_view else None)
+        if in_view:
+            read.append(zxing.decode(frame).text)
+    assert len(read) >= 12
+    assert read[0] == "mailroom" and read.count(None) <= 1
+    assert set(read) <= {"mailroom", None}
