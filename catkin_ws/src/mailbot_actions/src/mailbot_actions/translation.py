@@ -115,6 +115,7 @@ class Speeds:
                                   # 4.5 cm stopped short of dead ends and lost their code
     post_clear_time: float = 0.35  # s a turn drives on after the post left view: the agent's latched
                                    # perception of it lags (0.25 s), and a post still perceived is turned at again
+    post_reseen_m: float = 0.10   # m past a post within which its code back in view is the same arrival
     search_found_time: float = 0.3   # s the line must stay in view to end a spiral search
     station_timeout: float = 30.0  # s before a station(dock|undock) request the Create never confirms fails
     undock_backoff_time: float = 2.5   # s the Create backs off its dock after station(undock) (create_driver's
@@ -189,6 +190,11 @@ class Translator:
         self._odometer_at: Optional[float] = None
         self._linear = 0.0
         self._post_seen_at_m: Optional[float] = None
+        # (post, reading the approach to it is counted from) of the post last in view: the same code
+        # back after dropping out of view for a frame or two is the same arrival, not a new one (a new
+        # one restarted the lead: a turn told then was carried some 5 cm past the post, off a corner's
+        # tape, or, told on the post where the robot had stopped, started beyond the code's view)
+        self._sighting: Optional[Tuple[str, float]] = None
         self._arriving = True    # False from a station action until the post is out of view: backed
                                  # off the dock, the robot is on its post already
         self._answers: List[Answer] = []
@@ -197,6 +203,7 @@ class Translator:
         self._request: Optional[int] = None     # the request of the action being handled
         self._undock_until = -math.inf          # when the Create's back-off from its dock is over
         self._came_from: Optional[str] = None   # B of the postPoint(A,B) in view (unknown: put down there)
+        self._post_name: Optional[str] = None   # A of it
 
     @property
     def turning(self) -> bool:
@@ -266,6 +273,8 @@ class Translator:
                 if c.linear <= 0.0:
                     # at rest (or turning) on the post: arrived; what comes next starts from here
                     self._post_seen_at_m = None
+                    if self.on_post and self._post_name is not None:   # the lead is used up here
+                        self._sighting = (self._post_name, self._odometer - self.speeds.post_lead)
         return commands
 
     def _approach_left(self) -> Optional[float]:
@@ -311,11 +320,21 @@ class Translator:
             posts = [lit for lit in lits if lit.functor == "postPoint" and not lit.neg]
             on_post = bool(posts)
             self._came_from = str(posts[0].args[1]) if posts and len(posts[0].args) == 2 else None
+            post = str(posts[0].args[0]) if posts and posts[0].args else None
             if self.on_post and not on_post:
                 self.post_left_at = now
                 self._arriving = True
             if on_post and not self.on_post:   # seen while standing (put down on it): no approach
                 self._post_seen_at_m = self._odometer if self._linear > 0 and self._arriving else None
+                again = self._sighting
+                if (self._post_seen_at_m is not None and again is not None and again[0] == post
+                        and self._odometer - again[1] <= self.speeds.post_lead + self.speeds.post_reseen_m):
+                    self._post_seen_at_m = again[1]
+                if self._post_seen_at_m is not None:
+                    self._sighting = (post, self._post_seen_at_m)
+                elif again is not None and again[0] != post:
+                    self._sighting = None
+            self._post_name = post if on_post else None
             self.on_post = on_post
         out: List[Command] = []
         for state in states:
