@@ -122,18 +122,25 @@ def test_burst_of_perceptions_loses_nothing_and_keeps_order(nodes, wait, rospy_n
 
 def _burst(nodes, wait, graph, asl):
     start_reasoner(nodes, wait, graph, asl, "__ns:=/burst")
+    # A subscriber counts its connection once the header is read; the publisher may add it to its
+    # list a little later, and what it publishes meanwhile never reaches the subscriber. One cycle
+    # seen on ~cycles and on reasoningPerformance shows both connections carry messages.
+    graph.perceptions.publish(String("ready"))
+    assert wait(lambda: any("ready" in r["percepts"] for r in graph.reports()) and len(graph.perf) >= 1, 30)
+    assert wait(lambda: len(graph.perf) == len(graph.reports()), 10)
+    before = len(graph.reports())
     n = 1000
     for i in range(n):
         graph.perceptions.publish(String(f"b({i})"))
-    assert wait(lambda: sum(r["messages"] for r in graph.reports()) >= n, 90)
-    reports = graph.reports()
+    assert wait(lambda: sum(r["messages"] for r in graph.reports()[before:]) >= n, 90)
+    reports = graph.reports()[before:]
     assert [lit for r in reports for lit in r["percepts"]] == [f"b({i})" for i in range(n)]
     assert sum(r["messages"] for r in reports) == n
     assert len(reports) < n, "every message got its own cycle: this was not a burst"
-    assert wait(lambda: len(graph.perf) >= len(reports), 5)
+    assert wait(lambda: len(graph.perf) >= before + len(reports), 5)
     # the keep-up cycles that follow (one event each, no perception) go on meanwhile: the cycles
     # counted so far are compared, one performance message each, in the same order
-    perf = [json.loads(p) for p in graph.perf][:len(reports)]
+    perf = [json.loads(p) for p in graph.perf][before:before + len(reports)]
     assert [p["ms"] for p in perf] == [r["ms"] for r in reports]
     # reasoningPerformance says what each cycle took, and that messages waited for the slow agent
     assert [p["perceptions"] for p in perf] == [r["arrived"] for r in reports] == [r["messages"] for r in reports]
