@@ -491,9 +491,7 @@ class Translator:
         how = atom_arg(lit, 0)
         if how not in ("left", "right", "around"):
             raise WireError(f"{lit}: turn direction must be left, right or around")
-        rate = -self.speeds.turn_angular if how == "right" else self.speeds.turn_angular
-        # around (the navigator's behind) sweeps past the branches on its left to the line behind
-        min_angle = self.speeds.turn_around_min_angle if how == "around" else self.speeds.turn_min_angle
+        rate, min_angle = self._turn_motion(how)
         self._drive = None
         self._supersede(str(lit))
         self.search_started = None
@@ -510,6 +508,13 @@ class Translator:
             turn.velocity = self._along(self.line) or Velocity(self.speeds.forward, 0.0)
         return [] if turn.hold_until is not None else [turn.velocity]
 
+    def _turn_motion(self, how: str) -> Tuple[float, float]:
+        """(rad/s, rad turned before a centred line ends it) of turn(how)."""
+        s = self.speeds
+        rate = -s.turn_angular if how == "right" else s.turn_angular
+        # around (the navigator's behind) sweeps past the branches on its left to the line behind
+        return rate, s.turn_around_min_angle if how == "around" else s.turn_min_angle
+
     def _rethink(self, lit: Struct, now: float) -> bool:
         """Another turn told while one turns in place on the post: the agent changed its mind there
         (a battery gone low, a new destination), as the same turn told again does not. It turns the
@@ -523,9 +528,7 @@ class Translator:
         if (str(lit) == turn.action or self._came_from in (None, "unknown") or how not in ("left", "right", "around") or turn.hold_until is not None
                 or turn.seek_post or turn.approach_until is not None or turn.exit_until is not None):
             return False
-        s = self.speeds
-        rate = -s.turn_angular if how == "right" else s.turn_angular
-        min_angle = s.turn_around_min_angle if how == "around" else s.turn_min_angle
+        rate, min_angle = self._turn_motion(how)
         turned = (now - turn.started) * abs(turn.rate)
         self.log("info", f"{turn.action} turned {turned:.2f} rad when {lit} came: turning {how} instead")
         turn.action, turn.ignored = str(lit), Counter()

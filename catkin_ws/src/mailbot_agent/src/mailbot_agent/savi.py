@@ -88,10 +88,6 @@ class PerceptionReader:
                 self._printed[text] = got
         return got
 
-    def read(self, text: str) -> Tuple[Tuple[Struct, ...], Tuple[str, ...]]:
-        """The message's literals and their printed texts."""
-        return self.literals(text), self.printed(text)
-
 
 @dataclass(frozen=True)
 class Batch:

@@ -512,14 +512,16 @@ class Dispatcher:
         robot = idle[0]
         firsts = [self.open.get(rid) for _, rid in heapq.nsmallest(self.config.lookahead + 1, self._queue)]
         firsts = [r for r in firsts if r is not None and r.state is State.QUEUED and r.priority is head.priority]
-        best = head
+        def reach(r: Request) -> float:
+            return self.costs.cost(robot.post, r.sender) + self.in_the_way(robot, r.sender)
+
+        best, best_cost = head, reach(head)
         for r in firsts:
             if self._skipped.get(r.id, 0) >= self.config.max_skips:
                 break               # it, or one ahead, has waited long enough: the oldest of them goes
-            if (self.costs.cost(robot.post, r.sender) + self.in_the_way(robot, r.sender)
-                    < self.costs.cost(robot.post, best.sender) + self.in_the_way(robot, best.sender)
-                    and self.choose(r, idle) == (robot, None)):
-                best = r
+            cost = reach(r)
+            if cost < best_cost and self.choose(r, idle) == (robot, None):
+                best, best_cost = r, cost
         return best
 
     def _passed_over(self, taken: Request) -> None:
