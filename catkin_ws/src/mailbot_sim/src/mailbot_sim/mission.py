@@ -110,6 +110,7 @@ class _Listener:
         self.charging = False
         self._last_pct: Optional[int] = None
         self._recent: List[str] = []        # the last lines printed: a turn asked for again is not news
+        self.outbox_count = 0               # /outbox messages received: the recorder must have them too
         self._subs = [
             rospy.Subscriber("/clock", Clock, self._clock, queue_size=10),
             rospy.Subscriber("/outbox", String, self._outbox, queue_size=1000),
@@ -140,6 +141,7 @@ class _Listener:
             self.log.add(self.now, topic, value)
 
     def _outbox(self, msg) -> None:
+        self.outbox_count += 1
         self._add("outbox", msg.data)
         try:
             progress = describe_message(msg.data)
@@ -234,7 +236,13 @@ def run(spec: MissionSpec, emit: Callable[[str], None] = print, master_uri: Opti
         graph = descendants(launch.pid)
         say(f"simulator up: map {spec.map.name}, robot at {spec.start}, battery {spec.battery:.0%}, "
             f"x{spec.rate_factor:g} real time")
+        # the recorder's count and the listener's differ by what was said before both listened
+        recorded0, heard0 = (_recorded_outbox(uri), listener.outbox_count) if recorder is not None else (0, 0)
         reason = _run_missions(spec, listener, launch, wall0)
+        if recorder is not None and recorded0 >= 0:
+            wait_for(lambda: _recorded_outbox(uri) - recorded0 >= listener.outbox_count - heard0
+                     or recorder.poll() is not None, 15.0)
+            time.sleep(0.3)   # its callback, which queues a received message for writing, runs just after
     finally:
         # A second Ctrl-C must not cut the clean-up short: that is what would orphan the launch.
         ignore_stop_signals()
@@ -275,6 +283,32 @@ class _SimTimeParam:
             self.master.setParam("/mailbot_mission", self.NAME, self.value)
         elif self.master.hasParam("/mailbot_mission", self.NAME)[2]:
             self.master.deleteParam("/mailbot_mission", self.NAME)
+
+
+def _recorded_outbox(uri: str) -> int:
+    """How many /outbox messages `rosbag record` has received (-1: no recorder to ask).
+
+    The last mission ends on a missionComplete that the listener has just read; the recorder reads
+    the same message on its own connection and, on a loaded machine, later. Stopped before it has,
+    the bag (and its report) lacks the mission's end. roscpp's getBusStats counts, per subscription
+    link, the messages received."""
+    import xmlrpc.client
+    master = xmlrpc.client.ServerProxy(uri)
+    me = "/mailbot_mission"
+    try:
+        _, _, (_, subscribed, _) = master.getSystemState(me)
+        # rosbag record's node is anonymous (record_<stamp>); a run starts one
+        names = [n for topic, nodes in subscribed if topic == "/outbox" for n in nodes if n.startswith("/record_")]
+        total = 0
+        for name in names:
+            _, _, node_uri = master.lookupNode(me, name)
+            stats = xmlrpc.client.ServerProxy(node_uri).getBusStats(me)
+            # roscpp answers [publications, subscriptions] without the API's [code, message, value]
+            subscriptions = (stats[2] if isinstance(stats[0], int) else stats)[1]
+            total += sum(int(link[2]) for topic, links in subscriptions if topic == "/outbox" for link in links)
+    except (OSError, xmlrpc.client.Error, ValueError, TypeError, IndexError):
+        return -1
+    return total if names else -1
 
 
 def _run_missions(spec: MissionSpec, listener: _Listener, launch: subprocess.Popen, wall0: float) -> str:
