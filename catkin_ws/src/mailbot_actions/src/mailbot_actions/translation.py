@@ -117,6 +117,13 @@ class Speeds:
                                    # perception of it lags (0.25 s), and a post still perceived is turned at again
     post_reseen_m: float = 0.10   # m past a post within which its code back in view is the same arrival
     search_found_time: float = 0.3   # s the line must stay in view to end a spiral search
+    # a line lost within recover_time of being seen off to one side went out that way (a bend sharper
+    # than drive(left|right) follows): the drive(forward)s the agent creeps on with curve that way
+    # instead of straight on, where the spiral search began 5 cm off (tunnels mission 43)
+    recover_linear: float = 0.1
+    recover_angular: float = 0.8   # rad/s
+    recover_time: float = 0.6      # s
+    realign_tolerance: float = 0.05   # rad off the tape's heading that station(dock) turns back first
     station_timeout: float = 30.0  # s before a station(dock|undock) request the Create never confirms fails
     undock_backoff_time: float = 2.5   # s the Create backs off its dock after station(undock) (create_driver's
                                        # ~undock_distance / ~undock_speed), taking no cmd_vel meanwhile. A turn
@@ -160,6 +167,16 @@ class _Turn:
 
 
 @dataclass
+class _Realign:
+    """Turning back onto the tape's heading before station(dock) docks: the Create docks (and later
+    backs off) the way it faces, and a turn on the dock's post cut short by the battery going low left
+    it tens of degrees off the tape (tunnels mission 81: the back-off went 16.7 cm off it)."""
+    velocity: Velocity
+    until: float
+    ignored: Counter
+
+
+@dataclass
 class _Station:
     """A station request waiting for the Create's charging state."""
     request: int
@@ -189,6 +206,15 @@ class Translator:
         self._odometer = 0.0
         self._odometer_at: Optional[float] = None
         self._linear = 0.0
+        # the heading (rad, from where the translator started) as commanded, like the odometer, and
+        # its value when the robot last drove along the line: the tape's heading where it stands
+        self._angular = 0.0
+        self._heading = 0.0
+        self._tape_heading: Optional[float] = None
+        self._realign: Optional[_Realign] = None
+        self._off_side_at = -math.inf    # when the line was last seen off-centre
+        self._lost_side: Optional[str] = None   # the side it was on just before it was lost (None: centred)
+        self._lost_at = -math.inf
         self._post_seen_at_m: Optional[float] = None
         # (post, reading the approach to it is counted from) of the post last in view: the same code
         # back after dropping out of view for a frame or two is the same arrival, not a new one (a new
@@ -226,9 +252,13 @@ class Translator:
         return self._moved(self._on_line(state, now))
 
     def _on_line(self, state: str, now: float) -> List[Command]:
+        if state == "lost" and self.line != "lost":
+            self._lost_at = now
+            self._lost_side = self.line if self.line in ("left", "right") else None
         self.line = state
         if state in ("left", "right"):
             self.last_side = state
+            self._off_side_at = now
         # the line is found, and the next search starts tight again, once it stays in view: a
         # flickering diode that lights for a sample must not restart the spiral where the robot is
         # (the search walked off, a new tight spiral at each blip, into a tunnel's wall)
@@ -264,12 +294,15 @@ class Translator:
     def _advance(self, now: float) -> None:
         if self._odometer_at is not None and now > self._odometer_at:
             self._odometer += max(0.0, self._linear) * (now - self._odometer_at)
+            self._heading += self._angular * (now - self._odometer_at)
         self._odometer_at = now
+        if self._linear > 0 and self.line in ("center", "left", "right") and self.search_started is None:
+            self._tape_heading = self._heading
 
     def _moved(self, commands: List[Command]) -> List[Command]:
         for c in commands:
             if isinstance(c, Velocity):
-                self._linear = c.linear
+                self._linear, self._angular = c.linear, c.angular
                 if c.linear <= 0.0:
                     # at rest (or turning) on the post: arrived; what comes next starts from here
                     self._post_seen_at_m = None
@@ -291,10 +324,24 @@ class Translator:
         return {"center": Velocity(s.forward, 0.0), "left": Velocity(s.correct_linear, s.correct_angular),
                 "right": Velocity(s.correct_linear, -s.correct_angular)}.get(state)
 
+    def _recover(self, now: float) -> Optional[Velocity]:
+        """Forward while the line is lost: curving back toward the side it went out on, if it was
+        off-centre there within recover_time (None: nothing known, straight on). Not with a post's
+        code in view: the tape ends or turns at the post (a corner), whose centre is straight on."""
+        s = self.speeds
+        if (self.line != "lost" or self.on_post or self._lost_side is None or now - self._lost_at > s.recover_time
+                or self._lost_at - self._off_side_at > s.recover_time):
+            return None
+        return Velocity(s.recover_linear, s.recover_angular if self._lost_side == "left" else -s.recover_angular)
+
+    def _recoveries(self) -> Tuple[Velocity, Velocity]:
+        s = self.speeds
+        return Velocity(s.recover_linear, s.recover_angular), Velocity(s.recover_linear, -s.recover_angular)
+
     def _keep_to_line(self, state: str, now: float) -> List[Command]:
         if not self._along_line or self._drive is None or now >= self._drive_until:
             return []
-        velocity = self._along(state)
+        velocity = self._along(state) or self._recover(now)
         if velocity is None or velocity == self._drive:
             return []
         self._drive = velocity
@@ -315,6 +362,7 @@ class Translator:
         """A `perceptions` message: each `line(X)` in it is `on_line(X)`; WireError for a malformed one."""
         lits = parse_line(text)
         states = _line_states(lits)
+        out: List[Command] = []
         if states:   # the sensor node's message: a post point is in it while one is in view
             self._advance(now)
             posts = [lit for lit in lits if lit.functor == "postPoint" and not lit.neg]
@@ -335,8 +383,13 @@ class Translator:
                 elif again is not None and again[0] != post:
                     self._sighting = None
             self._post_name = post if on_post else None
+            arrived = on_post and not self.on_post
             self.on_post = on_post
-        out: List[Command] = []
+            if arrived and self._drive is not None and self._drive in self._recoveries():
+                # the line lost at a corner (its tape went off to the side): on straight to its post,
+                # as a curve carried on to the post's centre cut the corner
+                self._drive = Velocity(self.speeds.forward, 0.0)
+                out += self._moved([self._drive])
         for state in states:
             out += self.on_line(state, now)
         return out
@@ -383,6 +436,12 @@ class Translator:
                 self.log("debug", f"ignored {lit} during {self._turn.action}")
                 return []
             self._supersede(str(lit))
+        if self._realign is not None and lit.functor in ("drive", "turn"):
+            if self._request is None:    # the agent's path-following plans, waiting for the dock
+                self._realign.ignored[str(lit)] += 1
+                return []
+            self._supersede(str(lit))    # an intention that took over: the dock is off
+            self._end_realign(f"{lit} came")
         try:
             return handler(lit, now)
         except WireError as exc:
@@ -400,6 +459,11 @@ class Translator:
             state = "charging" if st.want_charging else "not charging"
             self._answer(st.request, False, f"{st.action}: the Create did not report {state} within "
                                             f"{self.speeds.station_timeout:g} s", timed_out=True)
+        if self._realign is not None:
+            if now < self._realign.until:
+                return [self._realign.velocity]
+            self._end_realign("on the tape's heading")
+            return [STOP, Dock()]
         if self._turn is not None:
             turn = self._turn
             if turn.hold_until is not None:
@@ -473,7 +537,7 @@ class Translator:
                 self._search_side = 1.0 if self.last_side == "left" else -1.0
             velocity = Velocity(s.spiral_linear, self._search_side * self.spiral_rate(now - self.search_started))
         elif how == "forward":
-            velocity = self._along(self.line) or Velocity(s.forward, 0.0)
+            velocity = self._along(self.line) or self._recover(now) or Velocity(s.forward, 0.0)
         else:
             velocity = {# backing away from a cliff or an obstacle: slowly, there are no sensors behind
                         "backward": Velocity(-s.backward_linear, 0.0),
@@ -549,11 +613,22 @@ class Translator:
         self._arriving, self._post_seen_at_m = False, None
         if self._turn is not None:
             self._end_turn(now, f"{lit} came")
+        realigning = self._realign is not None
+        if realigning and how == "undock":
+            self._end_realign(f"{lit} came")
         if self._request is not None:
             self._station = _Station(self._request, str(lit), how == "dock", now + self.speeds.station_timeout)
             self.on_charging(bool(self.charging), now)   # already there: answered at once
         if how == "dock":
             self._undock_until = -math.inf
+            if realigning:
+                return []          # told again while turning back: docks when on the tape's heading
+            off = self._off_tape()
+            if abs(off) > self.speeds.realign_tolerance:
+                rate = math.copysign(self.speeds.turn_angular, -off)
+                self._realign = _Realign(Velocity(0.0, rate), now + abs(off) / self.speeds.turn_angular, Counter())
+                self.log("info", f"{lit}: turning {math.degrees(-off):+.0f} deg back to the tape's heading first")
+                return [self._realign.velocity]
             return [STOP, Dock()]  # the Create's own docking behaviour must not fight a cmd_vel
         self._undock_until = now + self.speeds.undock_backoff_time
         return [Undock()]
@@ -586,7 +661,18 @@ class Translator:
             self._answer(self._station.request, False, f"{self._station.action} superseded by {by}")
             self._station = None
 
+    def _off_tape(self) -> float:
+        """Rad the robot's heading is to the left of the tape's (0 when unknown: never driven along it)."""
+        if self._tape_heading is None:
+            return 0.0
+        return math.remainder(self._heading - self._tape_heading, 2.0 * math.pi)
+
     # -- endings ------------------------------------------------------------------------------
+    def _end_realign(self, why: str) -> None:
+        ignored = ", ".join(f"{a} x{n}" for a, n in sorted(self._realign.ignored.items())) or "nothing"
+        self.log("info", f"turn back to the tape's heading ended: {why}; ignored meanwhile: {ignored}")
+        self._realign = None
+
     def _end_turn(self, now: float, why: str, level: str = "info", ok: bool = True) -> List[Command]:
         turn = self._turn
         self._turn = None
@@ -601,6 +687,7 @@ class Translator:
         self._supersede("a refused action")
         self._turn = None
         self._drive = None
+        self._realign = None
         self._answer(self._request, False, why)
         self.log("error", f"{why}; stopping the robot")
         return [STOP]
