@@ -530,3 +530,92 @@ def test_another_post_coming_into_view_is_a_new_arrival_with_its_lead():
     t.on_action("drive(forward)", 0.6)
     t.on_perceptions("line(center) postPoint(post4,post3)", 0.7)
     assert t.on_action("turn(right)", 0.7) == [Velocity(S.forward, 0.0)]          # drives on to it first
+
+
+def _arrive_and_turn_right_on_the_post(t):
+    """Along the tape onto post t24, then a turn(right) on it for 1 s (0.6 rad)."""
+    t.on_perceptions("line(center)", 0.0)
+    t.on_action("drive(forward)", 0.2)
+    t.on_perceptions("line(center) postPoint(t24,t23)", 0.4)
+    t.on_action("drive(stop)", 0.4)
+    assert t.tick(0.5) == [Velocity(S.forward, 0.0)] and t.tick(0.66) == [STOP]    # the lead: over the post
+    assert t.on_action("turn(right)", 1.0) == [Velocity(0.0, -S.turn_angular)]
+    t.on_perceptions("line(right) postPoint(t24,t23)", 1.5)
+    assert t.tick(1.95) == [Velocity(0.0, -S.turn_angular)]
+
+
+def test_dock_told_as_the_robot_turns_on_the_post_turns_back_to_the_tape_first():
+    # tunnels mission 81: the battery ran low as the robot turned on the dock's post; docked 40 deg off
+    # the tape, it backed off diagonally, 16.7 cm off it, and searched twice
+    t, logs = make()
+    _arrive_and_turn_right_on_the_post(t)
+    assert t.on_action("station(dock)", 2.0) == [Velocity(0.0, S.turn_angular)]   # back the way it came
+    assert not t.turning and "turning +34 deg back" in logs[-1][1]
+    back = 1.0                                                                     # as long as it turned
+    assert t.on_action("drive(stop)", 2.1) == [] and t.on_action("turn(right)", 2.2) == []   # ignored
+    assert t.tick(2.0 + back - 0.01) == [Velocity(0.0, S.turn_angular)]
+    assert t.tick(2.0 + back + 0.01) == [STOP, Dock()]
+    assert "drive(stop) x1, turn(right) x1" in logs[-1][1]
+    assert t.tick(2.0 + back + 0.1) == []                       # the Create's Seek Dock drives
+
+
+def test_dock_on_the_tape_heading_docks_at_once_and_a_dock_told_again_while_turning_back_waits():
+    t, _ = make()
+    t.on_perceptions("line(center)", 0.0)
+    t.on_action("drive(forward)", 0.0)
+    t.on_perceptions("line(center) postPoint(t24,t23)", 0.4)
+    t.on_action("drive(stop)", 0.4)
+    t.tick(0.66)
+    assert t.on_action("station(dock)", 1.0) == [STOP, Dock()]
+    t2, _ = make()
+    _arrive_and_turn_right_on_the_post(t2)
+    t2.on_action("station(dock)", 2.0)
+    assert t2.on_action("station(dock)", 2.5) == []             # no Dock() while still turning back
+    assert t2.tick(3.01) == [STOP, Dock()]
+
+
+def test_a_motion_request_while_turning_back_to_dock_takes_over_and_the_dock_request_fails():
+    t, _ = make()
+    _arrive_and_turn_right_on_the_post(t)
+    t.take_answers()
+    t.on_action("station(dock)", 2.0, request=7)
+    assert t.on_action("drive(forward)", 2.3, request=8) == [Velocity(S.correct_linear, -S.correct_angular)]
+    assert [(a.request, a.ok) for a in t.take_answers()] == [(7, False)]
+    assert t.tick(3.1) != [STOP, Dock()]                        # no dock after all
+
+
+def test_a_line_lost_just_after_it_went_off_to_one_side_is_looked_for_on_that_side():
+    # tunnels mission 43: the line went off to the right at a sharp bend and was lost; the agent's
+    # three drive(forward)s before its spiral went straight on, 5 cm off the tape
+    t, _ = make()
+    t.on_line("right", 0.0)
+    assert t.on_action("drive(forward)", 0.0) == [Velocity(S.correct_linear, -S.correct_angular)]
+    right = Velocity(S.recover_linear, -S.recover_angular)
+    assert t.on_line("lost", 0.1) == [right]                    # during the drive under way
+    assert t.tick(0.3) == [right]
+    assert t.on_action("drive(forward)", 0.5) == [right]        # the agent's creep
+    assert t.on_action("drive(forward)", 0.1 + S.recover_time + 0.01) == [Velocity(S.forward, 0.0)]
+    t.on_line("left", 1.0)
+    t.on_line("lost", 1.1)
+    assert t.on_action("drive(forward)", 1.2) == [Velocity(S.recover_linear, S.recover_angular)]
+
+
+def test_a_line_lost_from_the_centre_is_crept_on_straight():
+    # the tape's end under the bar, some centimetres short of a dead end's code
+    t, _ = make()
+    t.on_line("right", 0.0)
+    t.on_line("center", 0.1)
+    t.on_line("lost", 0.2)
+    assert t.on_action("drive(forward)", 0.25) == [Velocity(S.forward, 0.0)]
+
+
+def test_no_recovery_curve_toward_a_post_in_view_a_corner_is_crossed_straight_to_its_centre():
+    # a corner: its tape goes off to the side, the line is lost, then the code comes into view; a
+    # curve carried on to the post's centre cut the corner
+    t, _ = make()
+    t.on_perceptions("line(left)", 0.0)
+    t.on_action("drive(forward)", 0.0)
+    assert t.on_perceptions("line(lost)", 0.1) == [Velocity(S.recover_linear, S.recover_angular)]
+    assert t.on_perceptions("line(lost) postPoint(post2,post1)", 0.2) == [Velocity(S.forward, 0.0)]
+    assert t.tick(0.3) == [Velocity(S.forward, 0.0)]
+    assert t.on_action("drive(forward)", 0.35) == [Velocity(S.forward, 0.0)]

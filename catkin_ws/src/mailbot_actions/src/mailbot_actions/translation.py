@@ -538,13 +538,12 @@ class Translator:
             velocity = Velocity(s.spiral_linear, self._search_side * self.spiral_rate(now - self.search_started))
         elif how == "forward":
             velocity = self._along(self.line) or self._recover(now) or Velocity(s.forward, 0.0)
+        elif how in ("left", "right"):
+            velocity = self._along(how)      # the correction drive(forward) makes of an off-centre line
+        elif how == "backward":              # away from a cliff or an obstacle: slowly, no sensors behind
+            velocity = Velocity(-s.backward_linear, 0.0)
         else:
-            velocity = {# backing away from a cliff or an obstacle: slowly, there are no sensors behind
-                        "backward": Velocity(-s.backward_linear, 0.0),
-                        "left": Velocity(s.correct_linear, s.correct_angular),
-                        "right": Velocity(s.correct_linear, -s.correct_angular)}.get(how)
-            if velocity is None:
-                raise WireError(f"{lit}: drive direction must be forward, backward, left, right, stop or spiral")
+            raise WireError(f"{lit}: drive direction must be forward, backward, left, right, stop or spiral")
         for n, action in self._drive_requests:
             self._answer(n, False, f"{action} superseded by {lit}")
         self._drive_requests = [] if self._request is None else [(self._request, str(lit))]

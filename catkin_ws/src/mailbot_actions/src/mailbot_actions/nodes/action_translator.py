@@ -25,6 +25,12 @@ either line sensor backend), not from the simulator's raw topic.
         meanwhile turns on the post after it. 0 where the driver turns the robot round itself (robot.launch).
     ~search_found_time (float, 0.3): s the line must stay in view to end a spiral search (a blip of a
         flickering diode goes on with the same spiral instead of starting a new one where the robot is).
+    ~recover_linear, ~recover_angular, ~recover_time (float, 0.1, 0.8, 0.6): a line lost within
+        recover_time s of being seen off to one side (a bend sharper than drive(left|right) follows) is
+        looked for on that side first: drive(forward) curves that way (m/s, rad/s) meanwhile, not with a
+        post's code in view (a corner: its centre is straight on).
+    ~realign_tolerance (float, 0.05): rad off the tape's heading (where it last drove along the line)
+        that station(dock) turns back first, so that the Create docks and backs off along the tape.
     ~action_feedback (bool, false): take the actions from action_requests and answer each on
         action_status (the reasoner's ~action_feedback), instead of reading actions.
     ~station_timeout (float, 30.0): s before a station(dock|undock) request fails when the Create
@@ -72,6 +78,10 @@ def speeds_from_params() -> Speeds:
                   turn_around_min_angle=p("turn_around_min_angle", d.turn_around_min_angle),
                   post_lead=p("post_lead", d.post_lead), post_clear_time=p("post_clear_time", d.post_clear_time),
                   search_found_time=p("search_found_time", d.search_found_time),
+                  recover_linear=p("recover_linear", d.recover_linear),
+                  recover_angular=p("recover_angular", d.recover_angular),
+                  recover_time=p("recover_time", d.recover_time),
+                  realign_tolerance=p("realign_tolerance", d.realign_tolerance),
                   station_timeout=p("station_timeout", d.station_timeout),
                   undock_backoff_time=p("undock_backoff_time", d.undock_backoff_time))
 
