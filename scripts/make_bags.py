@@ -153,12 +153,23 @@ def main(argv=None) -> int:
     ap.add_argument("names", nargs="*", help="missions to record (default: all): "
                     + ", ".join(m.name for m in MISSIONS))
     ap.add_argument("--out", type=Path, default=BAG_DIR)
+    ap.add_argument("--in-process", action="store_true", help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
     chosen = [m for m in MISSIONS if not a.names or m.name in a.names]
     unknown = set(a.names) - {m.name for m in MISSIONS}
     if unknown:
         ap.error(f"unknown mission(s): {', '.join(sorted(unknown))}")
     a.out.mkdir(parents=True, exist_ok=True)
+    if not a.in_process:
+        # each mission in a process of its own: rospy's node is initialised once a process, on the
+        # first mission's master, and the second mission's subscriptions went to that dead master (it hung)
+        for m in chosen:
+            rc = subprocess.call([sys.executable, str(Path(__file__).resolve()), "--in-process", "--out", str(a.out),
+                                  m.name])
+            if rc != 0:
+                print(f"make_bags: {m.name} failed (exit {rc})", file=sys.stderr, flush=True)
+                return rc
+        return 0
     log_dir = Path(os.environ.get("ROS_HOME", REPO / ".ros_home")) / "make_bags"
     log_dir.mkdir(parents=True, exist_ok=True)
     for m in chosen:
