@@ -590,32 +590,45 @@ def test_a_line_lost_just_after_it_went_off_to_one_side_is_looked_for_on_that_si
     t, _ = make()
     t.on_line("right", 0.0)
     assert t.on_action("drive(forward)", 0.0) == [Velocity(S.correct_linear, -S.correct_angular)]
+    t.on_line("right", 0.1)
+    t.on_line("right", 0.2)
     right = Velocity(S.recover_linear, -S.recover_angular)
-    assert t.on_line("lost", 0.1) == [right]                    # during the drive under way
-    assert t.tick(0.3) == [right]
+    assert t.on_line("lost", 0.3) == [right]                    # during the drive under way
+    assert t.tick(0.4) == [right]
     assert t.on_action("drive(forward)", 0.5) == [right]        # the agent's creep
-    assert t.on_action("drive(forward)", 0.1 + S.recover_time + 0.01) == [Velocity(S.forward, 0.0)]
+    assert t.on_action("drive(forward)", 0.3 + S.recover_time + 0.01) == [Velocity(S.forward, 0.0)]
     t.on_line("left", 1.0)
-    t.on_line("lost", 1.1)
-    assert t.on_action("drive(forward)", 1.2) == [Velocity(S.recover_linear, S.recover_angular)]
+    t.on_line("left", 1.2)
+    t.on_line("lost", 1.3)
+    assert t.on_action("drive(forward)", 1.4) == [Velocity(S.recover_linear, S.recover_angular)]
 
 
-def test_a_line_lost_from_the_centre_is_crept_on_straight():
-    # the tape's end under the bar, some centimetres short of a dead end's code
+def test_a_line_lost_from_the_centre_or_just_after_a_blip_to_the_side_is_crept_on_straight():
+    # from the centre: the tape's end under the bar, some centimetres short of a dead end's code; one
+    # sample to the side: the tape across at a corner (analogue mission 70: the curve stopped the robot
+    # 2 cm off post2's centre)
     t, _ = make()
     t.on_line("right", 0.0)
     t.on_line("center", 0.1)
     t.on_line("lost", 0.2)
     assert t.on_action("drive(forward)", 0.25) == [Velocity(S.forward, 0.0)]
+    t2, _ = make()
+    t2.on_line("center", 0.0)
+    t2.on_action("drive(forward)", 0.0)
+    assert t2.on_line("right", 0.1) == [Velocity(S.correct_linear, -S.correct_angular)]
+    assert t2.on_line("lost", 0.2) == []                        # straight on, as the drive under way was
+    assert t2.on_action("drive(forward)", 0.3) == [Velocity(S.forward, 0.0)]
 
 
 def test_no_recovery_curve_toward_a_post_in_view_a_corner_is_crossed_straight_to_its_centre():
-    # a corner: its tape goes off to the side, the line is lost, then the code comes into view; a
-    # curve carried on to the post's centre cut the corner
+    # the line lost off to the side, then the code comes into view: the tape ended or turned at the
+    # post, whose centre is straight on; a curve carried on to it cut the corner
     t, _ = make()
     t.on_perceptions("line(left)", 0.0)
     t.on_action("drive(forward)", 0.0)
-    assert t.on_perceptions("line(lost)", 0.1) == [Velocity(S.recover_linear, S.recover_angular)]
-    assert t.on_perceptions("line(lost) postPoint(post2,post1)", 0.2) == [Velocity(S.forward, 0.0)]
-    assert t.tick(0.3) == [Velocity(S.forward, 0.0)]
-    assert t.on_action("drive(forward)", 0.35) == [Velocity(S.forward, 0.0)]
+    t.on_perceptions("line(left)", 0.1)
+    t.on_perceptions("line(left)", 0.2)
+    assert t.on_perceptions("line(lost)", 0.3) == [Velocity(S.recover_linear, S.recover_angular)]
+    assert t.on_perceptions("line(lost) postPoint(post2,post1)", 0.4) == [Velocity(S.forward, 0.0)]
+    assert t.tick(0.45) == [Velocity(S.forward, 0.0)]
+    assert t.on_action("drive(forward)", 0.5) == [Velocity(S.forward, 0.0)]

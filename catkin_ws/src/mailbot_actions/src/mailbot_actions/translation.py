@@ -127,6 +127,10 @@ class Speeds:
     recover_linear: float = 0.1
     recover_angular: float = 0.8   # rad/s
     recover_time: float = 0.6      # s
+    # ...if it was off to that side this long before it was lost: at a corner the side diode crosses
+    # the tape across for one sample (0.1 s), then the line is lost before the post's code is in view,
+    # and the curve cut the corner (analogue mission 70: stopped 2 cm off post2's centre)
+    recover_min_off: float = 0.15  # s
     realign_tolerance: float = 0.05   # rad off the tape's heading that station(dock) turns back first
     station_timeout: float = 30.0  # s before a station(dock|undock) request the Create never confirms fails
     undock_backoff_time: float = 2.5   # s the Create backs off its dock after station(undock) (create_driver's
@@ -216,7 +220,7 @@ class Translator:
         self._heading = 0.0
         self._tape_heading: Optional[float] = None
         self._realign: Optional[_Realign] = None
-        self._off_side_at = -math.inf    # when the line was last seen off-centre
+        self._off_side_since = -math.inf   # since when the line is seen off-centre on the side it is on
         self._lost_side: Optional[str] = None   # the side it was on just before it was lost (None: centred)
         self._lost_at = -math.inf
         self._post_seen_at_m: Optional[float] = None
@@ -258,11 +262,13 @@ class Translator:
     def _on_line(self, state: str, now: float) -> List[Command]:
         if state == "lost" and self.line != "lost":
             self._lost_at = now
-            self._lost_side = self.line if self.line in ("left", "right") else None
+            self._lost_side = (self.line if self.line in ("left", "right")
+                               and now - self._off_side_since >= self.speeds.recover_min_off else None)
+        if state in ("left", "right") and state != self.line:
+            self._off_side_since = now
         self.line = state
         if state in ("left", "right"):
             self.last_side = state
-            self._off_side_at = now
         # the line is found, and the next search starts tight again, once it stays in view: a
         # flickering diode that lights for a sample must not restart the spiral where the robot is
         # (the search walked off, a new tight spiral at each blip, into a tunnel's wall)
@@ -330,11 +336,10 @@ class Translator:
 
     def _recover(self, now: float) -> Optional[Velocity]:
         """Forward while the line is lost: curving back toward the side it went out on, if it was
-        off-centre there within recover_time (None: nothing known, straight on). Not with a post's
+        off-centre there (for recover_min_off) within recover_time (None: nothing known, straight on). Not with a post's
         code in view: the tape ends or turns at the post (a corner), whose centre is straight on."""
         s = self.speeds
-        if (self.line != "lost" or self.on_post or self._lost_side is None or now - self._lost_at > s.recover_time
-                or self._lost_at - self._off_side_at > s.recover_time):
+        if self.line != "lost" or self.on_post or self._lost_side is None or now - self._lost_at > s.recover_time:
             return None
         return Velocity(s.recover_linear, s.recover_angular if self._lost_side == "left" else -s.recover_angular)
 

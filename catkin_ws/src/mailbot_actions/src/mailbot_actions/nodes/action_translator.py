@@ -29,6 +29,8 @@ either line sensor backend), not from the simulator's raw topic.
         recover_time s of being seen off to one side (a bend sharper than drive(left|right) follows) is
         looked for on that side first: drive(forward) curves that way (m/s, rad/s) meanwhile, not with a
         post's code in view (a corner: its centre is straight on).
+    ~recover_min_off (float, 0.15): s the line must have been off to that side before it was lost (at a
+        corner the side diode sees the tape across for one 0.1 s sample; the curve cut the corner).
     ~realign_tolerance (float, 0.05): rad off the tape's heading (where it last drove along the line)
         that station(dock) turns back first, so that the Create docks and backs off along the tape.
     ~action_feedback (bool, false): take the actions from action_requests and answer each on
@@ -81,6 +83,7 @@ def speeds_from_params() -> Speeds:
                   recover_linear=p("recover_linear", d.recover_linear),
                   recover_angular=p("recover_angular", d.recover_angular),
                   recover_time=p("recover_time", d.recover_time),
+                  recover_min_off=p("recover_min_off", d.recover_min_off),
                   realign_tolerance=p("realign_tolerance", d.realign_tolerance),
                   station_timeout=p("station_timeout", d.station_timeout),
                   undock_backoff_time=p("undock_backoff_time", d.undock_backoff_time))
