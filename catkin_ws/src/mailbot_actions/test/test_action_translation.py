@@ -632,3 +632,26 @@ def test_no_recovery_curve_toward_a_post_in_view_a_corner_is_crossed_straight_to
     assert t.on_perceptions("line(lost) postPoint(post2,post1)", 0.4) == [Velocity(S.forward, 0.0)]
     assert t.tick(0.45) == [Velocity(S.forward, 0.0)]
     assert t.on_action("drive(forward)", 0.5) == [Velocity(S.forward, 0.0)]
+
+
+def test_dock_after_a_turn_on_an_earlier_post_docks_at_once_on_the_tape_it_came_along():
+    # analogue mission 80: the battery ran low at post3, the robot turned round there and drove to
+    # the dock's post: the tape's heading is the one it came along last, not the one before the turn
+    t, logs = make()
+    t.on_perceptions("line(center)", 0.0)
+    t.on_action("drive(forward)", 0.0)
+    t.on_perceptions("line(center) postPoint(post3,post1)", 0.3)
+    t.on_action("drive(stop)", 0.3)
+    t.tick(0.56)
+    t.on_action("turn(around)", 1.0)
+    t.on_perceptions("line(left) postPoint(post3,post1)", 2.0)
+    t.on_perceptions("line(center) postPoint(post3,post1)", 1.0 + S.turn_around_min_angle / S.turn_angular + 0.5)
+    t.on_perceptions("line(center)", 7.0)
+    t.tick(7.5)                                           # off the post on the new line: the turn is over
+    assert not t.turning
+    t.on_action("drive(forward)", 7.6)
+    t.on_perceptions("line(center) postPoint(post5,post3)", 8.0)
+    t.on_action("drive(stop)", 8.0)
+    t.tick(8.3)
+    assert t.on_action("station(dock)", 8.5) == [STOP, Dock()]
+    assert not any("back to the tape" in m for _, m in logs)
