@@ -23,7 +23,7 @@ meanwhile the motion actions the agent keeps sending
 ends. `station(dock)` told with the robot turned off the tape's heading (a turn on the dock's post cut
 short by the battery going low) turns back to it first (motion actions ignored meanwhile), as the Create
 docks and later backs off the way it faces. A line lost within `recover_time` of being seen off to one
-side is looked for on that side: the drive(forward)s meanwhile curve that way (`recover_linear`,
+side (for `recover_min_off` at least) is looked for on that side: the drive(forward)s meanwhile curve that way (`recover_linear`,
 `recover_angular`), unless a post's code is in view. An unknown or malformed action stops the robot: it is never left driving on a stale command.
 Actions and perceptions are read with the agent's own parser (`jasonpy.wire`); a perception message
 that is not a line of ground literals is refused as a whole (`on_perceptions` raises WireError).
