@@ -472,3 +472,21 @@ def test_offer_leaves_cycles_to_the_loop_while_they_are_slow(tmp_path):
     assert loop.step(timeout=1) is not None and loop.offer_max_ms >= loop._last_ms
     q.put("go(3)")
     assert loop.offer() is not None and actions == ["act(1)", "act(2)", "act(3)"]
+
+
+def test_wait_is_timed_on_the_clock_the_agent_is_built_with(tmp_path):
+    # lockstep runs the agent under the simulated clock: a .wait(1000) ends after one second of it,
+    # however long (wall clock) the cycles in between took
+    path = tmp_path / "prog.asl"
+    path.write_text("!go.\n+!go <- .wait(1000); act(done).\n")
+    now = [0.0]
+    actions = []
+    agent = build_agent(path, "0", ("user",), actions.append, [].append, clock=lambda: now[0])
+    loop = SaviLoop(agent, PerceptionQueue(lambda: now[0]))
+    done_at = None
+    for k in range(1, 30):
+        now[0] = round(k * 0.1, 9)
+        loop.cycle(["tick(1)"])       # the first cycle starts the wait (at 0.1)
+        if actions and done_at is None:
+            done_at = now[0]
+    assert actions == ["act(done)"] and done_at == 1.1

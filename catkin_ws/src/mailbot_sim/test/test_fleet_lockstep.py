@@ -108,6 +108,18 @@ def facing():
             for traffic in (False, True)}
 
 
+def test_the_same_seeded_fleet_trial_run_again_is_the_same_run_and_another_seed_is_not(facing):
+    # the robots wait for the traffic manager with .wait(1000): timed on the wall clock, the same
+    # seed gave another trace (and another count of waits) each run
+    spec = FleetSpec(robots=ROBOTS, jobs=FACING, seed=3, traffic=True, sim_timeout=500.0)
+    again = run_fleet(spec)
+    first = facing[True]
+    assert first.trace_digest and again.trace_digest == first.trace_digest, (first.line(), again.line())
+    assert again.traffic == first.traffic and again.sim_time == first.sim_time
+    other = run_fleet(dataclasses.replace(spec, seed=4))
+    assert other.trace_digest != first.trace_digest
+
+
 def test_without_a_traffic_manager_robots_facing_each_other_on_one_tape_collide(facing):
     r = facing[False]
     assert len(r.collisions) >= 1 and r.traffic is None, r.line()

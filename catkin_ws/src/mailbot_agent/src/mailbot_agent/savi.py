@@ -477,8 +477,13 @@ class SaviLoop:
 
 def build_agent(asl_path, agent_name: str, trusted_senders: Iterable[str], publish_action: Callable[[str], None],
                 publish_outbox: Callable[[str], None], accept_plans: bool = False, warn: Warn = _log.warning,
-                info: Warn = _log.info, debug: Warn = _log.debug) -> Agent:
-    """The agent program loaded behind a SaviArchitecture; raises AslSyntaxError / OSError as Agent.from_file."""
+                info: Warn = _log.info, debug: Warn = _log.debug,
+                clock: Callable[[], float] = time.monotonic) -> Agent:
+    """The agent program loaded behind a SaviArchitecture; raises AslSyntaxError / OSError as Agent.from_file.
+
+    `clock` (s) times `.wait` and `.at`: the wall clock on the robot, the simulated one in lockstep,
+    where a `.wait(1000)` on the wall clock lasted however much sim time the machine stepped in a
+    second of its own, so that the same seed gave another run each time (fleet trials)."""
     inbox = Inbox(agent_name, trusted_senders, warn, debug)
     arch = SaviArchitecture(inbox, publish_action, publish_outbox, info)
-    return Agent.from_file(asl_path, name=agent_name, arch=arch, accept_plans=accept_plans)
+    return Agent.from_file(asl_path, name=agent_name, arch=arch, accept_plans=accept_plans, clock=clock)

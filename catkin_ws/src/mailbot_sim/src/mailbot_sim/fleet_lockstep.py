@@ -36,7 +36,7 @@ from mailbot_service.store import RequestStore
 from mailbot_service.traffic import Counts, TrafficError, TrafficManager
 
 from .fleet import Contact, Contacts, default_starts, robot_seed
-from .lockstep import Lockstep, TrialSpec, default_program
+from .lockstep import Lockstep, TrialSpec, _Digest, default_program
 
 _log = logging.getLogger("mailbot_sim.fleet_lockstep")
 
@@ -107,6 +107,7 @@ class FleetResult:
     reason: str
     traffic: Optional[Counts] = None  # the traffic manager's counts (None: no traffic manager)
     deadlocks_left: int = 0           # wait-for cycles still standing at the end (never broken)
+    trace_digest: str = ""            # a hash of the run's trace: equal digests, the same run
 
     @property
     def deadlocks_broken(self) -> int:
@@ -140,19 +141,25 @@ class FleetResult:
 
 class CoreClient:
     """The navigator node's `TrafficClient` without ROS: the gate's question as a call of the shared
-    manager core, a refused request (TrafficError) answered as the node's service answers it."""
+    manager core, a refused request (TrafficError) answered as the node's service answers it.
+    `record(robot, question, answer)`, when given, sees each exchange (the fleet's trace digest)."""
 
-    def __init__(self, manager: TrafficManager, robot: str) -> None:
+    def __init__(self, manager: TrafficManager, robot: str,
+                 record: Optional[Callable[[str, str, str], None]] = None) -> None:
         self.manager = manager
         self.robot = robot
+        self.record = record
 
     def __call__(self, at: str, nxt: str, destination: str) -> Grant:
         try:
             a = self.manager.reserve(self.robot, at, nxt, destination)
+            grant = Grant(a.granted, a.next, a.route, a.reason)
         except TrafficError as err:
             _log.warning("navigator %s: traffic manager refused %s -> %s: %s", self.robot, at, nxt or "(stay)", err)
-            return Grant(False, reason=str(err))
-        return Grant(a.granted, a.next, a.route, a.reason)
+            grant = Grant(False, reason=str(err))
+        if self.record is not None:
+            self.record(self.robot, f"{at} {nxt} {destination}", f"{grant.granted} {grant.next} {grant.route}")
+        return grant
 
 
 class FirstIdleDispatcher(Dispatcher):
@@ -220,19 +227,40 @@ class FleetLockstep:
             traffic = TrafficManager(self.map)
         self.traffic = traffic
         self.members: Dict[str, Lockstep] = {}
+        # the fleet's own part of the trace (each member hashes its actions and outbox): requests,
+        # inbox texts, the traffic manager's answers and give-ways, collisions, all with sim time
+        self._digest = _Digest()
         for k, r in enumerate(spec.robots):
             member = Lockstep(TrialSpec(missions=(), dock=dock, map=spec.map, asl=spec.asl, start=r.start,
                                         battery=r.battery, seed=robot_seed(spec.seed, k), agent_name=r.name,
                                         trusted=("user", "dispatcher"), decoder=spec.decoder),
-                              decoder=decoder, traffic=CoreClient(traffic, r.name) if traffic else None)
+                              decoder=decoder,
+                              traffic=CoreClient(traffic, r.name, self._record) if traffic else None)
             member.tap = self._tap_for(r.name)
             self.members[r.name] = member
-        self.contacts = Contacts(log=lambda m: self._say(f"COLLISION {m}"))
+        self.contacts = Contacts(log=self._collided)
         self.outgoing: List[Send] = []
         self.deliveries: Dict[int, int] = {}
         self.pickups: Dict[int, int] = {}
         self.stray_deliveries = 0
         self.ids: List[int] = []
+
+    # ---------------------------------------------------------------- the trace
+
+    def _record(self, robot: str, question: str, answer: str) -> None:
+        self._digest.add(self.now, f"{robot}/reserve", f"{question} -> {answer}")
+
+    def _collided(self, text: str) -> None:
+        self._digest.add(self.now, "collision", text)
+        self._say(f"COLLISION {text}")
+
+    def trace_digest(self) -> str:
+        """The fleet's trace and every robot's, in fleet order, as one hash."""
+        whole = _Digest()
+        whole.add(0.0, "fleet", self._digest.hexdigest())
+        for name, member in self.members.items():
+            whole.add(0.0, name, member._digest.hexdigest())
+        return whole.hexdigest()
 
     # ---------------------------------------------------------------- the robots' side
 
@@ -276,12 +304,15 @@ class FleetLockstep:
         for ask in self.traffic.take_give_ways():
             if ask.robot in self.dispatcher.robots:
                 self._say(f"traffic manager: {ask.reason}")
+                self._digest.add(self.now, "give_way", ask.reason)
                 self.outgoing += self.dispatcher.give_way(ask.robot, ask.to, ask.waiter, self.now)
 
     def _deliver(self) -> None:
         sends, self.outgoing = self.outgoing, []
         for s in sends:
-            self.members[s.robot].agent.arch.inbox.put(inbox_text(s, self.new_id()))
+            text = inbox_text(s, self.new_id())
+            self._digest.add(self.now, f"{s.robot}/inbox", text)
+            self.members[s.robot].agent.arch.inbox.put(text)
 
     # ---------------------------------------------------------------- the run
 
@@ -322,6 +353,7 @@ class FleetLockstep:
             _log.warning("[%.2f] request %s -> %s refused: %s", self.now, job.sender, job.receiver, err)
             return
         self.ids.append(r.id)
+        self._digest.add(self.now, "request", f"{r.id} {job.sender} {job.receiver} {r.state.value} {r.robot}")
         self.outgoing += sends
         self._say(f"request {r.id}: {job.sender} -> {job.receiver}: {r.state.value}"
                   + (f" ({r.robot})" if r.robot else ""))
@@ -348,7 +380,7 @@ class FleetLockstep:
             self._tmp.cleanup()
         counts = replace(self.traffic.counts) if self.traffic is not None else None
         return FleetResult(self.spec, outcomes, list(self.contacts.collisions), self.stray_deliveries,
-                           self.now, wall, reason, counts, self._deadlocks_left())
+                           self.now, wall, reason, counts, self._deadlocks_left(), self.trace_digest())
 
     def _deadlocks_left(self) -> int:
         """Distinct wait-for cycles among the robots still waiting when the run ended."""

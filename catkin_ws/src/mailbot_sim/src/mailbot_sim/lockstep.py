@@ -179,7 +179,8 @@ class Lockstep:
         self.gate = TrafficGate(self.navigator, traffic) if traffic is not None else None
         self.translator = Translator(spec.speeds, log=self._leveled("action_translator"))
         agent = build_agent(spec.asl, spec.agent_name, list(spec.trusted), self._on_action, self._on_outbox,
-                            warn=self._logger("reasoner"), info=self._logger("reasoner"), debug=lambda m: None)
+                            warn=self._logger("reasoner"), info=self._logger("reasoner"), debug=lambda m: None,
+                            clock=clock)   # .wait in sim time: the same spec, the same run
         if spec.perception == "latched":
             queue: PerceptionQueue = LatchedPerceptions(spec.latch_max_age, clock)
         elif spec.perception == "savi":
