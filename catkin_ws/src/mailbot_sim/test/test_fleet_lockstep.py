@@ -7,7 +7,7 @@ import pytest
 from mailbot_perception.maps import load_map
 from mailbot_service.dispatch import Config
 from mailbot_service.traffic import TrafficManager
-from mailbot_sim.fleet_lockstep import (TUNNELS, CoreClient, FleetRobot, FleetSpec, Job, default_robots,
+from mailbot_sim.fleet_lockstep import (TUNNELS, CoreClient, FleetLockstep, FleetRobot, FleetSpec, Job, default_robots,
                                         random_jobs, run_fleet)
 
 TUNNELS_MAP = load_map(str(TUNNELS))
@@ -144,3 +144,20 @@ def test_a_robot_parked_on_the_only_way_to_the_mailroom_gives_way_and_both_reque
     assert r.all_delivered_once and r.reason == "every request finished", r.line()
     assert [o.robot for o in r.outcomes] == ["mailbot1", "mailbot2"]
     assert r.traffic.give_ways == 1 and r.collisions == [], r.line()
+
+
+def test_an_ask_to_give_way_still_standing_is_said_again_every_give_way_period():
+    # mailbot1 stands on t00, the only way from t10 to the mailroom; a robot outside the fleet waits at
+    # t10 for it. The first ask was taken before the run (as by a dispatcher that missed it): only the
+    # repeat, as the traffic manager node's ~give_way_period timer says it, reaches the dispatcher
+    manager = TrafficManager(TUNNELS_MAP)
+    manager.reserve("mailbot1", "t00")
+    assert not manager.reserve("other", "t10", "t00", "mailroom").granted
+    [ask] = manager.take_give_ways()
+    assert ask.robot == "mailbot1"
+    spec = FleetSpec(robots=(FleetRobot("mailbot1", "t00"),), jobs=(), seed=1, sim_timeout=6.0, give_way_period=5.0)
+    fleet = FleetLockstep(spec, traffic=manager)
+    fleet.run()
+    assert fleet.dispatcher.robots["mailbot1"].moving_aside == ask.to
+    with pytest.raises(ValueError, match="give_way_period"):
+        FleetLockstep(dataclasses.replace(spec, give_way_period=0.0))

@@ -74,6 +74,7 @@ class FleetSpec:
     # (x2 margin); the node's default (0.02) is for the paper's Figure 6, where the battery is rigged
     dispatcher: Config = Config(drain_per_cost=0.005, reserve=0.15, speed=0.2)
     tick_s: float = 1.0               # the dispatcher's clock (lost robots)
+    give_way_period: float = 5.0      # the traffic manager node's ~give_way_period: a standing ask said again
     sim_timeout: float = 3000.0       # sim s after the last request
     tick: float = 0.01
 
@@ -207,6 +208,8 @@ class FleetLockstep:
                  emit: Optional[Callable[[str], None]] = None, decoder=None) -> None:
         if spec.policy not in POLICIES:
             raise ValueError(f"policy must be one of {', '.join(POLICIES)}, not {spec.policy!r}")
+        if not spec.give_way_period > 0:
+            raise ValueError(f"give_way_period must be > 0 s, not {spec.give_way_period}")
         self.spec = spec
         self.emit = emit
         self.now = 0.0
@@ -297,14 +300,19 @@ class FleetLockstep:
         counts[rid] = counts.get(rid, 0) + 1
         self._say(f"{name}: {p.text} (request {rid})")
 
-    def _give_ways(self) -> None:
-        """The traffic manager's asks to move a parked robot, to the dispatcher (the nodes' ~give_way)."""
+    def _give_ways(self, repeat: bool = False) -> None:
+        """The traffic manager's asks to move a parked robot, to the dispatcher (the nodes' ~give_way):
+        each new one as it is made, and (`repeat`, the node's ~give_way_period timer) every one still
+        standing. A robot asked while busy, whose ask the dispatcher dropped when it took a mission,
+        is asked again, as on the graph."""
         if self.traffic is None:
             return
-        for ask in self.traffic.take_give_ways():
+        asks = self.traffic.standing_give_ways() if repeat else self.traffic.take_give_ways()
+        for ask in asks:
             if ask.robot in self.dispatcher.robots:
-                self._say(f"traffic manager: {ask.reason}")
-                self._digest.add(self.now, "give_way", ask.reason)
+                if not repeat:
+                    self._say(f"traffic manager: {ask.reason}")
+                self._digest.add(self.now, "give_way again" if repeat else "give_way", ask.reason)
                 self.outgoing += self.dispatcher.give_way(ask.robot, ask.to, ask.waiter, self.now)
 
     def _deliver(self) -> None:
@@ -321,6 +329,7 @@ class FleetLockstep:
         jobs = sorted(self.spec.jobs, key=lambda j: j.at)
         t_end = (jobs[-1].at if jobs else 0.0) + self.spec.sim_timeout
         next_tick, steps, reason = 0.0, 0, "sim timeout"
+        next_repeat = self.spec.give_way_period
         try:
             while True:
                 while jobs and self.now + 1e-9 >= jobs[0].at:
@@ -337,6 +346,9 @@ class FleetLockstep:
                     member._step(self.spec.tick)
                 self.contacts.update(self.now, {n: m.sim.pose for n, m in self.members.items()})
                 self._give_ways()
+                if self.now + 1e-9 >= next_repeat:
+                    next_repeat += self.spec.give_way_period
+                    self._give_ways(repeat=True)
                 if self.now + 1e-9 >= next_tick:
                     next_tick += self.spec.tick_s
                     self.outgoing += self.dispatcher.tick(self.now)
