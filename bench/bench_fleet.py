@@ -5,7 +5,7 @@ simulated clock). Each seed's requests are served twice, by the dispatcher's lea
 by a first-idle-robot baseline (the robot idle longest that covers the trip), both under the traffic
 manager (each run its own core shared by its robots, through the navigator node's TrafficGate), and
 the figures, each beside its target, are: every request delivered exactly once (both policies),
-zero robot-to-robot collisions, zero deadlocks left unbroken (and none detected but not broken),
+zero robot-to-robot collisions, zero moves onto a post not asked for, zero deadlocks left unbroken (and none detected but not broken),
 no request left unfinished, and the mean wait from request to pick-up at least 20 % below the
 baseline's (both printed).
 
@@ -78,6 +78,10 @@ def main(argv=None) -> int:
     collisions = sum(len(r.collisions) for r in runs)
     card.at_most("fleet_collisions", collisions, 0, fmt="{:d}", target_fmt="{:d}",
                  detail="robot-to-robot contacts, both policies")
+    if a.traffic:
+        unasked = sum(r.traffic.unasked for r in runs if r.traffic is not None)
+        card.at_most("fleet_unasked_moves", unasked, 0, fmt="{:d}", target_fmt="{:d}",
+                     detail="a robot reached a post it held no grant for, having asked for none (both policies)")
     detected = sum(r.traffic.deadlocks for r in runs if r.traffic is not None)
     broken = sum(r.deadlocks_broken for r in runs)
     card.info("fleet_deadlocks_detected", f"{detected}", "wait-for cycles the traffic manager saw, both policies")

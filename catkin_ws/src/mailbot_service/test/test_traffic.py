@@ -430,3 +430,18 @@ def test_a_parked_robot_is_not_sent_aside_into_a_dead_end_while_another_post_is_
     tm.reserve("third", "t10")                                  # t10 taken: the dead end is all there is
     tm.reserve("mailbot3", "t00")
     assert "give way to mailroom" in tm.reserve("mailbot1", "t01", "t00", "t00").reason
+
+
+def test_a_robot_that_reaches_a_post_having_asked_for_no_way_is_counted_unasked():
+    tm = TrafficManager(square())
+    tm.reserve("r1", "a")                       # it holds a, asks for nothing
+    tm.reserve("r1", "b")                       # and reports b: it moved with no grant
+    assert tm.counts.unasked == 1 and tm.counts.strays == 0
+    assert tm.reserve("r1", "b", "c").granted
+    tm.reserve("r1", "c")                       # granted: not counted
+    tm.reserve("r1", "c", "d")
+    tm.reserve("r1", "b")                       # granted c -> d, it reported b: a stray, not unasked
+    assert tm.counts.unasked == 1 and tm.counts.strays == 1
+    tm.release("r1")
+    tm.reserve("r1", "a")                       # after a release it starts again: nothing to count
+    assert tm.counts.unasked == 1

@@ -145,3 +145,32 @@ def test_a_u_turn_on_the_first_post_seen_is_sent_by_the_codes_facing_not_by_a_pr
     answer = r1.on_post_point("postPoint(j,unknown)")
     assert (answer.direction, answer.route[1]) == ("behind", "a")
     assert tm.reserve("r2", "a", "j", "c").granted is False       # r1 holds j -> a
+
+
+def test_again_asks_for_a_new_destination_while_the_robot_stands_on_a_post_whose_code_is_out_of_view(analogue):
+    # the stray: parked on post4 after delivering, the code out of view, the robot was sent on with no
+    # post point to answer; its agent, perceiving no direction, drove on with no grant
+    tm, calls = TrafficManager(analogue), []
+    a = gate_for(tm, "a", "post4", calls)
+    assert direction(a, "post4", "post3") == "direction(post4,arrived)"
+    assert a.again() is None                          # a post point was just answered
+    assert a.again().literal == "direction(post4,arrived)"    # none since: said again, nothing asked
+    assert calls == [("a", "post4", "")] and tm.holding("a") == {("post", "post4")}   # held once
+    a.nav.set_destination("post1")                    # its next mission
+    assert a.again().literal == "direction(post1,behind)"
+    assert calls[1:] == [("a", "post4", "post3")] and tm.grant["a"] == ("post4", "post3")
+    assert a.again() is None and a.again() is None    # let go: it is leaving, the last post point is behind it
+    assert direction(a, "post3", "post4") == "direction(post1,left)"
+    assert a.again() is None
+
+
+def test_again_asks_a_refused_request_again_until_it_is_granted(analogue):
+    tm, calls = TrafficManager(analogue), []
+    tm.reserve("other", "post2")
+    a = gate_for(tm, "a", "post4", calls)
+    assert direction(a, "post1") == "direction(post4,wait)"
+    assert a.again() is None
+    assert a.again().literal == "direction(post4,wait)" and len(calls) == 2
+    tm.reserve("other", "post3")                      # post2 is free
+    assert a.again().literal == "direction(post4,forward)" and len(calls) == 3   # granted when freed
+    assert a.again() is None and len(calls) == 3      # let go: nothing more is asked or said

@@ -161,3 +161,20 @@ def test_an_ask_to_give_way_still_standing_is_said_again_every_give_way_period()
     assert fleet.dispatcher.robots["mailbot1"].moving_aside == ask.to
     with pytest.raises(ValueError, match="give_way_period"):
         FleetLockstep(dataclasses.replace(spec, give_way_period=0.0))
+
+
+def test_a_robot_parked_where_it_sees_no_code_asks_before_it_leaves_on_its_next_mission():
+    # the stray: parked on t01 after delivering there, its camera seeing no code (here a blackout from
+    # 30 s to 62 s), the robot is sent a mission from t01 at 60 s; with no post point its agent
+    # perceived no direction and drove on at once (goTo(betweenPosts)), holding no grant. The
+    # navigator's again() keeps answering the last post point, so the agent asks first.
+    from mailbot_sim.faults import FaultInjector, Faults
+    spec = FleetSpec(robots=(FleetRobot("mailbot1", "mailroom"),), jobs=(Job(2.0, "mailroom", "t01"),
+                                                                        Job(60.0, "t01", "t45")),
+                     seed=1, traffic=True, sim_timeout=300.0)
+    fleet = FleetLockstep(spec)
+    fleet.members["mailbot1"].faults = FaultInjector(Faults(camera_blackout_at=30.0, camera_blackout_s=32.0), 1)
+    r = fleet.run()
+    assert r.all_delivered_once and r.collisions == [], r.line()
+    assert r.outcomes[0].delivered_at < 30.0
+    assert r.traffic.unasked == 0 and r.traffic.strays == 0, r.line()

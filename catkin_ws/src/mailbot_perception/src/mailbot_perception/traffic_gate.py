@@ -14,6 +14,16 @@ goes round instead when the map allows. A U-turn it must make (the manager's bac
 starts back where the robot came from) is sent as `right` when turn(right) finds the way back first
 and turn(left) would not (a branch on the left only). Without traffic the navigator's way is unchanged.
 
+A robot standing on a post (it arrived, it waits, or it has no destination) may no longer see the
+post's code (the camera looks ahead of the wheels), so no post point comes to answer. Its agent,
+given a new mission there, perceives no direction, and after some 0.6 s (the post point's and the
+last direction's latch gone) the `goTo(betweenPosts)` plan drives it on along the tape, with no grant
+(fleet bench: counted as `unasked` moves). `again()` answers the last post point again while the
+robot stands on it, asking the manager with the destination the navigator has now; the navigator
+node calls it on its own `~again_period` timer (0.1 s, only with `~traffic`), and the lockstep runner
+at the same period. It answers only when no post point came since its last call (while the code is
+in view the post points ask already) and never once the robot was let go.
+
 The question itself is a callable (the node's service client), so this core needs no ROS.
 """
 from __future__ import annotations
@@ -39,14 +49,39 @@ Reserve = Callable[[str, str, str], Grant]
 
 
 class TrafficGate:
+    """The navigator's side: `on_post_point` answers each post point (asking the manager first), and
+    `again()`, run on its own `~again_period` timer (the navigator node's, 0.1 s; the lockstep runs it
+    at the same period), answers the last one again while the robot stands on that post."""
+
     def __init__(self, navigator: Navigator, reserve: Reserve) -> None:
         self.nav = navigator
         self.reserve = reserve
         self.held: Optional[Tuple[str, str, str]] = None   # (at, next, destination) last granted
         self.last: Optional[Grant] = None                  # the manager's last answer (for the log)
+        self.standing_on: Optional[str] = None   # the post point answered last, while the robot stays on it
+        self._fresh = False                      # a post point was answered since the last again()
 
     def on_post_point(self, text: str) -> Direction:
         """The direction to send for a `postPoint` message; WireError / UnknownPost as Navigator's."""
+        answer = self._answer(text)
+        self._fresh = True
+        # arrived, waiting, or no destination: it stays on the post; told a way on, it leaves
+        stays = answer.direction in ("arrived", WAIT) or len(answer.route) < 2
+        self.standing_on = text if stays else None
+        return answer
+
+    def again(self) -> Optional[Direction]:
+        """The last post point answered again, if the robot still stands on it and no post point came
+        since the last call; None otherwise (nothing to send). A new destination is asked for, a
+        refused request asked again (granted, the robot is let go and this answers no more)."""
+        fresh, self._fresh = self._fresh, False
+        if fresh or self.standing_on is None:
+            return None
+        answer = self.on_post_point(self.standing_on)
+        self._fresh = False
+        return answer
+
+    def _answer(self, text: str) -> Direction:
         current, previous = parse_post_point(text)
         answer = self._no_u_turn_at_a_junction(current, previous, self.nav.direction(current, previous))
         destination = "" if answer.destination == UNKNOWN else answer.destination

@@ -117,6 +117,7 @@ class Counts:
     give_ways: int = 0          # parked robots asked to move off a waiting robot's way
     strays: int = 0             # a robot reported a post it held no grant for (a turn that overshot)
     yields: int = 0             # deadlocks broken by a waiting robot giving up the tape behind it
+    unasked: int = 0            # a robot reported a post it moved to holding no grant at all (never asked)
 
 
 @dataclass
@@ -256,6 +257,8 @@ class TrafficManager:
         granted = self.grant.get(robot)
         if granted is not None and granted[1] != at:
             self.counts.strays += 1
+        elif granted is None and before is not None:
+            self.counts.unasked += 1
         if before is not None and self.map.edge(before, at) is not None:
             self.came_from[robot] = before
         else:

@@ -137,7 +137,7 @@ class FleetResult:
         if self.traffic is None:
             return ", no traffic manager"
         return (f", {self.traffic.deadlocks} deadlocks ({self.deadlocks_broken} broken, {self.deadlocks_left} left), "
-                f"{self.traffic.waits} waits, {self.traffic.give_ways} give-ways")
+                f"{self.traffic.waits} waits, {self.traffic.give_ways} give-ways, {self.traffic.unasked} unasked moves")
 
 
 class CoreClient:

@@ -68,6 +68,8 @@ class Rates:
     sensor_phase: float = 0.03
     translator: float = 0.05        # action_translator's ~rate
     translator_phase: float = 0.01
+    again: float = 0.1              # the navigator's ~again_period (only with a traffic manager)
+    again_phase: float = 0.07
 
 
 @dataclass(frozen=True)
@@ -210,6 +212,8 @@ class Lockstep:
         self._timers = [[r.driver_phase, r.driver, self._driver_tick],
                         [r.sensor_phase, r.sensor, self._sensor_tick],
                         [r.translator_phase, r.translator, self._translator_tick]]
+        if self.gate is not None:
+            self._timers.append([r.again_phase, r.again, self._again_tick])
 
     # ---------------------------------------------------------------- logging
 
@@ -330,6 +334,15 @@ class Lockstep:
         except (wire.WireError, UnknownPost):
             return
         self._bus.append(("/navigator", text))
+
+    def _again_tick(self, now: float) -> None:
+        # the navigator node's ~again_period timer: the last post point answered again while it stands there
+        try:
+            answer = self.gate.again()
+        except (wire.WireError, UnknownPost):
+            return
+        if answer is not None:
+            self._bus.append(("/navigator", answer.literal))
 
     def _translator_tick(self, now: float) -> None:
         self._command(self.translator.tick(now))

@@ -4,6 +4,9 @@
     ~map (str, maps/analogue.yaml): the map to plan on.
     ~traffic (str, ""): the traffic manager (e.g. ``/traffic_manager``: its ``reserve`` service) asked
         before each direction for the next edge; empty: no traffic management (one robot).
+    ~again_period (float, 0.1): with ``~traffic``, s between answers to the last post point again while
+        the robot stands on it and no post point comes (its code out of view): a new destination or a
+        refused edge is asked for again (traffic_gate.TrafficGate.again).
     ~robot (str, the innermost namespace: /fleet/mailbot2 -> mailbot2): this robot's name for the traffic manager.
     ~resume (str, ""): the destination, written by the node whenever it changes; a respawned node
         goes on with it, where one that started from nothing would answer direction(unknown,unknown)
@@ -69,6 +72,11 @@ class NavigatorNode:
         rospy.Subscriber("postPoint", String, self.on_post_point, queue_size=10)
         rospy.Subscriber("postFacing", String, self.on_facing, queue_size=10)
         self.answered_blind = None   # the last post point, when it was answered without knowing the facing
+        if self.gate is not None:
+            period = float(rospy.get_param("~again_period", 0.1))
+            if not period > 0:
+                raise ValueError(f"~again_period must be > 0 s, not {period}")
+            self.again_timer = rospy.Timer(rospy.Duration(period), self._again)
         rospy.loginfo(f"navigator: map '{self.nav.map.name}' with {len(self.nav.map.posts)} posts"
                       + (f"; robot {robot} asks {traffic} for each edge" if traffic else ""))
         if resumed:
@@ -108,6 +116,16 @@ class NavigatorNode:
         if again is not None:   # the topics are not ordered: the answer it came too late for is redone
             self.on_post_point(String(again))
 
+    def _again(self, _event) -> None:
+        try:
+            with self.lock:
+                answer = self.gate.again()
+        except (WireError, UnknownPost) as exc:
+            rospy.logwarn(f"postPoint (again): {exc}; no direction")
+            return
+        if answer is not None:
+            self.pub.publish(String(answer.literal))
+
     def on_post_point(self, msg: String) -> None:
         try:
             with self.lock:
@@ -125,4 +143,4 @@ class NavigatorNode:
 
 
 def main() -> None:
-    run_node("navigator", NavigatorNode, refused=(MapError,))
+    run_node("navigator", NavigatorNode, refused=(MapError, ValueError))
