@@ -445,3 +445,34 @@ def test_a_robot_that_reaches_a_post_having_asked_for_no_way_is_counted_unasked(
     tm.release("r1")
     tm.reserve("r1", "a")                       # after a release it starts again: nothing to count
     assert tm.counts.unasked == 1
+
+
+def test_a_robot_moved_out_of_a_deadlock_is_not_sent_back_to_the_robot_it_made_way_for(tunnels):
+    # the fleet bench's livelock (seed 4, first idle, 1557-1600 s of the lockstep; the robots' questions
+    # in their order): mailbot1 on t26 between mailbot3 (t25, for t26) and mailbot2 (t35, for t36 and
+    # the lab). Rerouted round mailbot3 by t36 (keeping t26 behind it for its turn there), it met
+    # mailbot2, was rerouted back round it by t26, met mailbot3 again, and so on for 1500 s
+    tm = TrafficManager(tunnels)
+    tm.reserve("mailbot1", "t26", "t36", "t36")
+    tm.reserve("mailbot3", "t14", "t15", "t26")
+    tm.reserve("mailbot2", "t45", "t35", "lab")
+    tm.reserve("mailbot1", "t36", "", "t36")
+    tm.reserve("mailbot1", "t36", "t26", "t20")
+    tm.reserve("mailbot3", "t15", "t25", "t26")
+    assert not tm.reserve("mailbot2", "t35", "t36", "lab").granted
+    assert not tm.reserve("mailbot3", "t25", "t26", "t26").granted
+    first = tm.reserve("mailbot1", "t26", "t25", "t20")
+    assert first.granted and first.next == "t36" and "deadlock mailbot1 -> mailbot3" in first.reason
+    # at t36, in a deadlock with mailbot2: not back to t26 (it was: reroute t36 -> t26 -> t25 ...)
+    second = tm.reserve("mailbot1", "t36", "t35", "t20")
+    assert not second.granted and "another robot of the cycle must give way" in second.reason, second.reason
+    # so mailbot2, asking again, backs off, and mailbot1 goes on, leaving t26 to mailbot3
+    third = tm.reserve("mailbot2", "t35", "t36", "lab")
+    assert third.granted and third.route == ("t35", "t45")
+    assert not tm.reserve("mailbot2", "t45", "t35", "lab").granted
+    assert tm.reserve("mailbot1", "t36", "t35", "t20").next == "t35"
+    tm.reserve("mailbot1", "t35", "t45", "t20")
+    assert tm.grant["mailbot3"] == ("t25", "t26")
+    tm.reserve("mailbot3", "t26", "", "t26")
+    assert "mailbot1" not in tm._going_back_for or "mailbot3" not in tm._going_back_for["mailbot1"][1]
+    assert tm.counts.to_and_fro == 0

@@ -118,6 +118,8 @@ class Counts:
     strays: int = 0             # a robot reported a post it held no grant for (a turn that overshot)
     yields: int = 0             # deadlocks broken by a waiting robot giving up the tape behind it
     unasked: int = 0            # a robot reported a post it moved to holding no grant at all (never asked)
+    to_and_fro: int = 0         # a robot moved out of a deadlock let back onto the post it left for the
+                                # robots it made way for before they passed (once per deadlock broken)
 
 
 @dataclass
@@ -136,6 +138,10 @@ class TrafficManager:
     # a robot waiting to turn keeps the tape behind it (`overshoot`), but gives it up in a deadlock
     kept_behind: Dict[str, Set[Resource]] = field(default_factory=dict)
     _new_give_ways: List[GiveWay] = field(default_factory=list)
+    # robot -> (the post it left, {robot it made way for: the post that one stood on}) of the last
+    # deadlock it was moved out of, until each of those has passed (reported another post)
+    _going_back_for: Dict[str, Tuple[str, Dict[str, str]]] = field(default_factory=dict)
+    _to_and_fro_counted: Set[str] = field(default_factory=set)   # robots whose going back was counted
 
     # ---- the two requests
     def reserve(self, robot: str, at: str, next: str = "", destination: str = "") -> Answer:
@@ -206,8 +212,28 @@ class TrafficManager:
         return Answer(True, best, (p.at, best), f"{robot} back off {p.at} -> {best}: room for the deadlock of "
                                                   f"{', '.join(sorted(members))}")
 
+    def _not_back(self, robot: str) -> Set[str]:
+        """{the post `robot` left when it was last moved out of a deadlock} while the robots it made way
+        for have not passed: a way out of another deadlock does not take it back there. Moved round
+        one robot to a deadlock with another on the other side, a robot was sent back round that
+        one, into the first again, each break undoing the other: to and fro between t26 and t36 for
+        1500 s, 15/30 delivered (fleet bench seed 4, first idle; it kept t26 behind it for its turn
+        at t36, so the robot it had made way for could not take it meanwhile)."""
+        gone = self._going_back_for.get(robot)
+        return {gone[0]} if gone is not None else set()
+
+    def _passed(self, robot: str, at: str) -> None:
+        """`robot` reports `at`: it has passed for every robot that made way for it from elsewhere."""
+        for other, (left, waiting) in list(self._going_back_for.items()):
+            if robot in waiting and waiting[robot] != at:
+                del waiting[robot]
+                if not waiting:
+                    del self._going_back_for[other]
+
     def release(self, robot: str) -> None:
         """Everything `robot` holds or waits for (it left the tapes, or its navigator stopped)."""
+        self._going_back_for.pop(robot, None)
+        self._passed(robot, "")
         self.pending.pop(robot, None)
         self.grant.pop(robot, None)
         self.position.pop(robot, None)
@@ -264,6 +290,7 @@ class TrafficManager:
         else:
             self.came_from.pop(robot, None)
         self.position[robot] = at
+        self._passed(robot, at)
         self.asked_to_give_way.pop(robot, None)
         self.kept_behind.pop(robot, None)
         self.pending.pop(robot, None)
@@ -312,6 +339,9 @@ class TrafficManager:
         self.grant[robot] = (at, next)
         self.pending.pop(robot, None)
         self.kept_behind.pop(robot, None)     # on its way: the turn needs it now
+        if next in self._not_back(robot) and robot not in self._to_and_fro_counted:
+            self._to_and_fro_counted.add(robot)
+            self.counts.to_and_fro += 1
         self.counts.granted += 1
 
     def _free(self, robot: str, resources: Set[Resource]) -> None:
@@ -388,6 +418,8 @@ class TrafficManager:
             kind = "back off"
         nxt = detour[1]
         self._take(robot, p.at, nxt, self._way_out(robot, p.at, nxt))
+        self._going_back_for[robot] = (p.at, {o: self.position.get(o, "") for o in cycle if o != robot})
+        self._to_and_fro_counted.discard(robot)
         self._cycles.discard(key)
         self._stuck.discard(key)
         return Answer(True, nxt, tuple(detour),
@@ -494,7 +526,7 @@ class TrafficManager:
         went to and fro between t22 and t32 for 800 s)."""
         if not p.destination or p.destination == p.next:
             return None
-        avoid = {p.next} | self._no_way_back(robot, p.at) | self._parked_posts(robot)
+        avoid = {p.next} | self._no_way_back(robot, p.at) | self._parked_posts(robot) | self._not_back(robot)
         avoid -= {p.at, p.destination}
         try:
             route = plan_route(self.map, p.at, p.destination, avoid=avoid)
@@ -522,7 +554,7 @@ class TrafficManager:
             for other in cycle:
                 if other != robot and other in self.pending:
                     ways.update(self._way(self.pending[other]))
-        back = self._no_way_back(robot, p.at)
+        back = self._no_way_back(robot, p.at) | self._not_back(robot)
         return [n for n in self.map.neighbours(p.at) if n != p.next and n not in ways and n not in back
                 and not self._blockers(robot, (edge_resource(p.at, n), post_resource(n)))]
 
