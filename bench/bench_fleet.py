@@ -82,6 +82,8 @@ def main(argv=None) -> int:
         unasked = sum(r.traffic.unasked for r in runs if r.traffic is not None)
         card.at_most("fleet_unasked_moves", unasked, 0, fmt="{:d}", target_fmt="{:d}",
                      detail="a robot reached a post it held no grant for, having asked for none (both policies)")
+        card.info("fleet_to_and_fro", f"{sum(r.traffic.to_and_fro for r in runs if r.traffic is not None)}",
+                  "robots let back onto the post they had left in a deadlock for robots not yet passed")
     detected = sum(r.traffic.deadlocks for r in runs if r.traffic is not None)
     broken = sum(r.deadlocks_broken for r in runs)
     card.info("fleet_deadlocks_detected", f"{detected}", "wait-for cycles the traffic manager saw, both policies")
