@@ -7,7 +7,7 @@ import pytest
 from mailbot_perception.maps import load_map
 from mailbot_service.dispatch import Config
 from mailbot_service.traffic import TrafficManager
-from mailbot_sim.fleet_lockstep import (TUNNELS, CoreClient, FleetRobot, FleetSpec, Job, default_robots,
+from mailbot_sim.fleet_lockstep import (TUNNELS, CoreClient, FleetLockstep, FleetRobot, FleetSpec, Job, default_robots,
                                         random_jobs, run_fleet)
 
 TUNNELS_MAP = load_map(str(TUNNELS))
@@ -108,6 +108,18 @@ def facing():
             for traffic in (False, True)}
 
 
+def test_the_same_seeded_fleet_trial_run_again_is_the_same_run_and_another_seed_is_not(facing):
+    # the robots wait for the traffic manager with .wait(1000): timed on the wall clock, the same
+    # seed gave another trace (and another count of waits) each run
+    spec = FleetSpec(robots=ROBOTS, jobs=FACING, seed=3, traffic=True, sim_timeout=500.0)
+    again = run_fleet(spec)
+    first = facing[True]
+    assert first.trace_digest and again.trace_digest == first.trace_digest, (first.line(), again.line())
+    assert again.traffic == first.traffic and again.sim_time == first.sim_time
+    other = run_fleet(dataclasses.replace(spec, seed=4))
+    assert other.trace_digest != first.trace_digest
+
+
 def test_without_a_traffic_manager_robots_facing_each_other_on_one_tape_collide(facing):
     r = facing[False]
     assert len(r.collisions) >= 1 and r.traffic is None, r.line()
@@ -132,3 +144,37 @@ def test_a_robot_parked_on_the_only_way_to_the_mailroom_gives_way_and_both_reque
     assert r.all_delivered_once and r.reason == "every request finished", r.line()
     assert [o.robot for o in r.outcomes] == ["mailbot1", "mailbot2"]
     assert r.traffic.give_ways == 1 and r.collisions == [], r.line()
+
+
+def test_an_ask_to_give_way_still_standing_is_said_again_every_give_way_period():
+    # mailbot1 stands on t00, the only way from t10 to the mailroom; a robot outside the fleet waits at
+    # t10 for it. The first ask was taken before the run (as by a dispatcher that missed it): only the
+    # repeat, as the traffic manager node's ~give_way_period timer says it, reaches the dispatcher
+    manager = TrafficManager(TUNNELS_MAP)
+    manager.reserve("mailbot1", "t00")
+    assert not manager.reserve("other", "t10", "t00", "mailroom").granted
+    [ask] = manager.take_give_ways()
+    assert ask.robot == "mailbot1"
+    spec = FleetSpec(robots=(FleetRobot("mailbot1", "t00"),), jobs=(), seed=1, sim_timeout=6.0, give_way_period=5.0)
+    fleet = FleetLockstep(spec, traffic=manager)
+    fleet.run()
+    assert fleet.dispatcher.robots["mailbot1"].moving_aside == ask.to
+    with pytest.raises(ValueError, match="give_way_period"):
+        FleetLockstep(dataclasses.replace(spec, give_way_period=0.0))
+
+
+def test_a_robot_parked_where_it_sees_no_code_asks_before_it_leaves_on_its_next_mission():
+    # the stray: parked on t01 after delivering there, its camera seeing no code (here a blackout from
+    # 30 s to 62 s), the robot is sent a mission from t01 at 60 s; with no post point its agent
+    # perceived no direction and drove on at once (goTo(betweenPosts)), holding no grant. The
+    # navigator's again() keeps answering the last post point, so the agent asks first.
+    from mailbot_sim.faults import FaultInjector, Faults
+    spec = FleetSpec(robots=(FleetRobot("mailbot1", "mailroom"),), jobs=(Job(2.0, "mailroom", "t01"),
+                                                                        Job(60.0, "t01", "t45")),
+                     seed=1, traffic=True, sim_timeout=300.0)
+    fleet = FleetLockstep(spec)
+    fleet.members["mailbot1"].faults = FaultInjector(Faults(camera_blackout_at=30.0, camera_blackout_s=32.0), 1)
+    r = fleet.run()
+    assert r.all_delivered_once and r.collisions == [], r.line()
+    assert r.outcomes[0].delivered_at < 30.0
+    assert r.traffic.unasked == 0 and r.traffic.strays == 0, r.line()
