@@ -30,9 +30,12 @@ def run_on_session_master(ros_master, rospy_node, **spec):
     spec.setdefault("wall_timeout", 400.0)
     master = xmlrpc.client.ServerProxy(ros_master.uri)
     assert not master.hasParam("/t", "/use_sim_time")[2]
+    before = set(master.getParamNames("/t")[2])
     result = run(MissionSpec(**spec), emit=lambda line: None, master_uri=ros_master.uri)
     # sim.launch set /use_sim_time; left behind, every node a later test starts would wait for /clock.
     assert not master.hasParam("/t", "/use_sim_time")[2]
+    # and the nodes' params (a navigator started later would resume this run's ~resume destination)
+    assert set(master.getParamNames("/t")[2]) == before
     assert result.delivered, (f"not delivered: {result.reason}; last progress: {result.lines[-8:]}; "
                               f"launch log: {result.launch_log}")
     return result

@@ -18,7 +18,7 @@ import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, List, Optional, Sequence, Tuple
+from typing import Callable, Dict, List, Optional, Sequence, Tuple
 
 from mailbot_common.share import share_dir
 from mailbot_perception.maps import default_map_path
@@ -196,9 +196,11 @@ def run(spec: MissionSpec, emit: Callable[[str], None] = print, master_uri: Opti
     log_dir.mkdir(parents=True, exist_ok=True)
     stamp = time.strftime("%Y%m%d-%H%M%S")
     launch_log = log_dir / f"sim-{stamp}-{os.getpid()}.log"
-    # sim.launch sets /use_sim_time on the master; a caller's master gets its old value back afterwards,
-    # or every node started on it later waits for a /clock that nobody publishes any more.
-    restore_sim_time = None if own_master else _SimTimeParam(uri)
+    # sim.launch sets params on the master that roslaunch leaves behind; a caller's master gets its
+    # params back as they were, or every node started on it later waits for a /clock that nobody
+    # publishes any more (/use_sim_time), and a navigator started later resumes this run's
+    # destination (/navigator/resume).
+    restore_params = None if own_master else _ParamSnapshot(uri)
     cmd = ["roslaunch"] + (["-p", uri.rstrip("/").rsplit(":", 1)[-1]] if own_master else []) \
         + [str(sim_launch())] + spec.launch_args()
     wall0 = time.monotonic()
@@ -256,8 +258,8 @@ def run(spec: MissionSpec, emit: Callable[[str], None] = print, master_uri: Opti
         if launch is not None:
             stop_process(launch, grace=10.0)
         stop_leftovers(graph)
-        if restore_sim_time is not None:
-            restore_sim_time.restore()
+        if restore_params is not None:
+            restore_params.restore()
         set_handlers(previous_handlers)
     wall = time.monotonic() - wall0
     with listener.lock:
@@ -267,22 +269,34 @@ def run(spec: MissionSpec, emit: Callable[[str], None] = print, master_uri: Opti
                          bag=bag if bag is not None and bag.exists() else None, launch_log=launch_log)
 
 
-class _SimTimeParam:
-    """Remembers /use_sim_time on a master, to put it back as it was."""
+class _ParamSnapshot:
+    """A master's params, to put them back as they were: those added deleted, those changed restored."""
 
-    NAME = "/use_sim_time"
+    CALLER = "/mailbot_mission"
 
     def __init__(self, uri: str) -> None:
         import xmlrpc.client
         self.master = xmlrpc.client.ServerProxy(uri)
-        self.had = self.master.hasParam("/mailbot_mission", self.NAME)[2]
-        self.value = self.master.getParam("/mailbot_mission", self.NAME)[2] if self.had else None
+        self.values = self._flat()
+
+    def _flat(self) -> Dict[str, object]:
+        out: Dict[str, object] = {}
+
+        def walk(prefix: str, value: object) -> None:
+            if isinstance(value, dict) and value:
+                for k, v in value.items():
+                    walk(f"{prefix.rstrip('/')}/{k}", v)
+            else:
+                out[prefix] = value
+        walk("/", self.master.getParam(self.CALLER, "/")[2])
+        return out
 
     def restore(self) -> None:
-        if self.had:
-            self.master.setParam("/mailbot_mission", self.NAME, self.value)
-        elif self.master.hasParam("/mailbot_mission", self.NAME)[2]:
-            self.master.deleteParam("/mailbot_mission", self.NAME)
+        for name, value in self._flat().items():
+            if name not in self.values:
+                self.master.deleteParam(self.CALLER, name)
+            elif value != self.values[name]:
+                self.master.setParam(self.CALLER, name, self.values[name])
 
 
 def _recorded_outbox(uri: str) -> int:
