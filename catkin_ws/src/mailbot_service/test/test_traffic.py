@@ -476,3 +476,41 @@ def test_a_robot_moved_out_of_a_deadlock_is_not_sent_back_to_the_robot_it_made_w
     tm.reserve("mailbot3", "t26", "", "t26")
     assert "mailbot1" not in tm._going_back_for or "mailbot3" not in tm._going_back_for["mailbot1"][1]
     assert tm.counts.to_and_fro == 0
+
+
+def test_a_waiter_steps_back_for_a_robot_parked_in_the_dead_end_it_waits_for_and_goes_in_once_it_is_out(analogue):
+    # the simplest version of the fleet bench's stall (seed 4, first idle): parked delivered into the
+    # dead end post4, whose only way out is post3, where waiter stands to go into post4
+    tm = TrafficManager(analogue)
+    tm.reserve("parked", "post4")
+    assert tm.reserve("waiter", "post2", "post3", "post4").granted
+    answer = tm.reserve("waiter", "post3", "post4", "post4")
+    # post2 is a U-turn no turn makes at post3: it steps back to post5
+    assert answer.granted and answer.route == ("post3", "post5"), answer
+    assert answer.reason.startswith("waiter steps back post3 -> post5 for parked, parked on post4")
+    [ask] = tm.take_give_ways()
+    assert (ask.robot, ask.to, ask.waiter) == ("parked", "post2", "waiter")
+    assert not tm.reserve("parked", "post4", "post3", "post2").granted     # waiter is on post3 yet
+    # at post5, waiter asks to go back in at once: post3 is held for the parked robot's way out
+    answer = tm.reserve("waiter", "post5", "post3", "post4")
+    assert not answer.granted and "post3 is held by parked" in answer.reason
+    assert tm.grant["parked"] == ("post4", "post3") and tm.standing_give_ways() == [ask]
+    assert tm.reserve("parked", "post3", "post2", "post2").granted
+    assert not tm.reserve("waiter", "post5", "post3", "post4").granted     # parked is on post3
+    tm.reserve("parked", "post2", "", "post2")
+    assert tm.reserve("waiter", "post5", "post3", "post4").granted
+    assert tm.reserve("waiter", "post3", "post4", "post4").granted
+    assert tm.counts.step_backs == 1 and tm.counts.give_ways == 1
+    assert (tm.counts.strays, tm.counts.unasked, tm.counts.to_and_fro, tm.counts.deadlocks) == (0, 0, 0, 0)
+    assert tm._stepped_back == {} and tm.standing_give_ways() == []
+
+
+def test_a_step_back_that_lapses_gives_up_the_way_out_held_for_the_parked_robot(analogue):
+    tm = TrafficManager(analogue)
+    tm.reserve("parked", "post4")
+    tm.reserve("waiter", "post2", "post3", "post4")
+    assert tm.reserve("waiter", "post3", "post4", "post4").route == ("post3", "post5")
+    assert tm.holding("parked") > {post_resource("post4")}
+    tm.reserve("waiter", "post5", "", "post5")                   # its mission changed: it stays on post5
+    assert tm.holding("parked") == {post_resource("post4")} and tm.standing_give_ways() == []
+    assert tm.reserve("other", "post2", "post3", "post3").granted       # post3 is free again

@@ -118,13 +118,36 @@ def test_a_back_off_that_turns_back_at_a_junction_is_sent_as_the_turn_that_finds
     r1 = gate_for(tm, "r1", "c")
     tm.reserve("r2", "c", "", "")                                  # r2 stands on c
     assert direction(r1, "a") == "direction(c,forward)"
-    assert direction(r1, "j", "a") == "direction(c,wait)"
-    tm.reserve("r2", "c", "j", "n")        # a cycle r2 cannot leave (c is a dead end): unbroken
-    # r1 asks again: it is moved, backing off to a (n is on r2's way), a U-turn at j. turn(left),
-    # which behind is, would find n's tape first; turn(right) finds a's
+    # r2 sets off for n while r1 is on its way to j (r2 parked on c, r1 at j would step back for it)
+    assert not tm.reserve("r2", "c", "j", "n").granted
+    # r1 at j: a cycle r2 cannot leave (c is a dead end); r1 is moved, backing off to a (n is on r2's
+    # way), a U-turn at j. turn(left), which behind is, would find n's tape first; turn(right) finds a's
     answer = r1.on_post_point("postPoint(j,a)")
     assert tm.counts.backoffs == 1 and r1.nav.detour == ("j", "a")
     assert (answer.direction, answer.route[1]) == ("right", "a")
+
+
+def test_a_step_back_for_a_robot_parked_in_a_dead_end_is_a_turn_back_and_waits_until_it_is_out():
+    # r2 parked on c (a dead end): its only way out is j, where r1 comes to go to c. r1 steps back to
+    # a (a U-turn at j, sent as turn(right) as a back-off is), r2 comes out to n, then r1 goes in
+    tm = TrafficManager(t_junction())
+    r1 = gate_for(tm, "r1", "c")
+    tm.reserve("r2", "c", "", "")
+    assert direction(r1, "a") == "direction(c,forward)"
+    answer = r1.on_post_point("postPoint(j,a)")
+    assert tm.counts.step_backs == 1 and r1.nav.detour == ("j", "a")
+    assert (answer.direction, answer.route[1]) == ("right", "a")
+    [ask] = tm.take_give_ways()
+    assert (ask.robot, ask.to, ask.waiter) == ("r2", "n", "r1")
+    assert direction(r1, "a", "j") == "direction(c,wait)"          # j is held for r2's way out
+    assert tm.reserve("r2", "c", "j", "n").granted
+    assert tm.reserve("r2", "j", "n", "n").granted
+    assert direction(r1, "a", "j") == "direction(c,wait)"          # r2 is on j yet
+    tm.reserve("r2", "n", "", "n")
+    assert direction(r1, "a", "j") != "direction(c,wait)"
+    assert direction(r1, "j", "a") == "direction(c,forward)"
+    assert direction(r1, "c", "j") == "direction(c,arrived)"
+    assert (tm.counts.strays, tm.counts.unasked, tm.counts.to_and_fro) == (0, 0, 0)
 
 
 def test_the_turn_that_reaches_a_tape_is_the_first_one_it_sweeps_onto():

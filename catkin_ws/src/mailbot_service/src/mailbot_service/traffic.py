@@ -26,7 +26,12 @@ A robot parked on a post (it delivered there, or stands on its dock) asks for no
 cycle, yet it may stay for good. A robot waiting for that post is sent round it when it can be;
 when it cannot (the post leads to a dead end, as a mailroom off a corridor), the manager asks the
 parked robot to give way: `take_give_ways()` hands out (robot, post to go to, for whom), the nearest
-free post off the waiter's way, and the dispatcher sends it there if it is idle.
+free post off the waiter's way, and the dispatcher sends it there if it is idle. When the parked
+robot's only way out passes the waiter's own post (a robot delivered into the mailroom, a dead end off
+t00, and the robot coming to collect there waits on t00), the waiter steps back first, to a free
+post off that way out; the way out is held for the parked robot, so the waiter goes back in only
+once the parked robot has come out of it, and the parked robot is asked to give way to a post off
+both the waiter's ways (`_step_back`).
 
 Nothing here knows ROS: the `traffic_manager` node is a shell around `TrafficManager`.
 """
@@ -106,6 +111,18 @@ class GiveWay:
     reason: str
 
 
+@dataclass(frozen=True)
+class _StepBack:
+    """Waiter `robot`-side record of a step back: it left `at` for `back` so that `parked`, standing on
+    `parked_on`, can come out by `at` to `to`; `reserved` is that way out, held for the parked robot."""
+    parked: str
+    parked_on: str
+    at: str
+    back: str
+    to: str
+    reserved: FrozenSet[Resource]
+
+
 @dataclass
 class Counts:
     granted: int = 0
@@ -120,6 +137,7 @@ class Counts:
     unasked: int = 0            # a robot reported a post it moved to holding no grant at all (never asked)
     to_and_fro: int = 0         # a robot moved out of a deadlock let back onto the post it left for the
                                 # robots it made way for before they passed (once per deadlock broken)
+    step_backs: int = 0         # a waiter stepped back to let a parked robot out by the waiter's own post
 
 
 @dataclass
@@ -142,11 +160,15 @@ class TrafficManager:
     # deadlock it was moved out of, until each of those has passed (reported another post)
     _going_back_for: Dict[str, Tuple[str, Dict[str, str]]] = field(default_factory=dict)
     _to_and_fro_counted: Set[str] = field(default_factory=set)   # robots whose going back was counted
+    _stepped_back: Dict[str, _StepBack] = field(default_factory=dict)   # waiter -> its step back standing
 
     # ---- the two requests
     def reserve(self, robot: str, at: str, next: str = "", destination: str = "") -> Answer:
         """Robot `robot` stands at `at` and wants to go to `next` ("": it stays, e.g. arrived)."""
         self._check(robot, at, next, destination)
+        sb = self._stepped_back.get(robot)
+        if sb is not None and not (at == sb.at or (at == sb.back and next == sb.at)):
+            self._lapse(robot)      # it went elsewhere, or plans another way from where it waits
         behind = self._arrive(robot, at)
         # the tape it came by stays its own while it turns here (`overshoot`); the rest of what it held
         # on the way goes to the robots waiting for it first (one may be waiting for its next post)
@@ -158,6 +180,8 @@ class TrafficManager:
             self.kept_behind[robot] = keep
         elif keep and robot not in self.grant:
             self._free(robot, keep)
+        if sb is not None and self.grant.get(robot) == (sb.back, sb.at):
+            del self._stepped_back[robot]      # the parked robot is out of its way out: back in
         return answer
 
     def _reserve(self, robot: str, at: str, next: str, destination: str) -> Answer:
@@ -188,6 +212,9 @@ class TrafficManager:
             room = self._make_room(robot, self.pending[robot], blockers)
             if room is not None:
                 return room
+            step = self._step_back(robot, self.pending[robot], blockers)
+            if step is not None:
+                return step
             self.counts.waits += 1
             return Answer(False, reason=self._held_by(robot, needs) + self._ask_parked(robot, self.pending[robot], blockers))
         return self._break(robot, cycle)
@@ -232,6 +259,11 @@ class TrafficManager:
 
     def release(self, robot: str) -> None:
         """Everything `robot` holds or waits for (it left the tapes, or its navigator stopped)."""
+        if robot in self._stepped_back:
+            self._lapse(robot)
+        for waiter, sb in list(self._stepped_back.items()):
+            if sb.parked == robot:
+                del self._stepped_back[waiter]
         self._going_back_for.pop(robot, None)
         self._passed(robot, "")
         self.pending.pop(robot, None)
@@ -260,7 +292,9 @@ class TrafficManager:
         """The asks whose robot has not moved yet while its waiter still waits for it (the node says
         them again now and then: a dispatcher that missed one, or started later, hears it)."""
         for robot, ask in list(self.asked_to_give_way.items()):
-            if robot not in self.waits_for(ask.waiter):
+            sb = self._stepped_back.get(ask.waiter)
+            stepping_back = sb is not None and sb.parked == robot
+            if robot not in self.waits_for(ask.waiter) and not stepping_back:
                 del self.asked_to_give_way[robot]    # the waiter went round, left, or was granted
         return list(self.asked_to_give_way.values())
 
@@ -461,6 +495,67 @@ class TrafficManager:
         return Answer(True, nxt, tuple(detour), f"{robot} reroute {' -> '.join(detour)} round "
                                                  f"{', '.join(sorted(blockers))} standing on {p.next}")
 
+    def _step_back(self, robot: str, p: _Pending, blockers: Set[str]) -> Optional[Answer]:
+        """When the robot parked on `robot`'s next post has no free post to give way to because its only
+        way out passes `robot`'s own post (fleet bench seed 4, first idle: mailbot2 delivered into the
+        mailroom, a dead end, and mailbot1, come to collect there, waited on t00, its only exit, for
+        the rest of the run), `robot` steps back first: to a free neighbour off the parked robot's way
+        out, which is held for the parked robot from now on (so `robot`, asking to go back in, waits
+        until the parked robot has come out by it: no to and fro), and the parked robot is asked to
+        give way to a post off both of `robot`'s ways (from here and from where it steps back to).
+        Only when every way out of the parked robot passes `robot`'s post: one with a free post it can
+        reach otherwise, only on `robot`'s way (two robots head on, one of them yet to ask), is waited
+        for or moved by the deadlock rules. None when the parked robot is shut in by others too (a
+        robot parked beside it: no one step of `robot` frees it)."""
+        if not self._parked(blockers, p.next) or len(blockers) != 1:
+            return None
+        parked = next(iter(blockers))
+        way = self._way(p)
+        if parked in self.asked_to_give_way or self._aside(parked, p.next, set(way) | {p.at}) is not None:
+            return None
+        if self._aside(parked, p.next, {p.at}, ignore={robot}) is not None:
+            return None     # it has a way out not by `robot`'s post, only on `robot`'s way: `robot` waits
+        no_back = self._no_way_back(robot, p.at)
+        backs = sorted((n for n in self.map.neighbours(p.at) if n != p.next and n not in no_back
+                        and not self._blockers(robot, (edge_resource(p.at, n), post_resource(n)))),
+                       key=lambda n: (self.map.edge(p.at, n).cost, n))
+        for back in backs:
+            ways = set(way) | set(self._way(_Pending(back, p.at, p.destination, ())))
+            to = self._aside(parked, p.next, {back}, ignore={robot}, stop_off=ways)
+            if to is None:
+                continue
+            exit_ = plan_route(self.map, p.next, to)     # the way its navigator will take
+            taken = {r[1] for r, hs in self.holders.items() if r[0] == "post" and hs - {robot, parked}}
+            if back in exit_ or taken & set(exit_):
+                continue
+            reserved = frozenset([post_resource(n) for n in exit_[1:]] +
+                                 [edge_resource(a, b) for a, b in zip(exit_, exit_[1:])])
+            for r in reserved:
+                self.holders[r].add(parked)
+                self.held[parked].add(r)
+            self._take(robot, p.at, back, self._way_out(robot, p.at, back))
+            self.counts.step_backs += 1
+            self._stepped_back[robot] = _StepBack(parked, p.next, p.at, back, to, reserved)
+            ask = GiveWay(parked, to, robot, f"{parked} parked on {p.next}, on the way of {robot} "
+                                             f"({' -> '.join(way)}), its way out by {p.at}: move to {to}")
+            self.asked_to_give_way[parked] = ask
+            self._new_give_ways.append(ask)
+            self.counts.give_ways += 1
+            return Answer(True, back, (p.at, back),
+                          f"{robot} steps back {p.at} -> {back} for {parked}, parked on {p.next} with no way out "
+                          f"but {p.at}: {parked} to come out by {' -> '.join(exit_)}, then {robot} goes on")
+        return None
+
+    def _lapse(self, robot: str) -> None:
+        """`robot`'s step back no longer stands (it went elsewhere, or left the tapes): the way out held
+        for the parked robot is given up unless that robot has started on it (it holds its own then)."""
+        sb = self._stepped_back.pop(robot)
+        if self.position.get(sb.parked) == sb.parked_on and sb.parked not in self.grant and sb.parked not in self.pending:
+            self._free(sb.parked, (sb.reserved & self.held[sb.parked]) - {post_resource(sb.parked_on)})
+        ask = self.asked_to_give_way.get(sb.parked)
+        if ask is not None and ask.waiter == robot:
+            del self.asked_to_give_way[sb.parked]
+
     def _parked_posts(self, robot: str) -> Set[str]:
         """Where the other robots stand that asked for no way on (parked)."""
         return {post for other, post in self.position.items()
@@ -485,13 +580,15 @@ class TrafficManager:
             self.counts.give_ways += 1
         return f" (asked {parked} to give way to {ask.to})"
 
-    def _aside(self, robot: str, at: str, way: Set[str]) -> Optional[str]:
+    def _aside(self, robot: str, at: str, way: Set[str], ignore: Set[str] = frozenset(),
+               stop_off: Set[str] = frozenset()) -> Optional[str]:
         """The nearest post (route cost, ties by name) reachable from `at` without entering `way` or a
         post another robot holds, a dead end only when there is nothing else; None when there is none.
         One Dijkstra search, not A* per post. Not a dead end: the waiter's way goes on past what it
         was told (fleet bench seed 0: a robot parked on t00 was sent into the mailroom, the next post
-        of the robot waiting to collect at t00, which could then never deliver there)."""
-        taken = {r[1] for r, hs in self.holders.items() if r[0] == "post" and hs - {robot}}
+        of the robot waiting to collect at t00, which could then never deliver there). `ignore`: robots
+        whose posts do not count as taken; `stop_off`: posts it may pass but not stop on."""
+        taken = {r[1] for r, hs in self.holders.items() if r[0] == "post" and hs - {robot} - set(ignore)}
         avoid = (way | taken) - {at}
         frontier: List[Tuple[float, str]] = [(0.0, at)]
         done: Set[str] = set()
@@ -500,9 +597,9 @@ class TrafficManager:
             cost, post = heapq.heappop(frontier)
             if post in done:
                 continue
-            if post != at and len(self.map.neighbours(post)) > 1:
-                return post
-            if post != at:
+            if post != at and post not in stop_off:
+                if len(self.map.neighbours(post)) > 1:
+                    return post
                 dead_end = dead_end or post
                 continue
             done.add(post)

@@ -12,7 +12,8 @@ a route round the held post or a back-off to a free one, given in the answer.
     ~release (mailbot_service/Release): everything a robot holds or waits for is freed.
 :Publishes:
     ~events (std_msgs/String): one line per decision that is not a plain repeat: ``grant``, ``wait``,
-        ``deadlock`` (broken or not), ``release``, ``refused``, ``give_way``.
+        ``deadlock`` (broken or not), ``step_back`` (a waiter backs off for the robot parked on its next
+        post, whose only way out passes the waiter's post), ``release``, ``refused``, ``give_way``.
     ~give_way (mailbot_service/GiveWay): a robot parked on another's way with no way round it is
         asked to move to a free post (the dispatcher, `~traffic`, sends it there when it is idle);
         said again every ~give_way_period s while it stands there and the other waits.
@@ -58,7 +59,8 @@ class TrafficManagerNode:
             # the same answer again (a waiting robot asks at every post point) is not news
             if self.last_reason.get(req.robot) != a.reason:
                 self.last_reason[req.robot] = a.reason
-                kind = "deadlock" if "deadlock" in a.reason else ("grant" if a.granted else "wait")
+                kind = ("deadlock" if "deadlock" in a.reason else "step_back" if a.granted and " steps back " in a.reason
+                        else "grant" if a.granted else "wait")
                 self._event(f"{kind} {req.robot}: {a.reason}")
             for ask in self.core.take_give_ways():
                 self._event(f"give_way {ask.robot}: {ask.reason}")
