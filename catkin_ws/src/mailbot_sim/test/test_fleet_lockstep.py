@@ -146,6 +146,19 @@ def test_a_robot_parked_on_the_only_way_to_the_mailroom_gives_way_and_both_reque
     assert r.traffic.give_ways == 1 and r.collisions == [], r.line()
 
 
+def test_a_robot_come_to_collect_in_the_mailroom_steps_back_for_the_robot_parked_there_and_both_deliver():
+    # the fleet bench's stall (seed 4, first idle): mailbot1 delivers into the mailroom (a dead end)
+    # and stays there; mailbot2 (the first idle) comes to collect there and stands on t00, the
+    # mailroom's only way out: it steps back, mailbot1 is sent out, and mailbot2 goes in
+    robots = (FleetRobot("mailbot1", "t10"), FleetRobot("mailbot2", "t24"))
+    jobs = (Job(2.0, "t01", "mailroom"), Job(90.0, "mailroom", "t12"))
+    r = run_fleet(FleetSpec(robots=robots, jobs=jobs, policy="first_idle", seed=2, traffic=True, sim_timeout=500.0))
+    assert [o.robot for o in r.outcomes] == ["mailbot1", "mailbot2"], r.line()
+    assert r.all_delivered_once and r.reason == "every request finished", r.line()
+    assert r.traffic.step_backs == 1 and r.traffic.give_ways == 1, r.line()
+    assert r.collisions == [] and r.traffic.unasked == 0 and r.traffic.to_and_fro == 0, r.line()
+
+
 def test_an_ask_to_give_way_still_standing_is_said_again_every_give_way_period():
     # mailbot1 stands on t00, the only way from t10 to the mailroom; a robot outside the fleet waits at
     # t10 for it. The first ask was taken before the run (as by a dispatcher that missed it): only the

@@ -137,7 +137,7 @@ class FleetResult:
         if self.traffic is None:
             return ", no traffic manager"
         return (f", {self.traffic.deadlocks} deadlocks ({self.deadlocks_broken} broken, {self.deadlocks_left} left), "
-                f"{self.traffic.waits} waits, {self.traffic.give_ways} give-ways, {self.traffic.unasked} unasked moves, "
+                f"{self.traffic.waits} waits, {self.traffic.give_ways} give-ways ({self.traffic.step_backs} after a step back), {self.traffic.unasked} unasked moves, "
                 f"{self.traffic.to_and_fro} to and fro")
 
 
