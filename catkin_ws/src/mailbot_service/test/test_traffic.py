@@ -514,3 +514,64 @@ def test_a_step_back_that_lapses_gives_up_the_way_out_held_for_the_parked_robot(
     tm.reserve("waiter", "post5", "", "post5")                   # its mission changed: it stays on post5
     assert tm.holding("parked") == {post_resource("post4")} and tm.standing_give_ways() == []
     assert tm.reserve("other", "post2", "post3", "post3").granted       # post3 is free again
+
+
+# fleet bench seed 4, first idle, 2602-2715 s of the lockstep (before the step back): the robots'
+# questions in their order (robot, at, next, destination, granted), each repeat left out. mailbot2
+# delivers into the mailroom and stays; mailbot1, sent to collect there, comes to t00 behind it
+MAILROOM_STALL = [
+    ("mailbot2", "t22", "t21", "t00", True),
+    ("mailbot1", "t14", "t13", "t02", True),
+    ("mailbot3", "t15", "t25", "t34", True),
+    ("mailbot3", "t25", "t24", "t34", False),
+    ("mailbot2", "t21", "t11", "t00", True),
+    ("mailbot1", "t13", "t03", "t02", True),
+    ("mailbot3", "t25", "t24", "t34", True),
+    ("mailbot1", "t03", "t02", "t02", True),
+    ("mailbot2", "t11", "t01", "t00", True),
+    ("mailbot3", "t24", "t34", "t34", True),
+    ("mailbot2", "t01", "t00", "t00", True),
+    ("mailbot1", "t02", "", "t02", True),
+    ("mailbot1", "t02", "t12", "t12", True),
+    ("mailbot3", "t34", "", "t34", True),
+    ("mailbot3", "t34", "t24", "t31", True),
+    ("mailbot2", "t00", "", "t00", True),
+    ("mailbot2", "t00", "mailroom", "mailroom", True),
+    ("mailbot1", "t12", "", "t12", True),
+    ("mailbot1", "t12", "t22", "mailroom", True),
+    ("mailbot3", "t24", "t14", "t31", True),
+    ("mailbot2", "mailroom", "", "mailroom", True),
+    ("mailbot1", "t22", "t21", "mailroom", True),
+    ("mailbot3", "t14", "t13", "t31", True),
+    ("mailbot1", "t21", "t11", "mailroom", True),
+    ("mailbot3", "t13", "t12", "t31", True),
+    ("mailbot1", "t11", "t01", "mailroom", True),
+    ("mailbot3", "t12", "t22", "t31", True),
+    ("mailbot1", "t01", "t00", "mailroom", True),
+    ("mailbot3", "t22", "t21", "t31", True),
+]
+
+
+def test_the_fleet_benchs_mailroom_stall_is_broken_by_the_waiter_stepping_back_then_going_in(tunnels):
+    tm = TrafficManager(tunnels)
+    for robot, at, nxt, destination, granted in MAILROOM_STALL:
+        assert tm.reserve(robot, at, nxt, destination).granted == granted, (robot, at, nxt)
+    # mailbot1 on t00 for the mailroom, where mailbot2 is parked: it waited there to the end of the run
+    # (no free post for mailbot2: its only way out is t00). It steps back (t01, where it came from, is
+    # a U-turn no turn makes at t00) and mailbot2 is asked out to t01, off both of mailbot1's ways
+    answer = tm.reserve("mailbot1", "t00", "mailroom", "mailroom")
+    assert answer.granted and answer.route == ("t00", "t10"), answer
+    assert "mailbot1 steps back t00 -> t10 for mailbot2" in answer.reason
+    [ask] = tm.take_give_ways()
+    assert (ask.robot, ask.to, ask.waiter) == ("mailbot2", "t01", "mailbot1")
+    assert not tm.reserve("mailbot2", "mailroom", "t00", "t01").granted       # mailbot1 is on t00 yet
+    assert not tm.reserve("mailbot1", "t10", "t00", "mailroom").granted       # not straight back in
+    assert tm.grant["mailbot2"] == ("mailroom", "t00")
+    assert tm.reserve("mailbot2", "t00", "t01", "t01").granted
+    assert not tm.reserve("mailbot1", "t10", "t00", "mailroom").granted       # mailbot2 is on t00
+    tm.reserve("mailbot2", "t01", "", "t01")
+    assert tm.reserve("mailbot1", "t10", "t00", "mailroom").granted
+    assert tm.reserve("mailbot1", "t00", "mailroom", "mailroom").granted
+    tm.reserve("mailbot1", "mailroom", "", "mailroom")
+    assert tm.counts.step_backs == 1 and tm.counts.give_ways == 1
+    assert (tm.counts.strays, tm.counts.unasked, tm.counts.to_and_fro) == (0, 0, 0)
