@@ -181,7 +181,7 @@ class TrafficManager:
         elif keep and robot not in self.grant:
             self._free(robot, keep)
         if sb is not None and self.grant.get(robot) == (sb.back, sb.at):
-            del self._stepped_back[robot]      # the parked robot is out of its way out: back in
+            self._stepped_back.pop(robot, None)    # the parked robot is out of its way out: back in
         return answer
 
     def _reserve(self, robot: str, at: str, next: str, destination: str) -> Answer:
