@@ -67,6 +67,41 @@ def test_two_navigators_wait_are_granted_and_a_deadlock_is_broken(rospy_node, no
     sub.unregister()
 
 
+def test_a_navigator_steps_back_for_a_robot_parked_in_the_dead_end_it_goes_to_and_goes_in_once_it_is_out(
+        rospy_node, nodes, wait):
+    # mailbot2 parked on post4 (a dead end: its only way out is post3); mailbot1 comes to post3 for
+    # post4: it steps back to post5 (an event says who for whom), waits there until mailbot2 is out
+    ns = "/t" + uuid.uuid4().hex[:8]
+    tm = nodes.run("rosrun", "mailbot_service", "traffic_manager", f"__ns:={ns}", name="traffic_manager")
+    events = []
+    sub = rospy_node.Subscriber(f"{ns}/traffic_manager/events", String, lambda m: events.append(m.data),
+                                queue_size=100)
+    r1 = Robot(rospy_node, nodes, ns, "mailbot1", "post4", wait)
+    r2 = Robot(rospy_node, nodes, ns, "mailbot2", "post4", wait)
+    r2.at("post4", "post3", "arrived")                    # parked on post4
+    r1.at("post1", "unknown", "forward")
+    r1.at("post2", "post1", "left")
+    r1.at("post3", "post2", "left")                       # back to post5, not on to post4
+    assert wait(lambda: any(e.startswith("step_back mailbot1: mailbot1 steps back post3 -> post5 for mailbot2")
+                            for e in events), 10), events
+    assert wait(lambda: any(e.startswith("give_way mailbot2: ") and "move to post2" in e for e in events), 10), events
+    r1.at("post5", "post3", "wait")                       # post3 is held for mailbot2's way out
+    r2.destination = "post2"                              # as the dispatcher's goTo(post2) would
+    r2.dest.publish(String("post2"))
+    r2.at("post4", "post3", "behind")
+    r1.at("post5", "post3", "wait")                       # mailbot2 is on its way through post3
+    r2.at("post3", "post4", "left")
+    r2.at("post2", "post3", "arrived")
+    r1.at("post5", "post3", "behind")                     # mailbot2 is out: in it goes
+    r1.at("post3", "post5", "forward")
+    r1.at("post4", "post3", "arrived")
+    assert sum(e.startswith("step_back") for e in events) == 1
+    assert tm.poll() is None and r1.proc.poll() is None and r2.proc.poll() is None
+    for r in (r1, r2):
+        r.close()
+    sub.unregister()
+
+
 def test_a_bad_reservation_is_refused_with_the_reason_and_the_manager_goes_on(rospy_node, nodes, wait):
     from mailbot_perception.srv import Reserve
     ns = "/t" + uuid.uuid4().hex[:8]
