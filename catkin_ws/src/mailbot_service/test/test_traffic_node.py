@@ -22,12 +22,13 @@ class Robot:
 
     def at(self, current, previous, expect):
         """Report the robot at `current` (as sensor_node does, again and again while it stands there)
-        until the navigator answers `expect`; the answers seen meanwhile."""
+        until the navigator answers `expect`; the answers seen meanwhile. Only an answer to these post
+        points counts (the one before may be the same: a robot waiting twice, turning left twice)."""
         start = len(self.answers)
 
         def answered():
             self.post.publish(String(f"postPoint({current},{previous})"))
-            return self.answers[-1:] == [f"direction({self.destination},{expect})"]
+            return len(self.answers) > start and self.answers[-1:] == [f"direction({self.destination},{expect})"]
         assert self.wait(answered, 20, period=0.2), (self.name, current, expect, self.answers[start:][-5:])
         return self.answers[start:]
 
