@@ -12,6 +12,7 @@
   <arg name="batteries" default="[]" doc="robot k's initial charge ratio (default: battery)"/>
   <arg name="battery" default="0.9"/>
   <arg name="rate_factor" default="1.0" doc="sim seconds per wall second"/>
+  <arg name="paused" default="false" doc="true: sim time stands at 0 until rosservice call /mailbot_sim/unpause"/>
   <arg name="seed" default="0"/>
   <arg name="floor_texture" default="true"/>
   <arg name="perception" default="latched"/>
@@ -41,6 +42,7 @@
     <rosparam param="batteries" subst_value="true">$(arg batteries)</rosparam>
     <param name="battery" value="$(arg battery)"/>
     <param name="rate_factor" value="$(arg rate_factor)"/>
+    <param name="paused" value="$(arg paused)"/>
     <param name="charge_factor" value="$(arg charge_factor)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="floor_texture" value="$(arg floor_texture)"/>

@@ -7,6 +7,7 @@
   <arg name="start" default="" doc="post the robot starts on (default: the map's first post)"/>
   <arg name="battery" default="0.8" doc="initial charge ratio"/>
   <arg name="rate_factor" default="1.0" doc="sim seconds per wall second"/>
+  <arg name="paused" default="false" doc="true: sim time stands at 0 until rosservice call /mailbot_sim/unpause"/>
   <arg name="drain_factor" default="1.0" doc="scales the battery's draw (a quicker battery story)"/>
   <arg name="charge_factor" default="1.0" doc="scales the charging current"/>
   <arg name="line_flicker" default="0.0" doc="probability a line diode reads wrong, per sample"/>
@@ -46,6 +47,7 @@
     <param if="$(eval arg('start') != '')" name="start" value="$(arg start)"/>
     <param name="battery" value="$(arg battery)"/>
     <param name="rate_factor" value="$(arg rate_factor)"/>
+    <param name="paused" value="$(arg paused)"/>
     <param name="drain_factor" value="$(arg drain_factor)"/>
     <param name="charge_factor" value="$(arg charge_factor)"/>
     <param name="line_flicker" value="$(arg line_flicker)"/>

@@ -13,6 +13,7 @@
   <depend>sensor_msgs</depend>
   <depend>rosgraph_msgs</depend>
   <depend>nav_msgs</depend>
+  <exec_depend>std_srvs</exec_depend>  <!-- ~pause, ~unpause -->
   <exec_depend>tf2_ros</exec_depend>
   <exec_depend>mailbot_perception</exec_depend>
   <exec_depend>create_driver</exec_depend>

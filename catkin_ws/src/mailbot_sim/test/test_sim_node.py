@@ -110,6 +110,36 @@ def test_publishes_clock_line_frames_and_tf(sim, rospy_node, wait, tf_buffer):
             t.close()
 
 
+def test_paused_sim_says_time_zero_until_unpaused_then_runs_and_pauses_again(sim, rospy_node, wait):
+    from rosgraph_msgs.msg import Clock
+    from std_msgs.msg import UInt8MultiArray
+    from std_srvs.srv import Empty
+    ns, start = sim
+    clock = Topic(rospy_node, "/clock", Clock)
+    line = Topic(rospy_node, f"{ns}/line_sensor/raw", UInt8MultiArray)
+    try:
+        start(start="post2", rate_factor=2.0, paused="true")
+        # nodes under /use_sim_time hear a clock, and it says 0: no sensor reading, no battery drawn
+        assert wait(lambda: len(clock.msgs) >= 5, 10)
+        assert {m.clock.to_sec() for m in list(clock.msgs)} == {0.0}
+        assert not line.msgs
+        rospy_node.wait_for_service(f"{ns}/mailbot_sim/unpause", 5)
+        rospy_node.ServiceProxy(f"{ns}/mailbot_sim/unpause", Empty)()
+        assert wait(lambda: clock.last.clock.to_sec() > 0.5 and line.msgs, 10)
+        # the first step after the pause is one tick, not a burst that catches up on the wall time
+        stamps = [m.clock.to_sec() for m in list(clock.msgs)]
+        first = next(t for t in stamps if t > 0)
+        assert first == pytest.approx(0.01, abs=1e-9)
+        rospy_node.ServiceProxy(f"{ns}/mailbot_sim/pause", Empty)()
+        n = len(clock.msgs)
+        assert wait(lambda: len(clock.msgs) >= n + 6, 10)
+        held = [m.clock.to_sec() for m in list(clock.msgs)[-4:]]
+        assert len(set(held)) == 1 and held[0] > 0.5, held
+    finally:
+        for t in (clock, line):
+            t.close()
+
+
 def test_open_loop_oi_commands_on_the_pty_move_the_true_pose(sim, rospy_node, wait, tf_buffer):
     from create_driver import oi
     from sensor_msgs.msg import Image
@@ -152,10 +182,11 @@ def test_create_driver_drives_and_docks_the_simulated_robot(sim, nodes, rospy_no
     try:
         # post5 is the dock; the robot starts on it facing post3 (south), battery at 50 %
         # the driver keeps its odom -> base_footprint; the sim closes the chain with map -> odom
-        start(start="post5", rate_factor=4.0, battery=0.5, charge_factor=200.0, tf_via_odom="true")
+        sim_proc = start(start="post5", rate_factor=4.0, battery=0.5, charge_factor=200.0, tf_via_odom="true")
         dev = rospy_node.get_param(f"{ns}/create_driver/dev")
         driver = nodes.rosrun("create_driver", "create_driver", f"__ns:={ns}", dev=dev)
-        assert wait(lambda: ratio.msgs, 15), driver.log_path.read_text()
+        # a CI run once saw no reading in 15 s, and the driver's log alone did not say why
+        assert wait(lambda: ratio.msgs, 15), (driver.log_path.read_text(), sim_proc.log_path.read_text()[-3000:])
         assert ratio.last.data == pytest.approx(0.5, abs=0.01)
         cmd = rospy_node.Publisher(f"{ns}/cmd_vel", Twist, queue_size=1)
         dock = rospy_node.Publisher(f"{ns}/dock", Empty, queue_size=1, latch=True)

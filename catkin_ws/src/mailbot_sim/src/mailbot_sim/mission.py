@@ -44,6 +44,15 @@ RECORDED_TOPICS = ("/perceptions", "/actions", "/action_requests", "/action_stat
                    "/battery/charge_ratio", "/line_sensor/raw", "/camera/image_raw", "/postPoint",
                    "/setDestination", "/cmd_vel", "/odom", "/tf", "/tf_static", "/clock")
 
+# The graph is up when each node has made a subscription it makes in every mode (topic, node), once
+# its core is built: until then the simulator stands paused, as lockstep's clock does not run while
+# its cores are built. Its sim time would otherwise drain the battery while, on a loaded machine,
+# the nodes import for seconds: Figure 6's battery then went low before the mail was collected.
+GRAPH_SUBSCRIPTIONS = (("/inbox", "/reasoner"), ("/perceptions", "/reasoner"),
+                       ("/perceptions", "/action_translator"), ("/camera/image_raw", "/sensor_node"),
+                       ("/line_sensor/raw", "/sensor_node"), ("/postPoint", "/navigator"),
+                       ("/battery/charge_ratio", "/battery_translator"), ("/cmd_vel", "/create_driver"))
+
 
 @dataclass(frozen=True)
 class MissionSpec:
@@ -64,6 +73,7 @@ class MissionSpec:
     sim_timeout: float = 600.0      # simulated seconds for the whole run
     wall_timeout: float = 400.0     # wall seconds, whatever the sim does
     gap_s: float = 2.0              # simulated seconds between one mission's end and the next request
+    request_at: float = 1.0         # sim s when the first mission is sent, as lockstep's (sensors have spoken)
     record_dir: Optional[Path] = None
     rviz: bool = False
     verbosity: str = STEP           # which progress lines are printed (milestone, step, detail)
@@ -74,7 +84,8 @@ class MissionSpec:
                 "rate_factor": self.rate_factor, "drain_factor": self.drain_factor,
                 "charge_factor": self.charge_factor, "line_flicker": self.line_flicker,
                 "qr_miss": self.qr_miss, "seed": self.seed, "hazards": self.hazards,
-                "rviz": str(self.rviz).lower(), "action_feedback": str(self.action_feedback).lower()}
+                "rviz": str(self.rviz).lower(), "action_feedback": str(self.action_feedback).lower(),
+                "paused": "true"}
         return [f"{k}:={v}" for k, v in args.items()]
 
 
@@ -230,11 +241,13 @@ def run(spec: MissionSpec, emit: Callable[[str], None] = print, master_uri: Opti
                                         env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
                                         start_new_session=True)
         if not wait_for(lambda: listener.clock_seen and listener.inbox.get_num_connections() > 0
-                     or launch.poll() is not None, 60.0):
-            raise RuntimeError(f"the simulator or the reasoner did not come up within 60 s; see {launch_log}")
+                     and not missing_subscriptions(uri) or launch.poll() is not None, 60.0):
+            raise RuntimeError(f"the graph did not come up within 60 s (still missing: "
+                               f"{', '.join(missing_subscriptions(uri)) or 'the clock'}); see {launch_log}")
         if launch.poll() is not None:
             raise RuntimeError(f"roslaunch exited with {launch.returncode} while starting; see {launch_log}")
         time.sleep(1.0)  # the recorder and the remaining subscribers connect
+        unpause()
         graph = descendants(launch.pid)
         say(f"simulator up: map {spec.map.name}, robot at {spec.start}, battery {spec.battery:.0%}, "
             f"x{spec.rate_factor:g} real time")
@@ -325,12 +338,30 @@ def _recorded_outbox(uri: str) -> int:
     return total if names else -1
 
 
+def missing_subscriptions(uri: str) -> List[str]:
+    """The GRAPH_SUBSCRIPTIONS the master does not list yet, as `node topic`."""
+    import xmlrpc.client
+    try:
+        _, _, (_, subscribed, _) = xmlrpc.client.ServerProxy(uri).getSystemState("/mailbot_mission")
+    except (OSError, xmlrpc.client.Error):
+        return ["the master"]
+    subscribers = {topic: set(nodes) for topic, nodes in subscribed}
+    return [f"{node} {topic}" for topic, node in GRAPH_SUBSCRIPTIONS if node not in subscribers.get(topic, ())]
+
+
+def unpause(service: str = "/mailbot_sim/unpause") -> None:
+    """Let the simulator's time run (sim.launch paused:=true)."""
+    import rospy
+    from std_srvs.srv import Empty
+    rospy.wait_for_service(service, timeout=10.0)
+    rospy.ServiceProxy(service, Empty)()
+
+
 def _run_missions(spec: MissionSpec, listener: _Listener, launch: subprocess.Popen, wall0: float) -> str:
     next_id = 1
     for i, (sender, receiver) in enumerate(spec.missions):
-        if i:
-            ready = listener.now + spec.gap_s
-            wait_for(lambda: listener.now >= ready or launch.poll() is not None, 60.0)
+        ready = listener.now + spec.gap_s if i else spec.request_at
+        wait_for(lambda: listener.now >= ready or launch.poll() is not None, 60.0)
         listener.send_mission(sender, receiver, next_id)
         next_id += 2
         done = wait_for(lambda: listener.watch is None or launch.poll() is not None

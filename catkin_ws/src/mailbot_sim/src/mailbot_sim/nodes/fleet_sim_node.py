@@ -12,7 +12,7 @@ Each robot has its own virtual Create 2 on its own pty, line sensor, camera, bat
     ~battery (float, 0.8): the charge ratio of robots without one.
     The other parameters are the single robot's (sim_node), for every robot: ~map, ~rate_factor,
     ~line_flicker, ~qr_miss, ~seed (robot k's noise from it), ~floor_texture, ~line_hz, ~camera_hz,
-    ~tf_hz, ~clock_step, ~max_tick_hz, ~drain_factor, ~charge_factor, ~capacity_mah, ~dock_radius,
+    ~tf_hz, ~clock_step, ~max_tick_hz, ~paused (and the ~unpause, ~pause services), ~drain_factor, ~charge_factor, ~capacity_mah, ~dock_radius,
     ~dock_time, ~hazards.
 
 :Subscribes:
@@ -140,7 +140,11 @@ class FleetSimNode:
         rospy.loginfo(f"mailbot_sim: map {self.map.path}, {len(entries)} robots, x{self.rate_factor:g}")
 
     def run(self) -> None:
-        self.ticks.run(self.tick)
+        self.ticks.run(self.tick, self.say_time)
+
+    def say_time(self) -> None:
+        self.clock_msg.clock = rospy.Time.from_sec(self.fleet.time)
+        self.clock_pub.publish(self.clock_msg)
 
     def tick(self) -> None:
         samples, contacts = self.fleet.step(self.ticks.tick_sim)

@@ -12,6 +12,8 @@ Every other node runs with `/use_sim_time` true.
     ~battery (float, 0.8): initial charge ratio.
     ~docked (bool, false): start on the charging contacts.
     ~rate_factor (float, 1.0): sim seconds per wall second.
+    ~paused (bool, false): sim time stands at 0 (/clock says so every 0.1 s wall) until ~unpause is
+        called: a run whose nodes take seconds to start loses no sim time (no battery) to them.
     ~line_flicker (float, 0.0): probability that a line-sensor diode reads the wrong way, per sample.
     ~qr_miss (float, 0.0): probability that a frame with a code in view comes out unreadable.
     ~seed (int, 0): random seed of the noise and the floor texture.
@@ -32,6 +34,9 @@ Every other node runs with `/use_sim_time` true.
     ~tf_via_odom (bool, false): false: publish map -> base_footprint (run create_driver with
         `publish_tf: false`, a frame has one parent); true: keep create_driver's odom -> base_footprint
         and publish map -> odom so that the chain gives the true pose (odom drift shows as map -> odom).
+
+:Services:
+    ~unpause, ~pause (std_srvs/Empty): let sim time run, stop it (Gazebo's unpause_physics, pause_physics).
 
 :Subscribes:
     odom (nav_msgs/Odometry): create_driver's odometry, only with ~tf_via_odom.
@@ -146,7 +151,11 @@ class SimNode:
                       f"Create 2 on {self.robot.port} (param {rospy.resolve_name(dev_param)})")
 
     def run(self) -> None:
-        self.ticks.run(self.tick)
+        self.ticks.run(self.tick, self.say_time)
+
+    def say_time(self) -> None:
+        self.clock_msg.clock = rospy.Time.from_sec(self.sim.time)
+        self.clock_pub.publish(self.clock_msg)
 
     def _on_fault(self, msg: String) -> None:
         try:

@@ -38,19 +38,41 @@ def battery_model() -> BatteryModel:
 
 class PacedTicks:
     """Ticks of `tick_sim` sim seconds, one every `tick_wall` wall seconds (~clock_step, capped by
-    ~max_tick_hz), until the node stops."""
+    ~max_tick_hz), until the node stops.
+
+    With ~paused true, sim time stands still from the start until `~unpause` (std_srvs/Empty, as
+    Gazebo's paused:=true and /gazebo/unpause_physics) is called; `~pause` stops it again. A run that
+    must not lose sim time to its nodes' start-up (a battery draining while they import) starts
+    paused and unpauses once the graph is up. Meanwhile `idle` is called every IDLE_PERIOD wall
+    seconds, to say the time that stands (nodes under /use_sim_time wait for a first /clock)."""
+
+    IDLE_PERIOD = 0.1
 
     def __init__(self, rate_factor: float) -> None:
+        from std_srvs.srv import Empty, EmptyResponse
         clock_step = float(rospy.get_param("~clock_step", 0.01))
         max_tick_hz = float(rospy.get_param("~max_tick_hz", 500.0))
         self.tick_wall = max(clock_step / rate_factor, 1.0 / max_tick_hz)
         self.tick_sim = self.tick_wall * rate_factor
+        self.paused = bool(rospy.get_param("~paused", False))
+        self._services = [rospy.Service("~unpause", Empty, lambda _: self._set_paused(False) or EmptyResponse()),
+                          rospy.Service("~pause", Empty, lambda _: self._set_paused(True) or EmptyResponse())]
 
-    def run(self, tick: Callable[[], None]) -> None:
+    def _set_paused(self, paused: bool) -> None:
+        if paused != self.paused:
+            rospy.loginfo(f"mailbot_sim: {'paused' if paused else 'running'}")
+        self.paused = paused
+
+    def run(self, tick: Callable[[], None], idle: Callable[[], None]) -> None:
         next_wall = time.monotonic()
 
         def paced() -> None:
             nonlocal next_wall
+            if self.paused:
+                idle()
+                time.sleep(self.IDLE_PERIOD)
+                next_wall = time.monotonic()   # no burst of ticks to catch up on the pause
+                return
             tick()
             next_wall += self.tick_wall
             delay = next_wall - time.monotonic()
