@@ -175,6 +175,25 @@ def test_frame_round_trip(pv):
     assert decoded.values == values
 
 
+@given(st.lists(st.sampled_from(sorted(oi.PACKETS) + sorted(oi.GROUPS)), min_size=1, max_size=6, unique=True),
+       st.data())
+def test_the_one_struct_frame_has_the_bytes_of_the_packet_by_packet_encoding(ids, data):
+    singles = [m for pid in ids for m in oi.members(pid)]
+    if len(set(singles)) != len(singles) or oi.payload_length(ids) > 255:
+        return   # a packet twice (in two groups) or more than a frame holds: not a stream request
+    values = {m: data.draw(st.integers(oi.PACKETS[m].minimum, oi.PACKETS[m].maximum)) for m in singles}
+    by_packet = b"".join(bytes([pid]) + oi.encode_packet_data(pid, values) for pid in ids)
+    frame = oi.encode_stream_frame(ids, values)
+    assert frame[2:-1] == by_packet
+    [decoded] = oi.decode_stream(frame, expected_ids=ids)
+    assert decoded.values == values
+
+
+def test_a_value_out_of_range_in_a_stream_frame_is_refused_naming_its_packet():
+    with pytest.raises(oi.OIError, match=r"packet 21 \(charging_state\) value 300 outside 0..255"):
+        oi.encode_stream_frame([7, 21], {7: 0, 21: 300})
+
+
 @given(st.sampled_from(sorted(oi.PACKETS)), st.data())
 def test_value_round_trip(pid, data):
     value = data.draw(st.integers(oi.PACKETS[pid].minimum, oi.PACKETS[pid].maximum))

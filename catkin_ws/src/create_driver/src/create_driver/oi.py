@@ -7,6 +7,7 @@ definition of the wire format.
 from __future__ import annotations
 
 import enum
+import functools
 import struct
 from dataclasses import dataclass, field
 from typing import Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
@@ -379,9 +380,66 @@ def checksum(body: bytes) -> int:
     return (-sum(body)) & 0xFF
 
 
+@dataclass(frozen=True)
+class StreamLayout:
+    """A stream payload's bytes for one list of packet ids as one struct: the ids and every value.
+
+    The driver and the virtual Create exchange a frame every 15 ms (in lockstep trials, thousands a
+    mission); one struct call a frame instead of a call per packet is most of the OI's cost."""
+    packet_ids: Tuple[int, ...]
+    single_ids: Tuple[int, ...]       # the values' packets, groups split, in payload order
+    codec: struct.Struct
+    id_slots: Tuple[int, ...]         # where in the struct's fields each packet id byte sits
+    value_slots: Tuple[int, ...]      # and each value, in single_ids' order
+
+    @property
+    def size(self) -> int:
+        return self.codec.size
+
+    def pack(self, values: Mapping[int, int]) -> bytes:
+        row = [0] * (len(self.id_slots) + len(self.value_slots))
+        for slot, pid in zip(self.id_slots, self.packet_ids):
+            row[slot] = pid
+        for slot, m in zip(self.value_slots, self.single_ids):
+            row[slot] = values.get(m, 0)
+        return self.codec.pack(*row)
+
+    def unpack(self, payload: bytes) -> Optional[Dict[int, int]]:
+        """The values, or None when the payload is not this layout's (its size or its id bytes)."""
+        if len(payload) != self.codec.size:
+            return None
+        row = self.codec.unpack(payload)
+        if any(row[slot] != pid for slot, pid in zip(self.id_slots, self.packet_ids)):
+            return None
+        return {m: row[slot] for slot, m in zip(self.value_slots, self.single_ids)}
+
+
+@functools.lru_cache(maxsize=64)
+def stream_layout(packet_ids: Tuple[int, ...]) -> StreamLayout:
+    fmt, singles, id_slots, value_slots = [">"], [], [], []
+    for pid in packet_ids:
+        id_slots.append(len(fmt) - 1)
+        fmt.append("B")
+        for m in members(pid):
+            spec = PACKETS[m]
+            value_slots.append(len(fmt) - 1)
+            fmt.append({(1, False): "B", (1, True): "b", (2, False): "H", (2, True): "h"}[spec.size, spec.signed])
+            singles.append(m)
+    return StreamLayout(tuple(packet_ids), tuple(singles), struct.Struct("".join(fmt)),
+                        tuple(id_slots), tuple(value_slots))
+
+
+def _stream_payload(packet_ids: Sequence[int], values: Mapping[int, int]) -> bytes:
+    try:
+        return stream_layout(tuple(packet_ids)).pack(values)
+    except struct.error:
+        # a value out of its packet's range (or not an integer): the packet by packet path says which
+        return b"".join(bytes([pid]) + encode_packet_data(pid, values) for pid in packet_ids)
+
+
 def encode_stream_frame(packet_ids: Sequence[int], values: Mapping[int, int]) -> bytes:
     """[19][n][id1][data1...][id2][data2...]...[checksum], n = bytes between n and checksum."""
-    payload = b"".join(bytes([pid]) + encode_packet_data(pid, values) for pid in packet_ids)
+    payload = _stream_payload(packet_ids, values)
     if len(payload) > 255:
         raise OIError(f"stream payload of {len(payload)} bytes does not fit in one frame")
     body = bytes([STREAM_HEADER, len(payload)]) + payload
@@ -491,26 +549,22 @@ class StreamDecoder:
         return frames
 
     def _parse(self, payload: bytes) -> Optional[StreamFrame]:
-        values: Dict[int, int] = {}
+        if self.expected_ids is not None:
+            values = stream_layout(self.expected_ids).unpack(payload)
+            return None if values is None else StreamFrame(values)
+        found: Dict[int, int] = {}
         offset = 0
-        index = 0
         while offset < len(payload):
             pid = payload[offset]
-            if self.expected_ids is not None:
-                if index >= len(self.expected_ids) or pid != self.expected_ids[index]:
-                    return None
-            elif pid not in PACKETS and pid not in GROUPS:
+            if pid not in PACKETS and pid not in GROUPS:
                 return None
             size = packet_size(pid)
             data = payload[offset + 1:offset + 1 + size]
             if len(data) != size:
                 return None
-            values.update(decode_packet_data(pid, data))
+            found.update(decode_packet_data(pid, data))
             offset += 1 + size
-            index += 1
-        if self.expected_ids is not None and index != len(self.expected_ids):
-            return None
-        return StreamFrame(values)
+        return StreamFrame(found)
 
 
 def decode_stream(data: bytes, expected_ids: Optional[Sequence[int]] = None) -> List[StreamFrame]:
