@@ -207,6 +207,8 @@ tapeEnd(0).
 +!followPath
 	:	postPoint(A,B)
 	<-	.broadcast(tell, followPath(atPostPoint,A,B));
+		-+tapeEnd(0);   // added: a new edge's creeps; the count left from a line lost just before the
+		                // post's code came into view cut them short when the code was missed for a frame
 		drive(stop).
 
 @followPath_center[priority(106)]

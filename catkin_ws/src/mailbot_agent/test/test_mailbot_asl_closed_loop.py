@@ -11,6 +11,7 @@ from mailbot_perception.maps import load_map
 REPO = Path(__file__).resolve().parents[4]
 ASL = REPO / "asl" / "mailbot.asl"
 MAP = REPO / "maps" / "analogue.yaml"
+PRIORITIES = REPO / "asl" / "mailbot_priorities.asl"
 
 MISSION = ["<m1,user,tell,BROADCAST,dockStation(post5)>",
            "<m2,user,achieve,BROADCAST,collectAndDeliverMail(post1,post4)>"]
@@ -19,11 +20,11 @@ MISSION = ["<m1,user,tell,BROADCAST,dockStation(post5)>",
 class Mission:
     """The agent behind the SAVI core, the world driven by its actions, and what happened."""
 
-    def __init__(self, battery: float, messages=MISSION, start: str = "post1") -> None:
+    def __init__(self, battery: float, messages=MISSION, start: str = "post1", asl: Path = ASL) -> None:
         self.world = ToyWorld(load_map(MAP), start, battery=battery)
         self.actions, self.outbox = [], []
         self.events = []          # (cycle, what, where the robot was)
-        self.agent = build_agent(ASL, "0", ["user"], self._act, self.outbox.append)
+        self.agent = build_agent(asl, "0", ["user"], self._act, self.outbox.append)
         self.loop = SaviLoop(self.agent, PerceptionQueue())
         for m in messages:
             self.agent.arch.inbox.put(m)
@@ -118,3 +119,27 @@ def test_a_line_lost_for_good_ends_in_a_failure_report_not_a_search_without_end(
     after = [a for _ in range(50) for a in m.step(["line(lost)"])]
     assert after == [], after                   # nothing more: the mission was dropped, not wandered on
     assert "mailUpdate(failed,lineLost)" == m.milestones()[-1]
+
+
+@pytest.mark.parametrize("asl", [ASL, PRIORITIES], ids=["mailbot", "priorities"])
+def test_a_post_point_between_two_lost_lines_gives_the_next_edge_its_three_creeps(asl):
+    # make demo's one spiral: the line lost near post5 (two creeps), its code seen, then missed for a
+    # frame with the line still lost: the creeps left over ran out and a search began on the post
+    m = Mission(battery=1.0, asl=asl)
+    m.step(["line(center)", "postPoint(post1,unknown)", "direction(post1,arrived)"])   # the mail collected
+
+    def until(percepts, what):
+        for _ in range(200):
+            m.step(percepts)
+            if what in m.contents()[-1]:
+                return
+        pytest.fail(f"no {what} in 200 cycles of {percepts}: {m.contents()[-5:]}")
+
+    until(["line(center)"], "followPath(center)")
+    until(["line(lost)"], "followPath(creep,1)")
+    until(["line(lost)", "postPoint(post2,post1)"], "followPath(atPostPoint,post2,post1)")
+    seen = len(m.contents())
+    for _ in range(60):
+        m.step(["line(lost)"])
+    follows = [c for c in m.contents()[seen:] if c.startswith("followPath(")]
+    assert follows[:4] == ["followPath(creep,0)", "followPath(creep,1)", "followPath(creep,2)", "followPath(lost)"]
