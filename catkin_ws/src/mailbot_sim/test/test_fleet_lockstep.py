@@ -108,7 +108,7 @@ def facing():
             for traffic in (False, True)}
 
 
-def test_the_same_seeded_fleet_trial_run_again_is_the_same_run_and_another_seed_is_not(facing):
+def test_the_same_seeded_fleet_trial_run_again_is_the_same_run_and_another_is_not(facing):
     # the robots wait for the traffic manager with .wait(1000): timed on the wall clock, the same
     # seed gave another trace (and another count of waits) each run
     spec = FleetSpec(robots=ROBOTS, jobs=FACING, seed=3, traffic=True, sim_timeout=500.0)
@@ -116,7 +116,9 @@ def test_the_same_seeded_fleet_trial_run_again_is_the_same_run_and_another_seed_
     first = facing[True]
     assert first.trace_digest and again.trace_digest == first.trace_digest, (first.line(), again.line())
     assert again.traffic == first.traffic and again.sim_time == first.sim_time
-    other = run_fleet(dataclasses.replace(spec, seed=4))
+    # another run: one of the requests a second later (not another seed: on clean tapes the seed
+    # draws only the floor's texture, which in this run changes nothing the robots see)
+    other = run_fleet(dataclasses.replace(spec, jobs=(FACING[0], dataclasses.replace(FACING[1], at=3.0))))
     assert other.trace_digest != first.trace_digest
 
 
