@@ -45,7 +45,7 @@ from __future__ import annotations
 import math
 from collections import Counter
 from dataclasses import dataclass
-from typing import Callable, List, Optional, Tuple, Union
+from typing import Callable, Dict, List, Optional, Tuple, Union
 
 from jasonpy.wire import Struct, WireError, atom_arg, parse_line, parse_literal
 
@@ -338,12 +338,14 @@ class Translator:
         """Forward while the line is lost: curving back toward the side it went out on, if it was
         off-centre there (for recover_min_off) within recover_time (None: nothing known, straight on). Not with a post's
         code in view: the tape ends or turns at the post (a corner), whose centre is straight on."""
-        s = self.speeds
-        if self.line != "lost" or self.on_post or self._lost_side is None or now - self._lost_at > s.recover_time:
+        if self.line != "lost" or self.on_post or self._lost_side is None \
+                or now - self._lost_at > self.speeds.recover_time:
             return None
-        return Velocity(s.recover_linear, s.recover_angular if self._lost_side == "left" else -s.recover_angular)
+        left, right = self._recoveries()
+        return left if self._lost_side == "left" else right
 
     def _recoveries(self) -> Tuple[Velocity, Velocity]:
+        """The two curves _recover drives: back toward a line lost on the left, on the right."""
         s = self.speeds
         return Velocity(s.recover_linear, s.recover_angular), Velocity(s.recover_linear, -s.recover_angular)
 
@@ -677,15 +679,15 @@ class Translator:
 
     # -- endings ------------------------------------------------------------------------------
     def _end_realign(self, why: str) -> None:
-        ignored = ", ".join(f"{a} x{n}" for a, n in sorted(self._realign.ignored.items())) or "nothing"
-        self.log("info", f"turn back to the tape's heading ended: {why}; ignored meanwhile: {ignored}")
+        self.log("info", f"turn back to the tape's heading ended: {why}; ignored meanwhile: "
+                         f"{_counted(self._realign.ignored)}")
         self._realign = None
 
     def _end_turn(self, now: float, why: str, level: str = "info", ok: bool = True) -> List[Command]:
         turn = self._turn
         self._turn = None
-        ignored = ", ".join(f"{a} x{n}" for a, n in sorted(turn.ignored.items())) or "nothing"
-        self.log(level, f"{turn.action} ended after {now - turn.started:.2f} s: {why}; ignored meanwhile: {ignored}")
+        self.log(level, f"{turn.action} ended after {now - turn.started:.2f} s: {why}; ignored meanwhile: "
+                        f"{_counted(turn.ignored)}")
         self._answer(turn.request, ok, "" if ok else f"{turn.action} {why}", timed_out=not ok)
         return [STOP]
 
@@ -699,3 +701,8 @@ class Translator:
         self._answer(self._request, False, why)
         self.log("error", f"{why}; stopping the robot")
         return [STOP]
+
+
+def _counted(ignored: Dict[str, int]) -> str:
+    """`drive(forward) x3, turn(left) x1`, or `nothing`: what a turn or turn back left undone."""
+    return ", ".join(f"{a} x{n}" for a, n in sorted(ignored.items())) or "nothing"

@@ -88,6 +88,7 @@ class Answer:
     next: str = ""
     route: Tuple[str, ...] = ()
     reason: str = ""
+    step_back: bool = False     # granted as a step back, off a parked robot's only way out
 
     @property
     def rerouted(self) -> bool:
@@ -543,7 +544,8 @@ class TrafficManager:
             self.counts.give_ways += 1
             return Answer(True, back, (p.at, back),
                           f"{robot} steps back {p.at} -> {back} for {parked}, parked on {p.next} with no way out "
-                          f"but {p.at}: {parked} to come out by {' -> '.join(exit_)}, then {robot} goes on")
+                          f"but {p.at}: {parked} to come out by {' -> '.join(exit_)}, then {robot} goes on",
+                          step_back=True)
         return None
 
     def _lapse(self, robot: str) -> None:

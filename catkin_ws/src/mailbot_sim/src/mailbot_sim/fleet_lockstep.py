@@ -36,7 +36,7 @@ from mailbot_service.store import RequestStore
 from mailbot_service.traffic import Counts, TrafficError, TrafficManager
 
 from .fleet import Contact, Contacts, default_starts, robot_seed
-from .lockstep import Lockstep, TrialSpec, _Digest, default_program
+from .lockstep import Digest, Lockstep, TrialSpec, default_program
 
 _log = logging.getLogger("mailbot_sim.fleet_lockstep")
 
@@ -233,7 +233,7 @@ class FleetLockstep:
         self.members: Dict[str, Lockstep] = {}
         # the fleet's own part of the trace (each member hashes its actions and outbox): requests,
         # inbox texts, the traffic manager's answers and give-ways, collisions, all with sim time
-        self._digest = _Digest()
+        self._digest = Digest()
         for k, r in enumerate(spec.robots):
             member = Lockstep(TrialSpec(missions=(), dock=dock, map=spec.map, asl=spec.asl, start=r.start,
                                         battery=r.battery, seed=robot_seed(spec.seed, k), agent_name=r.name,
@@ -260,10 +260,10 @@ class FleetLockstep:
 
     def trace_digest(self) -> str:
         """The fleet's trace and every robot's, in fleet order, as one hash."""
-        whole = _Digest()
+        whole = Digest()
         whole.add(0.0, "fleet", self._digest.hexdigest())
         for name, member in self.members.items():
-            whole.add(0.0, name, member._digest.hexdigest())
+            whole.add(0.0, name, member.trace_digest())
         return whole.hexdigest()
 
     # ---------------------------------------------------------------- the robots' side

@@ -202,7 +202,7 @@ class Lockstep:
         self.cycles = 0
         self.frames = 0
         self._bus: Deque[Tuple[str, str]] = deque()     # (publisher, perceptions text), in publish order
-        self._digest = _Digest()
+        self._digest = Digest()
         self._cross: List[float] = []
         self._in_wall = False
         self.wall_collisions = 0
@@ -222,6 +222,10 @@ class Lockstep:
 
     def _leveled(self, node: str) -> Callable[[str, str], None]:
         return lambda level, msg: _log.debug("[%.2f] %s %s: %s", self.now, node, level, msg)
+
+    def trace_digest(self) -> str:
+        """The hash of this robot's actions, outbox and inbox so far, with their sim times."""
+        return self._digest.hexdigest()
 
     # ---------------------------------------------------------------- the run
 
@@ -441,7 +445,7 @@ class Lockstep:
             spiral_actions=s.spiral_actions, max_cross_track_m=max(cross),
             rms_cross_track_m=math.sqrt(sum(c * c for c in cross) / len(cross)),
             wall_collisions=self.wall_collisions, cycles=self.cycles, actions=s.actions, frames=self.frames,
-            charging_s=self.charging_s, trace_digest=self._digest.hexdigest())
+            charging_s=self.charging_s, trace_digest=self.trace_digest())
 
 
 def _offset(pose: Pose, left_m: float, deg: float) -> Pose:
@@ -449,7 +453,7 @@ def _offset(pose: Pose, left_m: float, deg: float) -> Pose:
     return Pose(x, y, wrap(pose.yaw + math.radians(deg)))
 
 
-class _Digest:
+class Digest:
     """A running hash of (sim time, topic, text): two runs with equal digests did the same things."""
 
     def __init__(self) -> None:
