@@ -20,8 +20,11 @@ destination(DOCK) :- charging & dockStation(DOCK).
 destination(RECEIVER) :- (not charging) & mailMission(_,RECEIVER) & haveMail.
 destination(SENDER) :- (not charging) & mailMission(SENDER,_) & (not haveMail).
 
-// Added: cycles the line has been lost since it was last centred (followPath's creep plan).
+// Added: cycles the line has been lost since it was last centred (followPath's creep and search plans).
 tapeEnd(0).
+
+// Added: a search that has not found the line after this many plans gives the mission up (mailbot.asl).
+lostLimit(150).
 
 // ---- Listing 2. Collect and deliver mail plans
 @collectAndDeliverMail_receivedMission[priority(302)]
@@ -187,7 +190,7 @@ tapeEnd(0).
 
 // ---- Listing 5. Path following plans
 // (the first two: nothing is followed while lifted or blocked)
-@followPath_lifted[priority(109)]
+@followPath_lifted[priority(110)]
 +!followPath
 	:	liftedUp
 	<-	.broadcast(tell, followPath(lifted));
@@ -195,7 +198,7 @@ tapeEnd(0).
 		.wait(500);
 		!followPath.
 
-@followPath_blocked[priority(108)]
+@followPath_blocked[priority(109)]
 +!followPath
 	:	obstacle(front)
 	<-	.broadcast(tell, followPath(blocked));
@@ -203,7 +206,7 @@ tapeEnd(0).
 		!waitForWay(0);
 		!followPath.
 
-@followPath_atPostPoint[priority(107)]
+@followPath_atPostPoint[priority(108)]
 +!followPath
 	:	postPoint(A,B)
 	<-	.broadcast(tell, followPath(atPostPoint,A,B));
@@ -211,7 +214,7 @@ tapeEnd(0).
 		                // post's code came into view cut them short when the code was missed for a frame
 		drive(stop).
 
-@followPath_center[priority(106)]
+@followPath_center[priority(107)]
 +!followPath
 	:	line(center) &
 		(not postPoint(_,_))
@@ -223,7 +226,7 @@ tapeEnd(0).
 // Added: the tape ends under the sensor bar (12 cm ahead of the wheels) some centimetres before the
 // code of the post there is all in view (a corner, a T, a dead end): a line lost after it was
 // centred is driven on for 3 more plans (about 12 cm) before the spiral search begins.
-@followPath_creep[priority(105)]
+@followPath_creep[priority(106)]
 +!followPath
 	:	line(lost) & tapeEnd(N) & (N < 3) & (not postPoint(_,_))
 	<-	.broadcast(tell, followPath(creep,N));
@@ -231,11 +234,22 @@ tapeEnd(0).
 		drive(forward);
 		!followPath.
 
+@followPath_lostForGood[priority(105)]
++!followPath
+	:	line(lost) & tapeEnd(N) & lostLimit(L) & (N >= L) & (not postPoint(_,_))
+	<-	-+tapeEnd(0);
+		.abolish(mailMission(_,_));
+		drive(stop);
+		.broadcast(tell, mailUpdate(failed,lineLost));
+		.drop_all_intentions;
+		.drop_intention.
+
 @followPath_lost[priority(104)]
 +!followPath
-	:	line(lost) &
+	:	line(lost) & tapeEnd(N) &
 		(not postPoint(_,_))
 	<-	.broadcast(tell, followPath(lost));
+		-+tapeEnd(N+1);
 		drive(spiral);
 		!followPath.
 

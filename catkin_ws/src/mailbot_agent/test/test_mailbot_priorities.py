@@ -5,6 +5,7 @@ its plans shuffled into 20 random orders (seeded: a failure is reproducible); ev
 the same. The control: mailbot.asl, which has no priorities, changes under the same shuffles.
 """
 import random
+import re
 from pathlib import Path
 from typing import List
 
@@ -69,3 +70,14 @@ def test_priorities_put_the_battery_ahead_of_the_mission():
                 return int(line.split()[1])
         raise AssertionError("no batteryLow(duringMission) broadcast")
     assert first_low(PRIORITIES) < first_low(MAILBOT)
+
+
+def test_the_priorities_program_is_mailbot_asl_with_labels_only():
+    # "The plans are mailbot.asl's, unchanged": a plan changed in one file only (the line lost for
+    # good, then the creep reset) made the two programs act differently on the same percepts
+    def unlabelled(path: Path):
+        program = parse_program(path.read_text(), str(path))
+        anonymous = lambda x: re.sub(r"\b_\d+\b", "_", str(x))   # noqa: E731  (numbered per parse)
+        return ([anonymous(b) for b in program.beliefs], [anonymous(g) for g in program.goals],
+                sorted(re.sub(r"^@\S+ ", "", anonymous(p)) for p in program.plans))   # without its label
+    assert unlabelled(PRIORITIES) == unlabelled(MAILBOT)
