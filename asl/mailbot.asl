@@ -195,9 +195,10 @@ lostLimit(150).
 +!followPath
 	:	postPoint(A,B)
 	<-	.broadcast(tell, followPath(atPostPoint,A,B));
-		-+tapeEnd(0);   // added: a new edge's creeps; the count left from a line lost just before the
-		                // post's code came into view cut them short when the code was missed for a frame
-		drive(stop).
+		drive(stop);
+		-+tapeEnd(0).   // added: a new edge's creeps; the count left from a line lost just before the
+		                // post's code came into view cut them short when the code was missed for a frame.
+		                // After the stop: a deed takes a cycle, and one before it stopped every post later
 
 +!followPath
 	:	line(center) &

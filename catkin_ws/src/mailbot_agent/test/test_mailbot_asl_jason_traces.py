@@ -15,7 +15,7 @@ JASON = Path(__file__).resolve().parent / "jason"
 PROGRAMS = ["mailbot", "mailbot_priorities"]
 
 # the atPostPoint plan's creep reset, as both programs write it (the control below removes it)
-RESET = "followPath(atPostPoint,A,B));\n\t\t-+tapeEnd(0);"
+RESET = "drive(stop);\n\t\t-+tapeEnd(0)."   # the atPostPoint plan's stop, then the reset
 
 
 def _jason(name: str, program: str) -> List[str]:
@@ -54,7 +54,7 @@ def test_without_the_reset_the_creeps_left_from_the_last_edge_cut_the_next_short
     text = (REPO / "asl" / f"{program}.asl").read_text()
     assert text.count(RESET) == 1
     old = tmp_path / f"{program}.asl"
-    old.write_text(text.replace(RESET, "followPath(atPostPoint,A,B));"))
+    old.write_text(text.replace(RESET, "drive(stop)."))
     trace = _python("creep_reset", old)
     assert trace != _jason("creep_reset", program)
     assert _follows_after_post_point(trace)[:2] == ["followPath(creep,2)", "followPath(lost)"]
