@@ -198,9 +198,21 @@ def test_rviz_draws_the_posts_dock_robot_and_route_where_the_map_has_them(
     # 1. The plain map: every post a blob of the post colour, laid out as on the map; the dock; the robot.
     view = tmp_path / "rviz_view.png"
 
+    def robot_at_its_pose(rgb):
+        # rviz may draw the Axes before base_footprint's tf has come (a loaded CI run shot them 1.8 m
+        # off, at the map's origin): the shot to check is one with the robot where tf puts it
+        found = blobs(colour_mask(rgb, markers.POST))
+        if len(found) != len(posts):
+            return False
+        at = ScreenFit(posts, found)
+        want = at(x + AXES_LENGTH / 2 * math.cos(ROBOT_YAW), y + AXES_LENGTH / 2 * math.sin(ROBOT_YAW))
+        red = blobs(colour_mask(rgb, AXIS_X_RGB, min_level=120), min_area=10)
+        return any(math.dist(r, want) < 0.05 * at.scale for r in red)
+
     def map_drawn(rgb):
         return (len(blobs(colour_mask(rgb, markers.POST))) >= len(posts)
-                and colour_mask(rgb, markers.DOCK).sum() > 0 and colour_mask(rgb, AXIS_X_RGB).sum() > 0)
+                and colour_mask(rgb, markers.DOCK).sum() > 0 and colour_mask(rgb, AXIS_X_RGB).sum() > 0
+                and robot_at_its_pose(rgb))
 
     rgb = poll_screen(xvfb, view, map_drawn, rviz, RENDER_DEADLINE)
     kept = keep(view)

@@ -334,10 +334,13 @@ def test_an_operator_sees_a_two_robot_fleet_move_on_the_map_with_battery_state_r
     for name in FLEET:
         cells = olga.locator(f'#robots tr[data-robot="{name}"] td').all_inner_texts()
         assert cells[0] == name and cells[1].endswith(" %") and cells[3] != "-", cells
-        # at its pose: the glyph is where the last robots event put it (map frame, data-x/y)
-        glyph = olga.locator(f'#map g.robot[data-robot="{name}"]')
-        last = olga.evaluate(f"window.poseEvents['{name}'].slice(-1)[0]")
-        assert (float(glyph.get_attribute("data-x")), float(glyph.get_attribute("data-y"))) == (last[1], last[2])
+        # at its pose: the glyph is where the last robots event put it (map frame, data-x/y), both read
+        # in one script (read one after the other, an event that came in between moved the robot on)
+        drawn, last = olga.evaluate(f"""() => {{
+            const g = document.querySelector('#map g.robot[data-robot="{name}"]');
+            return [[Number(g.dataset.x), Number(g.dataset.y)], window.poseEvents['{name}'].slice(-1)[0]];
+        }}""")
+        assert tuple(drawn) == (last[1], last[2])
     assert olga.locator("#robots tbody tr").count() == 2
     olga.select_option("#mind-robot", "mailbot2")
     until(olga, "document.getElementById('mind').textContent.includes('agent mailbot2')", 120)
