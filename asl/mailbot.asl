@@ -195,10 +195,9 @@ lostLimit(150).
 +!followPath
 	:	postPoint(A,B)
 	<-	.broadcast(tell, followPath(atPostPoint,A,B));
-		drive(stop);
-		-+tapeEnd(0).   // added: a new edge's creeps; the count left from a line lost just before the
-		                // post's code came into view cut them short when the code was missed for a frame.
-		                // After the stop: a deed takes a cycle, and one before it stopped every post later
+		drive(stop).    // the creep count goes on (no -+tapeEnd(0) here): a line lost just after
+		                // leaving a post, at a turn, is searched for after the creeps left, not after
+		                // 3 more straight on (tried: tunnels' clean max cross-track 1.9 -> 5.6 cm)
 
 +!followPath
 	:	line(center) &

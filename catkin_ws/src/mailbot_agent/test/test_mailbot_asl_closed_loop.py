@@ -122,9 +122,10 @@ def test_a_line_lost_for_good_ends_in_a_failure_report_not_a_search_without_end(
 
 
 @pytest.mark.parametrize("asl", [ASL, PRIORITIES], ids=["mailbot", "priorities"])
-def test_a_post_point_between_two_lost_lines_gives_the_next_edge_its_three_creeps(asl):
-    # make demo's one spiral: the line lost near post5 (two creeps), its code seen, then missed for a
-    # frame with the line still lost: the creeps left over ran out and a search began on the post
+def test_a_post_point_between_two_lost_lines_does_not_give_the_creeps_back(asl):
+    # the count of creeps goes on over a post point: a line lost just after leaving a post (at a
+    # turn) is searched for at once. Giving the next edge 3 creeps again (to spare make demo a
+    # search when post5's code was missed for a frame) drove the tunnels' clean trials 5.6 cm off
     m = Mission(battery=1.0, asl=asl)
     m.step(["line(center)", "postPoint(post1,unknown)", "direction(post1,arrived)"])   # the mail collected
 
@@ -142,4 +143,4 @@ def test_a_post_point_between_two_lost_lines_gives_the_next_edge_its_three_creep
     for _ in range(60):
         m.step(["line(lost)"])
     follows = [c for c in m.contents()[seen:] if c.startswith("followPath(")]
-    assert follows[:4] == ["followPath(creep,0)", "followPath(creep,1)", "followPath(creep,2)", "followPath(lost)"]
+    assert follows[:3] == ["followPath(creep,2)", "followPath(lost)", "followPath(lost)"]

@@ -14,8 +14,8 @@ REPO = Path(__file__).resolve().parents[4]
 JASON = Path(__file__).resolve().parent / "jason"
 PROGRAMS = ["mailbot", "mailbot_priorities"]
 
-# the atPostPoint plan's creep reset, as both programs write it (the control below removes it)
-RESET = "drive(stop);\n\t\t-+tapeEnd(0)."   # the atPostPoint plan's stop, then the reset
+# the atPostPoint plan's end, as both programs write it (the control below adds a reset after it)
+STOP = "followPath(atPostPoint,A,B));\n\t\tdrive(stop)."
 
 
 def _jason(name: str, program: str) -> List[str]:
@@ -34,27 +34,29 @@ def _follows_after_post_point(trace: List[str]) -> List[str]:
 
 
 @pytest.mark.parametrize("program", PROGRAMS)
-def test_creep_reset_trace_is_jasons_line_for_line(program):
-    expected = _jason("creep_reset", program)
+def test_creep_count_trace_is_jasons_line_for_line(program):
+    expected = _jason("creep_count", program)
     assert len(expected) > 30 and any(" action drive(spiral)" in t for t in expected)
-    assert _python("creep_reset", REPO / "asl" / f"{program}.asl") == expected
+    assert _python("creep_count", REPO / "asl" / f"{program}.asl") == expected
 
 
 @pytest.mark.parametrize("program", PROGRAMS)
-def test_the_edge_after_a_post_point_gets_its_three_creeps_before_the_search(program):
-    # Jason's trace itself: the line lost two creeps before post2, its code missed after the stop
-    follows = _follows_after_post_point(_jason("creep_reset", program))
-    assert follows[:4] == ["followPath(creep,0)", "followPath(creep,1)", "followPath(creep,2)",
-                           "followPath(lost)"]
+def test_the_creeps_used_before_a_post_point_are_not_given_back_after_it(program):
+    # Jason's trace itself: the line lost two creeps before post2, its code missed after the stop:
+    # one creep left, then the search (a line lost leaving a post is looked for, not driven past)
+    follows = _follows_after_post_point(_jason("creep_count", program))
+    assert follows[:3] == ["followPath(creep,2)", "followPath(lost)", "followPath(lost)"]
 
 
 @pytest.mark.parametrize("program", PROGRAMS)
-def test_without_the_reset_the_creeps_left_from_the_last_edge_cut_the_next_short(program, tmp_path):
-    # control: the program as it was before the reset gives another trace, so the tests above pin it
+def test_with_a_reset_at_the_post_point_the_trace_differs(program, tmp_path):
+    # control: the variant tried and dropped (-+tapeEnd(0) after the stop: 3 creeps again after a post,
+    # and 5.6 cm off the tape in the tunnels' clean trials) gives another trace: the tests above pin it
     text = (REPO / "asl" / f"{program}.asl").read_text()
-    assert text.count(RESET) == 1
-    old = tmp_path / f"{program}.asl"
-    old.write_text(text.replace(RESET, "drive(stop)."))
-    trace = _python("creep_reset", old)
-    assert trace != _jason("creep_reset", program)
-    assert _follows_after_post_point(trace)[:2] == ["followPath(creep,2)", "followPath(lost)"]
+    assert text.count(STOP) == 1
+    variant = tmp_path / f"{program}.asl"
+    variant.write_text(text.replace(STOP, STOP[:-1] + ";\n\t\t-+tapeEnd(0)."))
+    trace = _python("creep_count", variant)
+    assert trace != _jason("creep_count", program)
+    assert _follows_after_post_point(trace)[:4] == ["followPath(creep,0)", "followPath(creep,1)",
+                                                    "followPath(creep,2)", "followPath(lost)"]
