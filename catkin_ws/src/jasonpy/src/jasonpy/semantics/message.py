@@ -1,6 +1,8 @@
 """KQML-style messages in Jason's `<mid,sender,ilf,receiver,content>` form."""
 from __future__ import annotations
 
+import functools
+import re
 from dataclasses import dataclass
 from typing import Optional
 
@@ -34,6 +36,17 @@ class Message:
         return self.ilf.startswith("ask")
 
 
+# where a variable may start (`X`, `_`): such content is parsed afresh, its variables its own
+_VARIABLE = re.compile(r"(?<!\w)[A-Z_]")
+
+
+@functools.lru_cache(maxsize=4096)
+def _content(text: str) -> Term:
+    # a robot says the same few contents over and over (followPath(center), goTo(forward,post4)), each
+    # read back by the outbox's listeners; terms are immutable, so one parse of a ground one serves all
+    return parse_term(text)
+
+
 def parse_message(text: str) -> Message:
     """Message.parseMsg, after removing every space (as savi's MessageManager does)."""
     msg = text.replace(" ", "").strip()
@@ -60,7 +73,7 @@ def parse_message(text: str) -> Message:
     if not sender or not ilf:
         raise MessageError(f"malformed message {text!r}: empty sender or performative")
     try:
-        content = parse_term(content_text)
+        content = parse_term(content_text) if _VARIABLE.search(content_text) else _content(content_text)
     except AslSyntaxError as e:
         raise MessageError(f"malformed message content {content_text!r}: {e.message}")
     return Message(ilf, sender, receiver, content, mid, irt)
