@@ -575,3 +575,33 @@ def test_the_fleet_benchs_mailroom_stall_is_broken_by_the_waiter_stepping_back_t
     tm.reserve("mailbot1", "mailroom", "", "mailroom")
     assert tm.counts.step_backs == 1 and tm.counts.give_ways == 1
     assert (tm.counts.strays, tm.counts.unasked, tm.counts.to_and_fro) == (0, 0, 0)
+
+
+def test_a_robot_moved_out_of_a_deadlock_waits_to_go_back_until_the_robot_it_made_way_for_has_passed(tunnels):
+    # the fleet bench's livelock (seed 0, least cost, 1410 s to the end of the run, the robots' questions
+    # in their order): mailbot2 on t12 (come from t02) for t13, and for t02 behind it (its turn at t12 may
+    # overshoot onto the tape it came by); mailbot3 on the ring's t02 and mailbot1 on t13 both for t12.
+    # Each backed off (t02 -> t03, t13 -> t14) and its own way on, asked from there, took it straight
+    # back, granted as soon as the post was free: each was back on its post before the other had left
+    # its own, and mailbot2 never had t13 and t02 free at once (243 deadlocks, 238 to and fro, 13/30)
+    tm = TrafficManager(tunnels)
+    assert tm.reserve("mailbot2", "t02", "t12", "t12").granted
+    tm.reserve("mailbot2", "t12", "", "t12")
+    assert tm.reserve("mailbot1", "t14", "t13", "t11").granted
+    assert tm.reserve("mailbot3", "t03", "t02", "t00").granted
+    assert not tm.reserve("mailbot2", "t12", "t13", "t36").granted
+    first = tm.reserve("mailbot3", "t02", "t12", "t00")
+    assert first.route == ("t02", "t03") and "deadlock mailbot3 -> mailbot2" in first.reason, first
+    second = tm.reserve("mailbot1", "t13", "t12", "t11")
+    assert second.route == ("t13", "t14") and "deadlock mailbot1 -> mailbot2" in second.reason, second
+    # mailbot3 on t03 asks for t02 again: it was granted (t02 free); it waits for mailbot2 now
+    back = tm.reserve("mailbot3", "t03", "t02", "t00")
+    assert not back.granted and "t02 is kept for mailbot2" in back.reason, back
+    # mailbot1 on t14 frees t13: mailbot2 has t13 and t02 at once and goes; mailbot1 waits for t13
+    assert not tm.reserve("mailbot1", "t14", "t13", "t11").granted
+    assert tm.grant["mailbot2"] == ("t12", "t13")
+    assert tm.counts.to_and_fro == 0
+    # once mailbot2 has passed (reported t13), mailbot3 goes back onto t02
+    tm.reserve("mailbot2", "t13", "", "t13")
+    assert tm.reserve("mailbot3", "t03", "t02", "t00").granted
+    assert "mailbot3" not in tm._going_back_for and tm.counts.to_and_fro == 0

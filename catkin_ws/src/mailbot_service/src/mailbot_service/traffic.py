@@ -195,7 +195,7 @@ class TrafficManager:
         if self.grant.get(robot) == (at, next):
             return Answer(True, next, reason=f"{robot} may go {at} -> {next}")
         needs = self._needs(robot, at, next)
-        blockers = self._blockers(robot, needs)
+        blockers = self._blockers(robot, needs) | self._withheld(robot, next)
         if not blockers:
             self._take(robot, at, next, needs)
             return Answer(True, next, reason=f"{robot} may go {at} -> {next}")
@@ -217,7 +217,8 @@ class TrafficManager:
             if step is not None:
                 return step
             self.counts.waits += 1
-            return Answer(False, reason=self._held_by(robot, needs) + self._ask_parked(robot, self.pending[robot], blockers))
+            return Answer(False, reason=self._held_by(robot, needs) + self._withheld_text(robot, next, needs)
+                          + self._ask_parked(robot, self.pending[robot], blockers))
         return self._break(robot, cycle)
 
     def _make_room(self, robot: str, p: _Pending, blockers: Set[str]) -> Optional[Answer]:
@@ -250,6 +251,29 @@ class TrafficManager:
         gone = self._going_back_for.get(robot)
         return {gone[0]} if gone is not None else set()
 
+    def _withheld(self, robot: str, nxt: str) -> Set[str]:
+        """The robots `robot` made way for when it was last moved out of a deadlock, still waiting or on
+        their way (not passed, not parked), when its next post `nxt` is the post it left for them: it
+        waits for them as for a holder (not when that post is only the tape behind it, kept for a turn
+        on its way out: test_a_deadlock_on_a_ring_is_broken_by_a_route_the_other_way_round).
+        `_not_back` kept only the manager's own ways out off that post; the robot's own way on, asked
+        from where it had backed off to, was granted as soon as the post was free. Fleet bench seed 0,
+        least cost, from 1410 s to the sim timeout (5244 s): mailbot2 on t12, for t13 and (its turn
+        there may overshoot) t02 behind it, waited for mailbot3 (backed off t02 -> t03 and straight
+        back) and mailbot1 (t13 -> t14 and back), each back on its post before the other had left its
+        own: 243 deadlocks, 238 to and fro, 13/30 delivered."""
+        gone = self._going_back_for.get(robot)
+        if gone is None or gone[0] != nxt:
+            return set()
+        return {w for w in gone[1] if w != robot and (w in self.pending or w in self.grant)}
+
+    def _withheld_text(self, robot: str, nxt: str, needs) -> str:
+        them = self._withheld(robot, nxt)
+        if not them:
+            return ""
+        return (f"{'; ' if any(self.holders.get(r, set()) - {robot} for r in needs) else ''}"
+                f"{self._going_back_for[robot][0]} is kept for {', '.join(sorted(them))}, made way for")
+
     def _passed(self, robot: str, at: str) -> None:
         """`robot` reports `at`: it has passed for every robot that made way for it from elsewhere."""
         for other, (left, waiting) in list(self._going_back_for.items()):
@@ -281,7 +305,7 @@ class TrafficManager:
 
     def waits_for(self, robot: str) -> Set[str]:
         p = self.pending.get(robot)
-        return self._blockers(robot, p.needs) if p else set()
+        return self._blockers(robot, p.needs) | self._withheld(robot, p.next) if p else set()
 
     def take_give_ways(self) -> List[GiveWay]:
         """The asks to give way made since the last call (each once; `asked_to_give_way` keeps those
@@ -391,7 +415,7 @@ class TrafficManager:
     def _grant_waiting(self) -> None:
         """Hand what was freed to the robots waiting for it, first asked first served."""
         for robot, p in list(self.pending.items()):
-            if robot in self.pending and not self._blockers(robot, p.needs):
+            if robot in self.pending and not self._blockers(robot, p.needs) and not self._withheld(robot, p.next):
                 self._take(robot, p.at, p.next, p.needs)
         self._cycles = {c for c in self._cycles if all(r in self.pending for r in c)}
         self._stuck = {c for c in self._stuck if all(r in self.pending for r in c)}
