@@ -391,15 +391,14 @@ class StreamLayout:
     codec: struct.Struct
     id_slots: Tuple[int, ...]         # where in the struct's fields each packet id byte sits
     value_slots: Tuple[int, ...]      # and each value, in single_ids' order
+    template: Tuple[int, ...] = ()    # the fields with the id bytes in place and every value 0
 
     @property
     def size(self) -> int:
         return self.codec.size
 
     def pack(self, values: Mapping[int, int]) -> bytes:
-        row = [0] * (len(self.id_slots) + len(self.value_slots))
-        for slot, pid in zip(self.id_slots, self.packet_ids):
-            row[slot] = pid
+        row = list(self.template)
         for slot, m in zip(self.value_slots, self.single_ids):
             row[slot] = values.get(m, 0)
         return self.codec.pack(*row)
@@ -425,8 +424,11 @@ def stream_layout(packet_ids: Tuple[int, ...]) -> StreamLayout:
             value_slots.append(len(fmt) - 1)
             fmt.append({(1, False): "B", (1, True): "b", (2, False): "H", (2, True): "h"}[spec.size, spec.signed])
             singles.append(m)
+    template = [0] * (len(id_slots) + len(value_slots))
+    for slot, pid in zip(id_slots, packet_ids):
+        template[slot] = pid
     return StreamLayout(tuple(packet_ids), tuple(singles), struct.Struct("".join(fmt)),
-                        tuple(id_slots), tuple(value_slots))
+                        tuple(id_slots), tuple(value_slots), tuple(template))
 
 
 def _stream_payload(packet_ids: Sequence[int], values: Mapping[int, int]) -> bytes:

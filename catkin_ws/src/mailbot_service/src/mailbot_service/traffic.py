@@ -217,7 +217,7 @@ class TrafficManager:
             if step is not None:
                 return step
             self.counts.waits += 1
-            return Answer(False, reason=self._held_by(robot, needs) + self._withheld_text(robot, next, needs)
+            return Answer(False, reason=self._held_by(robot, needs, self._withheld(robot, next))
                           + self._ask_parked(robot, self.pending[robot], blockers))
         return self._break(robot, cycle)
 
@@ -266,13 +266,6 @@ class TrafficManager:
         if gone is None or gone[0] != nxt:
             return set()
         return {w for w in gone[1] if w != robot and (w in self.pending or w in self.grant)}
-
-    def _withheld_text(self, robot: str, nxt: str, needs) -> str:
-        them = self._withheld(robot, nxt)
-        if not them:
-            return ""
-        return (f"{'; ' if any(self.holders.get(r, set()) - {robot} for r in needs) else ''}"
-                f"{self._going_back_for[robot][0]} is kept for {', '.join(sorted(them))}, made way for")
 
     def _passed(self, robot: str, at: str) -> None:
         """`robot` reports `at`: it has passed for every robot that made way for it from elsewhere."""
@@ -423,9 +416,11 @@ class TrafficManager:
     def _blockers(self, robot: str, needs) -> Set[str]:
         return {other for r in needs for other in self.holders.get(r, ()) if other != robot}
 
-    def _held_by(self, robot: str, needs) -> str:
+    def _held_by(self, robot: str, needs, withheld: Set[str] = frozenset()) -> str:
         parts = [f"{describe(r)} is held by {', '.join(sorted(self.holders[r] - {robot}))}"
                  for r in needs if self.holders.get(r, set()) - {robot}]
+        if withheld:   # _withheld: the post it left is kept for the robots it made way for
+            parts.append(f"{self._going_back_for[robot][0]} is kept for {', '.join(sorted(withheld))}, made way for")
         return f"{robot} waits: " + "; ".join(parts)
 
     def standing_deadlocks(self) -> Set[FrozenSet[str]]:

@@ -12,8 +12,8 @@ Each robot has its own virtual Create 2 on its own pty, line sensor, camera, bat
     ~battery (float, 0.8): the charge ratio of robots without one.
     The other parameters are the single robot's (sim_node), for every robot: ~map, ~rate_factor,
     ~line_flicker, ~qr_miss, ~seed (robot k's noise from it), ~floor_texture, ~line_hz, ~camera_hz,
-    ~tf_hz, ~clock_step, ~max_tick_hz, ~paused (and the ~unpause, ~pause services), ~drain_factor, ~charge_factor, ~capacity_mah, ~dock_radius,
-    ~dock_time, ~hazards.
+    ~tf_hz, ~clock_step, ~max_tick_hz, ~paused (and the ~unpause, ~pause services), ~drain_factor,
+    ~charge_factor, ~capacity_mah, ~dock_radius, ~dock_time, ~hazards.
 
 :Subscribes:
     /NAME/odom (nav_msgs/Odometry): each robot's create_driver odometry (run it with odom_frame
@@ -143,14 +143,14 @@ class FleetSimNode:
         self.ticks.run(self.tick, self.say_time)
 
     def say_time(self) -> None:
+        """/clock: the sim's time now (each tick, and while paused)."""
         self.clock_msg.clock = rospy.Time.from_sec(self.fleet.time)
         self.clock_pub.publish(self.clock_msg)
 
     def tick(self) -> None:
         samples, contacts = self.fleet.step(self.ticks.tick_sim)
-        stamp = rospy.Time.from_sec(self.fleet.time)
-        self.clock_msg.clock = stamp
-        self.clock_pub.publish(self.clock_msg)
+        self.say_time()
+        stamp = self.clock_msg.clock
         for name, out in samples.items():
             t = self.topics[name]
             t.true_pose = self.fleet.sims[name].pose

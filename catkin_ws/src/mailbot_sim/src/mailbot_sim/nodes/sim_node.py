@@ -154,6 +154,7 @@ class SimNode:
         self.ticks.run(self.tick, self.say_time)
 
     def say_time(self) -> None:
+        """/clock: the sim's time now (each tick, and while paused)."""
         self.clock_msg.clock = rospy.Time.from_sec(self.sim.time)
         self.clock_pub.publish(self.clock_msg)
 
@@ -178,9 +179,8 @@ class SimNode:
     def tick(self) -> None:
         self._apply_faults()
         out = self.sim.step(self.ticks.tick_sim)
-        stamp = rospy.Time.from_sec(self.sim.time)
-        self.clock_msg.clock = stamp
-        self.clock_pub.publish(self.clock_msg)
+        self.say_time()
+        stamp = self.clock_msg.clock
         if out.line is not None:
             self.line_msg.data = bytes(out.line)
             self.line_pub.publish(self.line_msg)
