@@ -99,11 +99,13 @@ def test_head_on_on_a_single_tape_backs_one_robot_off_the_others_way(analogue):
     assert not tm.reserve("r2", "post3", "post2", "post1").granted
     answer = tm.reserve("r1", "post2", "post3", "post4")
     # r1 could only back off to post1, which is on r2's way: it waits, and says why
-    assert not answer.granted and "deadlock" in answer.reason
+    assert not answer.granted and answer.deadlock and "deadlock" in answer.reason
     assert tm.counts.deadlocks == 1 and tm.counts.unbroken == 1
     answer = tm.reserve("r2", "post3", "post2", "post1")          # r2 asks again: it can leave the way
-    assert answer.granted and answer.route == ("post3", "post5")
+    assert answer.granted and answer.deadlock and answer.route == ("post3", "post5")
     assert "broken" in answer.reason and tm.counts.backoffs == 1
+    answer = tm.reserve("r2", "post5", "post3", "post1")          # a plain wait is no deadlock's answer
+    assert not answer.granted and not answer.deadlock
     tm.reserve("r2", "post5", "post3", "post1")                   # r2 backed off to post5: post3 is r1's
     assert tm.reserve("r1", "post2", "post3", "post4").granted
     assert tm.counts.deadlocks == 1

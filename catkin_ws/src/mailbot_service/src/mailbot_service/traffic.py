@@ -89,6 +89,7 @@ class Answer:
     route: Tuple[str, ...] = ()
     reason: str = ""
     step_back: bool = False     # granted as a step back, off a parked robot's only way out
+    deadlock: bool = False      # the answer of a deadlock's breaking (or of its standing unbroken)
 
     @property
     def rerouted(self) -> bool:
@@ -456,7 +457,8 @@ class TrafficManager:
         if self._yield_behind(robot, p, cycle):
             self._cycles.discard(key)
             return Answer(True, p.next, reason=f"deadlock {robot} -> {others} broken: the tape behind "
-                                               f"{', '.join(c for c in cycle if c != robot)} given up")
+                                               f"{', '.join(c for c in cycle if c != robot)} given up",
+                          deadlock=True)
         detour = self._detour(robot, p)
         if detour is not None:
             self.counts.reroutes += 1
@@ -467,7 +469,8 @@ class TrafficManager:
                 self.counts.unbroken += 1
                 self._stuck.add(key)
                 return Answer(False, reason=f"{self._held_by(robot, p.needs)} (deadlock {robot} -> {others}; "
-                                            f"no way round from {p.at}: another robot of the cycle must give way)")
+                                            f"no way round from {p.at}: another robot of the cycle must give way)",
+                              deadlock=True)
             self.counts.backoffs += 1
             kind = "back off"
         nxt = detour[1]
@@ -477,7 +480,7 @@ class TrafficManager:
         self._cycles.discard(key)
         self._stuck.discard(key)
         return Answer(True, nxt, tuple(detour),
-                      f"deadlock {robot} -> {others} broken: {robot} {kind} {' -> '.join(detour)}")
+                      f"deadlock {robot} -> {others} broken: {robot} {kind} {' -> '.join(detour)}", deadlock=True)
 
     def _yield_behind(self, robot: str, p: _Pending, cycle: List[str]) -> bool:
         """When what `robot` waits for is only tape that waiting robots of its cycle keep behind them

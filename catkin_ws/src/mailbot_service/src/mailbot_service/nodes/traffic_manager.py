@@ -59,7 +59,7 @@ class TrafficManagerNode:
             # the same answer again (a waiting robot asks at every post point) is not news
             if self.last_reason.get(req.robot) != a.reason:
                 self.last_reason[req.robot] = a.reason
-                kind = ("deadlock" if "deadlock" in a.reason else "step_back" if a.step_back
+                kind = ("deadlock" if a.deadlock else "step_back" if a.step_back
                         else "grant" if a.granted else "wait")
                 self._event(f"{kind} {req.robot}: {a.reason}")
             for ask in self.core.take_give_ways():
