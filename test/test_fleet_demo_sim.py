@@ -25,6 +25,9 @@ def test_two_robots_serve_two_requests_through_the_dispatcher_each_delivered_onc
     lines = res.stdout.splitlines()
     assert res.returncode == 0, res.stdout[-3000:] + res.stderr[-2000:]
     assert lines[-1] == "requests delivered: 2/2"
+    # the sim stood paused until both robots' graphs listened: the clock ran only then, before any request
+    up = next(i for i, line in enumerate(lines) if "fleet up: the dispatcher and 2 robots' nodes listening" in line)
+    assert up < next(i for i, line in enumerate(lines) if "] request 1: " in line), lines
     summaries = [line for line in lines if line.startswith("#") and ", by mailbot" in line]
     assert len(summaries) == 2 and all(": delivered, by mailbot" in s for s in summaries), lines
     # the store the dispatcher node wrote agrees: each request delivered, once, by one robot

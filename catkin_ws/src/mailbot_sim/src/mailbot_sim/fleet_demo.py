@@ -24,6 +24,7 @@ from mailbot_agent.progress import describe_message
 from mailbot_common.share import share_dir
 
 from .fleet_chaos import BUSY, ChaosPlan, chaos_plan
+from .mission import missing_subscriptions, unpause
 from .processes import (ProcessEntry, descendants, free_port, ignore_stop_signals, master_is_up, set_handlers,
                         stop_leftovers, stop_process, terminate_as_interrupt, wait_for)
 
@@ -183,7 +184,7 @@ def run_fleet_demo(spec: FleetDemoSpec, posts: Sequence[str], emit: Callable[[st
     cmd = ["roslaunch", "-p", uri.rstrip("/").rsplit(":", 1)[-1], str(fleet_launch()), f"robots:={spec.robots}",
            f"rate_factor:={spec.rate_factor}", f"seed:={spec.seed}", f"db:={out / 'requests.db'}",
            "floor_texture:=false", f"traffic:={'true' if spec.traffic else 'false'}",
-           f"link_dir:={out / 'ptys'}"] + ([f"map:={spec.map}"] if spec.map else [])
+           f"link_dir:={out / 'ptys'}", "paused:=true"] + ([f"map:={spec.map}"] if spec.map else [])
     pairs = random_requests(posts, spec.requests, spec.seed)
     tally = Tally()
     if spec.chaos_seed is not None:
@@ -204,8 +205,16 @@ def run_fleet_demo(spec: FleetDemoSpec, posts: Sequence[str], emit: Callable[[st
         rospy.init_node("fleet_demo", anonymous=True, disable_signals=True)
         _follow(spec, tally, emit)
         emit(f"fleet demo: {spec.robots} robots, {spec.requests} requests; output in {out}")
-        if not wait_for(lambda: _up(spec.robots, tally) or launch.poll() is not None, 120.0):
-            raise RuntimeError(f"the fleet did not come up within 120 s; see {log}")
+        # the sim stands paused until every robot's graph listens, as the single-robot demo's (mission.py):
+        # on a loaded machine the batteries would otherwise drain while the nodes import
+        if not wait_for(lambda: _up(uri, spec.robots) or launch.poll() is not None, 120.0):
+            missing = ", ".join(missing_subscriptions(uri, _namespaces(spec.robots))) or "the dispatcher or a reasoner"
+            raise RuntimeError(f"the fleet did not come up within 120 s (still missing: {missing}); see {log}")
+        unpause()
+        if not wait_for(lambda: tally.now > 0.0 or launch.poll() is not None, 30.0):
+            raise RuntimeError(f"the simulator's clock did not run once unpaused; see {log}")
+        emit(f"[t={tally.now:7.1f}s] fleet up: the dispatcher and {spec.robots} robots' nodes listening; "
+             f"the simulator's clock runs")
         graph = descendants(launch.pid)
         chaos = _start_chaos(tally, emit, launch)
         _send(spec, pairs, tally, emit, launch)
@@ -255,20 +264,18 @@ def _follow(spec: FleetDemoSpec, tally: Tally, emit: Callable[[str], None]) -> N
                          queue_size=100)
 
 
-def _up(robots: int, tally: Tally) -> bool:
-    import rosgraph
+def _namespaces(robots: int) -> List[str]:
+    return [f"/mailbot{k + 1}" for k in range(robots)]
+
+
+def _up(uri: str, robots: int) -> bool:
+    """The dispatcher serves requests and each robot's nodes have made their subscriptions."""
     import rospy
     try:
         rospy.wait_for_service("/dispatcher/request", timeout=0.5)
     except rospy.ROSException:
         return False
-    master = rosgraph.Master("/fleet_demo")
-    for k in range(robots):
-        try:
-            master.lookupNode(f"/mailbot{k + 1}/reasoner")
-        except rosgraph.MasterError:
-            return False
-    return tally.now > 0.0
+    return not missing_subscriptions(uri, _namespaces(robots))
 
 
 def _node_pid(node: str) -> int:

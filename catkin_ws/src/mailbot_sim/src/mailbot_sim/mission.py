@@ -338,15 +338,17 @@ def _recorded_outbox(uri: str) -> int:
     return total if names else -1
 
 
-def missing_subscriptions(uri: str) -> List[str]:
-    """The GRAPH_SUBSCRIPTIONS the master does not list yet, as `node topic`."""
+def missing_subscriptions(uri: str, namespaces: Sequence[str] = ("",)) -> List[str]:
+    """The GRAPH_SUBSCRIPTIONS the master does not list yet, as `node topic`, of the robot graph in
+    each namespace ("": sim.launch's, "/mailbot2": fleet_sim.launch's second robot)."""
     import xmlrpc.client
     try:
         _, _, (_, subscribed, _) = xmlrpc.client.ServerProxy(uri).getSystemState("/mailbot_mission")
     except (OSError, xmlrpc.client.Error):
         return ["the master"]
     subscribers = {topic: set(nodes) for topic, nodes in subscribed}
-    return [f"{node} {topic}" for topic, node in GRAPH_SUBSCRIPTIONS if node not in subscribers.get(topic, ())]
+    return [f"{ns}{node} {ns}{topic}" for ns in namespaces for topic, node in GRAPH_SUBSCRIPTIONS
+            if ns + node not in subscribers.get(ns + topic, ())]
 
 
 def unpause(service: str = "/mailbot_sim/unpause") -> None:
