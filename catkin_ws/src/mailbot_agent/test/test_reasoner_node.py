@@ -212,3 +212,40 @@ def test_sigint_stops_within_seconds_with_every_action_delivered(nodes, wait, gr
     assert code == 0, proc.log_path.read_text()
     assert wait(lambda: len(graph.actions) >= 50, 10)
     assert graph.actions == [f"act({i})" for i in range(1, 51)]
+
+
+def test_wait_lasts_in_ros_time_under_use_sim_time(nodes, wait, graph, rospy_node, tmp_path):
+    """Under /use_sim_time a .wait(1000) ends after a second of /clock, however long that takes on the
+    wall: on the wall clock it lasted a wall second, 3 simulated ones at the demo's rate factor."""
+    from rosgraph_msgs.msg import Clock
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        clock = rospy_node.Publisher("/clock", Clock, queue_size=None)
+    asl = tmp_path / "wait.asl"
+    asl.write_text("!start.\n+!start <- .wait(1000); .broadcast(tell, waited).\n")
+
+    def say_time(t):
+        clock.publish(Clock(clock=rospy_node.Time.from_sec(t)))
+
+    rospy_node.set_param("/use_sim_time", True)
+    try:
+        proc = start_reasoner(nodes, wait, graph, asl)
+        assert wait(lambda: clock.get_num_connections() > 0, 10)
+        say_time(0.2)
+        # the clock stands at 0.5 s while cycles run (a perception each 0.1 s wall): no end of the wait
+        for _ in range(30):
+            say_time(0.5)
+            graph.perceptions.publish(String("line(center)"))
+            time.sleep(0.1)
+        assert len(graph.perf) >= 10, "the agent ran no cycles"
+        assert not graph.outbox, graph.outbox
+        for _ in range(100):
+            say_time(1.5)
+            graph.perceptions.publish(String("line(center)"))
+            if graph.outbox:
+                break
+            time.sleep(0.1)
+        assert graph.outbox and "waited" in graph.outbox[0], proc.log_path.read_text()[-2000:]
+    finally:
+        rospy_node.delete_param("/use_sim_time")
+        clock.unregister()

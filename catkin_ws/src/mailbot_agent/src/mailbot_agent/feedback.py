@@ -94,8 +94,9 @@ def build_feedback_agent(asl_path, agent_name: str, trusted_senders, publish_act
                          publish_outbox: Callable[[str], None], publish_request: Callable[[int, str], None],
                          timeout: float, clock: Callable[[], float] = time.monotonic, accept_plans: bool = False,
                          warn: Warn = _log.warning, info: Warn = _log.info, debug: Warn = _log.debug):
-    """As savi.build_agent, with actions that wait for their status."""
+    """As savi.build_agent, with actions that wait for their status; `clock` times both the actions'
+    timeouts and `.wait`."""
     from jasonpy import Agent
     inbox = Inbox(agent_name, trusted_senders, warn, debug)
     arch = FeedbackArchitecture(inbox, publish_action, publish_outbox, publish_request, timeout, clock, info, warn)
-    return Agent.from_file(asl_path, name=agent_name, arch=arch, accept_plans=accept_plans)
+    return Agent.from_file(asl_path, name=agent_name, arch=arch, accept_plans=accept_plans, clock=clock)

@@ -145,9 +145,12 @@ class Reasoner:
         publish_action = lambda a: self._publish(self.pub_actions, a)  # noqa: E731
         publish_outbox = lambda m: self._publish(self.pub_outbox, m)  # noqa: E731
         logs = dict(warn=rospy.logwarn, info=rospy.loginfo, debug=rospy.logdebug)
+        # .wait and .at in ROS time: under /use_sim_time a .wait(1000) lasts a simulated second, as in
+        # lockstep, not however much sim time passes in a wall second (3 at the demo's rate factor)
+        clock = time.monotonic if rospy.rostime.is_wallclock() else rospy.get_time
         if not self.feedback:
             return build_agent(self.asl, self.agent_name, self.trusted, publish_action, publish_outbox,
-                               accept_plans, **logs)
+                               accept_plans, clock=clock, **logs)
         from mailbot_agent.msg import Action
         timeout = float(rospy.get_param("~action_timeout", 30.0))
         if not timeout > 0:
@@ -155,7 +158,7 @@ class Reasoner:
         pub_requests = _publisher("action_requests", Action)
         return build_feedback_agent(self.asl, self.agent_name, self.trusted, publish_action, publish_outbox,
                                     lambda n, a: self._publish(pub_requests, Action(id=n, action=a)),
-                                    timeout, rospy.get_time, accept_plans, **logs)
+                                    timeout, clock, accept_plans, **logs)
 
     @staticmethod
     def _publish(pub: rospy.Publisher, msg) -> None:
