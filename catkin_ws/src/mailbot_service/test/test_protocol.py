@@ -150,6 +150,22 @@ def test_the_mission_complete_of_a_delivery_does_not_deliver_the_next_request_to
     assert d.store.get(second.id).state is State.DELIVERED
 
 
+def test_the_mission_complete_of_a_delivery_does_not_deliver_the_next_request_of_the_same_route(d):
+    # fleet bench seed 9: the next request was from the same sender to the same post, so the old
+    # mission's missionComplete named it exactly; it was marked delivered, its mail never collected
+    link = RobotLink("mailbot1")
+    first, _ = d.request("post1", "post4", "u", Priority.NORMAL, 2.0)
+    apply_outbox(d, link, "<mid1,mailbot1,tell,BROADCAST,mailUpdate(gotMail,post1)>", 3.0)
+    second, _ = d.request("post1", "post4", "u", Priority.NORMAL, 4.0)
+    apply_outbox(d, link, "<mid2,mailbot1,tell,BROADCAST,mailUpdate(delivered,post4)>", 5.0)
+    assert d.robots["mailbot1"].request == second.id
+    apply_outbox(d, link, "<mid3,mailbot1,tell,BROADCAST,mailUpdate(missionComplete,post1,post4)>", 5.1)
+    assert d.store.get(second.id).state is State.ASSIGNED and d.robots["mailbot1"].request == second.id
+    apply_outbox(d, link, "<mid4,mailbot1,tell,BROADCAST,mailUpdate(gotMail,post1)>", 6.0)
+    apply_outbox(d, link, "<mid5,mailbot1,tell,BROADCAST,mailUpdate(delivered,post4)>", 7.0)
+    assert [d.store.get(r.id).state for r in (first, second)] == [State.DELIVERED, State.DELIVERED]
+
+
 def test_a_robot_sent_aside_is_free_again_once_its_goto_reports_arrived(d):
     assert d.give_way("mailbot1", "post2", "mailbot2", 2.0) == [Send("mailbot1", "achieve", "goTo(post2,1)")]
     link = RobotLink("mailbot1")

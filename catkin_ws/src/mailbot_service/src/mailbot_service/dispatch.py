@@ -323,15 +323,18 @@ class Dispatcher:
         return []
 
     def mail_delivered(self, name: str, post: str, now: float, sender: Optional[str] = None) -> List[Send]:
-        """`sender`, when the report names it (missionComplete), must be the held request's: the
-        missionComplete after a delivery may come once the robot holds its next request."""
+        """`sender`, when the report names it (missionComplete), must be the held request's and its
+        mail on board: the missionComplete after a delivery may come once the robot holds its next
+        request, which may be from the same sender to the same post (fleet bench seed 9: such a
+        request was marked delivered at once, its mail never collected)."""
         robot = self._robot(name)
         robot.last_seen = now
         if robot.foreign is not None and post == robot.foreign[1]:
             robot.foreign = None
             return self.dispatch(now)
         r = self._held(robot)
-        if r is None or post != r.destination or (sender is not None and sender != r.sender):
+        if r is None or post != r.destination or (sender is not None and (sender != r.sender
+                                                                          or r.state is not State.CARRYING)):
             return []
         if r.returning:
             self._move(r, State.CANCELLED, f"{name} brought the mail back to {post}", now, eta_delivery=now)
