@@ -40,6 +40,7 @@ def _one(args):
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--seeds", type=int, default=20)
+    p.add_argument("--only", type=int, nargs="+", metavar="SEED", help="these seeds instead of 0..SEEDS-1")
     p.add_argument("--robots", type=int, default=3)
     p.add_argument("--requests", type=int, default=30)
     p.add_argument("--map", type=Path, default=TUNNELS)
@@ -51,7 +52,12 @@ def main(argv=None) -> int:
         p.error("--seeds, --robots, --requests and --jobs must be at least 1")
     if not a.gap > 0:
         p.error(f"--gap must be > 0 s, not {a.gap}")
-    work = [(seed, a.robots, a.requests, str(a.map), a.gap, a.traffic) for seed in range(a.seeds)]
+    if a.only is not None:
+        if min(a.only) < 0:
+            p.error("--only: seeds are 0 or more")
+        a.seeds = len(a.only)
+    seeds = a.only if a.only is not None else range(a.seeds)
+    work = [(seed, a.robots, a.requests, str(a.map), a.gap, a.traffic) for seed in seeds]
     t0 = time.perf_counter()
     results, cpu_s = [], 0.0
     with multiprocessing.Pool(min(a.jobs, a.seeds)) as pool:
