@@ -607,3 +607,24 @@ def test_a_robot_moved_out_of_a_deadlock_waits_to_go_back_until_the_robot_it_mad
     tm.reserve("mailbot2", "t13", "", "t13")
     assert tm.reserve("mailbot3", "t03", "t02", "t00").granted
     assert "mailbot3" not in tm._going_back_for and tm.counts.to_and_fro == 0
+
+
+def test_a_robot_parked_on_the_post_behind_a_waiter_that_must_turn_is_asked_to_give_way(tunnels):
+    # fleet bench seed 16: mailbot3, sent aside from t03 to t02, is asked to collect at t11; its turn
+    # at t02 towards t12 may overshoot onto t03, where mailbot1 had delivered and stood with nothing
+    # more to do: no cycle, no way round, and nobody asked to move, so it waited for good
+    tm = TrafficManager(tunnels)
+    assert tm.reserve("mailbot3", "t03", "t02", "t02").granted
+    tm.reserve("mailbot3", "t02", "", "t02")
+    assert tm.reserve("mailbot1", "t04", "t03", "t03").granted
+    tm.reserve("mailbot1", "t03", "", "t03")
+    answer = tm.reserve("mailbot3", "t02", "t12", "t11")
+    assert not answer.granted and "t03 is held by mailbot1" in answer.reason
+    [ask] = tm.take_give_ways()
+    assert ask.robot == "mailbot1" and ask.waiter == "mailbot3" and "turning by t03" in ask.reason
+    assert ask.to not in plan_route(tunnels, "t02", "t11") + ["t03"]
+    assert f"(asked mailbot1 to give way to {ask.to})" in answer.reason
+    # it goes: t03 is free, and the waiter is let on
+    assert tm.reserve("mailbot1", "t03", ask.to, ask.to).granted
+    tm.reserve("mailbot1", ask.to, "", ask.to)
+    assert tm.reserve("mailbot3", "t02", "t12", "t11").granted

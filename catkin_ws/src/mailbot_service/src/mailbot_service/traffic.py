@@ -587,18 +587,26 @@ class TrafficManager:
 
     def _ask_parked(self, robot: str, p: _Pending, blockers: Set[str]) -> str:
         """When no way round a parked robot exists: ask it to move to the nearest free post off this
-        robot's way (once per parked robot until it moves). The text is added to the waiting reason."""
-        if not self._parked(blockers, p.next) or len(blockers) != 1:
+        robot's way (once per parked robot until it moves). The text is added to the waiting reason.
+        The robot may be parked on the next post or on the one behind, which a turn may overshoot onto
+        (fleet bench seed 16: a robot sent aside from t03 to t02 waited there for good to turn
+        towards t12, the robot that then delivered to t03 and had nothing more to do parked on it)."""
+        if len(blockers) != 1:
             return ""
         parked = next(iter(blockers))
+        at = self.position.get(parked, "")
+        needed = {r[1] for r in p.needs if r[0] == "post"}
+        if at not in needed or not self._parked(blockers, at):
+            return ""
         ask = self.asked_to_give_way.get(parked)
         if ask is None:
             way = self._way(p)
-            to = self._aside(parked, p.next, set(way) | {p.at})
+            to = self._aside(parked, at, set(way) | {p.at} | needed)
             if to is None:
                 return " (it is parked; no free post to move it to)"
-            ask = GiveWay(parked, to, robot, f"{parked} parked on {p.next}, on the way of {robot} "
-                                                f"({' -> '.join(way)}): move to {to}")
+            ask = GiveWay(parked, to, robot, f"{parked} parked on {at}, on the way of {robot} "
+                                                f"({' -> '.join(way)}{'' if at in way else f', turning by {at}'}): "
+                                                f"move to {to}")
             self.asked_to_give_way[parked] = ask
             self._new_give_ways.append(ask)
             self.counts.give_ways += 1
