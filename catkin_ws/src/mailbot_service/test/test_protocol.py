@@ -132,38 +132,25 @@ def test_a_robot_charging_on_its_own_takes_no_request_and_holds_its_dock_until_i
     assert [s.content for s in sends if s.performative == "achieve"] == ["collectAndDeliverMail(post1,post4)"]
 
 
-def test_the_mission_complete_of_a_delivery_does_not_deliver_the_next_request_to_the_same_post(d):
+@pytest.mark.parametrize("sender", ["post2", "post1"])
+def test_the_mission_complete_of_a_delivery_does_not_deliver_the_next_request_to_the_same_post(d, sender):
     # found by the fleet trials: delivered at post4, the robot is given a request to post4 at once;
-    # the old mission's missionComplete(post1,post4) that follows must not mark that one delivered
+    # the old mission's missionComplete(post1,post4) that follows must not mark that one delivered,
+    # also when it is from the same sender, so that the message names it exactly (fleet bench seed 9:
+    # it was marked delivered, its mail never collected)
     link = RobotLink("mailbot1")
     first, _ = d.request("post1", "post4", "u", Priority.NORMAL, 2.0)
     apply_outbox(d, link, "<mid1,mailbot1,tell,BROADCAST,mailUpdate(gotMail,post1)>", 3.0)
-    second, _ = d.request("post2", "post4", "u", Priority.NORMAL, 4.0)
+    second, _ = d.request(sender, "post4", "u", Priority.NORMAL, 4.0)
     apply_outbox(d, link, "<mid2,mailbot1,tell,BROADCAST,mailUpdate(delivered,post4)>", 5.0)
     assert d.store.get(first.id).state is State.DELIVERED
     assert d.store.get(second.id).state is State.ASSIGNED and d.robots["mailbot1"].request == second.id
     apply_outbox(d, link, "<mid3,mailbot1,tell,BROADCAST,mailUpdate(missionComplete,post1,post4)>", 5.1)
-    assert d.store.get(second.id).state is State.ASSIGNED
-    # its own missionComplete still closes it when the delivered was missed
-    apply_outbox(d, link, "<mid4,mailbot1,tell,BROADCAST,mailUpdate(gotMail,post2)>", 6.0)
-    apply_outbox(d, link, "<mid5,mailbot1,tell,BROADCAST,mailUpdate(missionComplete,post2,post4)>", 7.0)
-    assert d.store.get(second.id).state is State.DELIVERED
-
-
-def test_the_mission_complete_of_a_delivery_does_not_deliver_the_next_request_of_the_same_route(d):
-    # fleet bench seed 9: the next request was from the same sender to the same post, so the old
-    # mission's missionComplete named it exactly; it was marked delivered, its mail never collected
-    link = RobotLink("mailbot1")
-    first, _ = d.request("post1", "post4", "u", Priority.NORMAL, 2.0)
-    apply_outbox(d, link, "<mid1,mailbot1,tell,BROADCAST,mailUpdate(gotMail,post1)>", 3.0)
-    second, _ = d.request("post1", "post4", "u", Priority.NORMAL, 4.0)
-    apply_outbox(d, link, "<mid2,mailbot1,tell,BROADCAST,mailUpdate(delivered,post4)>", 5.0)
-    assert d.robots["mailbot1"].request == second.id
-    apply_outbox(d, link, "<mid3,mailbot1,tell,BROADCAST,mailUpdate(missionComplete,post1,post4)>", 5.1)
     assert d.store.get(second.id).state is State.ASSIGNED and d.robots["mailbot1"].request == second.id
-    apply_outbox(d, link, "<mid4,mailbot1,tell,BROADCAST,mailUpdate(gotMail,post1)>", 6.0)
-    apply_outbox(d, link, "<mid5,mailbot1,tell,BROADCAST,mailUpdate(delivered,post4)>", 7.0)
-    assert [d.store.get(r.id).state for r in (first, second)] == [State.DELIVERED, State.DELIVERED]
+    # its own missionComplete still closes it when the delivered was missed
+    apply_outbox(d, link, f"<mid4,mailbot1,tell,BROADCAST,mailUpdate(gotMail,{sender})>", 6.0)
+    apply_outbox(d, link, f"<mid5,mailbot1,tell,BROADCAST,mailUpdate(missionComplete,{sender},post4)>", 7.0)
+    assert d.store.get(second.id).state is State.DELIVERED
 
 
 def test_a_robot_sent_aside_is_free_again_once_its_goto_reports_arrived(d):
