@@ -222,3 +222,34 @@ def test_put_down_facing_away_the_robot_turns_toward_its_sender_and_u_turns_past
     assert r.delivered, r.line()
     assert r.post_points == ["post2", "post3", "post2"], r.post_points
     assert r.spiral_searches == 0 and r.max_cross_track_m < 0.05
+
+
+class _Recording(Lockstep):
+    """Lockstep that notes when each postPoint was published and when the reasoner's queue got each message."""
+
+    def __init__(self, spec):
+        super().__init__(spec)
+        self.published, self.queued = [], []
+        self.tap = lambda topic, value: self.published.append((self.now, value)) if topic == "postPoint" else None
+        put = self.queue.put
+        self.queue.put = lambda text, source: self.queued.append((self.now, text)) or put(text, source)
+
+
+def _delivery_delays(run, post):
+    """Sim s from each publication of a postPoint on `post` to the reasoner's queue getting it (the first 20)."""
+    sent = [t for t, text in run.published if text.startswith(f"postPoint({post},")][:20]
+    got = [t for t, text in run.queued if f"postPoint({post}," in text][:20]
+    assert len(sent) == len(got) == 20
+    return [b - a for a, b in zip(sent, got)]
+
+
+def test_latency_delivers_each_perception_that_late_and_zero_changes_nothing():
+    prompt = _Recording(TrialSpec(**FIGURE6))
+    r0 = prompt.run()
+    assert _delivery_delays(prompt, "post2") == pytest.approx([0.0] * 20, abs=1e-9)
+    assert r0.trace_digest == run_trial(TrialSpec(**FIGURE6, latency=0.0)).trace_digest
+    loaded = _Recording(TrialSpec(**FIGURE6, latency=0.2))
+    r = loaded.run()
+    assert _delivery_delays(loaded, "post2") == pytest.approx([0.2] * 20, abs=1e-9)
+    assert r.delivered and r.trace_digest != r0.trace_digest
+    assert r.sim_time > r0.sim_time     # each stop and turn comes late: the mission takes longer

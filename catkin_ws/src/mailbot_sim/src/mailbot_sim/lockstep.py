@@ -90,6 +90,7 @@ class TrialSpec:
     wheel_slip: float = 0.0
     seed: int = 0
     faults: Faults = Faults()
+    latency: float = 0.0              # sim s from a perception's publication to its delivery: a loaded graph
     decoder: str = "zxing"            # the sensor node's ~decoder
     perception: str = "latched"       # the launch files' default; "savi" is the paper's semantics
     latch_max_age: float = 0.25
@@ -201,7 +202,7 @@ class Lockstep:
         self.completed = 0
         self.cycles = 0
         self.frames = 0
-        self._bus: Deque[Tuple[str, str]] = deque()     # (publisher, perceptions text), in publish order
+        self._bus: Deque[Tuple[float, str, str]] = deque()   # (due, publisher, perceptions text), in publish order
         self._digest = Digest()
         self._cross: List[float] = []
         self._in_wall = False
@@ -286,6 +287,7 @@ class Lockstep:
             self.sensor.on_frame(lambda: frame, now)
         self.robot.service(now)
         self.driver.poll()
+        self._drain()                                # what a loaded graph delivers only now (spec.latency)
         for timer in sorted(self._timers, key=lambda t: t[0]):
             if now + 1e-9 >= timer[0]:
                 timer[0] = next_tick(timer[0], timer[1], now)
@@ -310,7 +312,7 @@ class Lockstep:
             self.battery_dropped += 1
             _log.debug("[%.2f] battery_translator: battery/charge_ratio: %s; no perception made", now, exc)
             return
-        self._bus.append(("/battery_translator", text))
+        self._publish("/battery_translator", text)
 
     def _sensor_tick(self, now: float) -> None:
         out = self.sensor.tick(now)
@@ -325,10 +327,10 @@ class Lockstep:
                     self.navigator.on_facing(out.facing)
                 except (wire.WireError, UnknownPost):
                     pass
-            self._bus.append(("/sensor_node", out.perceptions))   # published after postPoint...
+            self._publish("/sensor_node", out.perceptions)   # published after postPoint...
             self._navigator(out.post_point)                       # ...which the navigator answers
         elif out.perceptions is not None:
-            self._bus.append(("/sensor_node", out.perceptions))
+            self._publish("/sensor_node", out.perceptions)
 
     def _navigator(self, post_point: str) -> None:
         # as the navigator node: through the traffic gate when there is a manager (None: one robot)
@@ -337,7 +339,7 @@ class Lockstep:
             text = answer_for(post_point).literal
         except (wire.WireError, UnknownPost):
             return
-        self._bus.append(("/navigator", text))
+        self._publish("/navigator", text)
 
     def _again_tick(self, now: float) -> None:
         # the navigator node's ~again_period timer: the last post point answered again while it stands there
@@ -346,15 +348,18 @@ class Lockstep:
         except (wire.WireError, UnknownPost):
             return
         if answer is not None:
-            self._bus.append(("/navigator", answer.literal))
+            self._publish("/navigator", answer.literal)
 
     def _translator_tick(self, now: float) -> None:
         self._command(self.translator.tick(now))
 
+    def _publish(self, source: str, text: str) -> None:
+        self._bus.append((self.now + self.spec.latency, source, text))
+
     def _drain(self) -> None:
-        """Deliver what was published, in order: each perception message is one reasoning cycle."""
-        while self._bus:
-            source, text = self._bus.popleft()
+        """Deliver what was published and is due, in order: each perception message is one reasoning cycle."""
+        while self._bus and self._bus[0][0] <= self.now + 1e-9:
+            _, source, text = self._bus.popleft()
             if source == "/sensor_node":
                 try:
                     self._command(self.translator.on_perceptions(text, self.now))

@@ -26,7 +26,7 @@ from .world import World
 
 FLICKER_LEVELS = (0.0, 0.01, 0.03, 0.05)
 QR_MISS_LEVELS = (0.0, 0.2, 0.3, 0.5)
-FAULTS = ("slip", "blackout", "stuck", "garbage_battery", "start_off")
+FAULTS = ("slip", "blackout", "stuck", "garbage_battery", "start_off", "latency")
 NOISY = "flicker0.03_qr0.3"       # the noisy target cell
 HARSH = "flicker0.05_qr0.5"       # and its harsh one
 
@@ -56,6 +56,8 @@ class Condition:
         if self.fault == "start_off":
             return dataclasses.replace(spec, start_offset_m=rng.choice((-1, 1)) * rng.uniform(0.01, 0.03),
                                        start_offset_deg=rng.choice((-1, 1)) * rng.uniform(2.0, 6.0))
+        if self.fault == "latency":   # a loaded computer: every perception reaches the translator and agent late
+            return dataclasses.replace(spec, latency=round(rng.uniform(0.1, 0.2), 2))
         return spec
 
 
