@@ -9,6 +9,7 @@ import rospy
 from create_driver.virtual_create import BatteryModel, scaled_battery
 from mailbot_common.node_main import until_stopped
 
+from mailbot_sim.pacing import Pacer
 from mailbot_sim.sim import SimConfig
 
 
@@ -64,20 +65,17 @@ class PacedTicks:
         self.paused = paused
 
     def run(self, tick: Callable[[], None], idle: Callable[[], None]) -> None:
-        next_wall = time.monotonic()
+        pacer = Pacer(self.tick_wall)
+        pacer.restart(time.monotonic())
 
         def paced() -> None:
-            nonlocal next_wall
             if self.paused:
                 idle()
                 time.sleep(self.IDLE_PERIOD)
-                next_wall = time.monotonic()   # no burst of ticks to catch up on the pause
+                pacer.restart(time.monotonic())
                 return
             tick()
-            next_wall += self.tick_wall
-            delay = next_wall - time.monotonic()
+            delay = pacer.after_tick(time.monotonic())
             if delay > 0:
                 time.sleep(delay)
-            elif delay < -0.25:
-                next_wall = time.monotonic()   # starved of CPU: sim time runs slower, not in bursts
         until_stopped(paced)
