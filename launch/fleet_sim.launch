@@ -12,6 +12,7 @@
   <arg name="batteries" default="[]" doc="robot k's initial charge ratio (default: battery)"/>
   <arg name="battery" default="0.9"/>
   <arg name="rate_factor" default="1.0" doc="sim seconds per wall second"/>
+  <arg name="sim_nice" default="10" doc="the simulator's niceness: on a loaded machine the world slows down rather than running on ahead of the robot's nodes (0: as they)"/>
   <arg name="paused" default="false" doc="true: sim time stands at 0 until rosservice call /mailbot_sim/unpause"/>
   <arg name="seed" default="0"/>
   <arg name="floor_texture" default="true"/>
@@ -35,7 +36,7 @@
 
   <param name="/use_sim_time" value="true"/>
 
-  <node pkg="mailbot_sim" type="mailbot_sim" name="mailbot_sim" required="true">
+  <node pkg="mailbot_sim" type="mailbot_sim" name="mailbot_sim" required="true" launch-prefix="nice -n $(arg sim_nice)">
     <param name="map" value="$(arg map)"/>
     <param name="robots" value="$(arg robots)" type="int"/>
     <rosparam param="starts" subst_value="true">$(arg starts)</rosparam>

@@ -7,6 +7,7 @@
   <arg name="start" default="" doc="post the robot starts on (default: the map's first post)"/>
   <arg name="battery" default="0.8" doc="initial charge ratio"/>
   <arg name="rate_factor" default="1.0" doc="sim seconds per wall second"/>
+  <arg name="sim_nice" default="10" doc="the simulator's niceness: on a loaded machine the world slows down rather than running on ahead of the robot's nodes (0: as they)"/>
   <arg name="paused" default="false" doc="true: sim time stands at 0 until rosservice call /mailbot_sim/unpause"/>
   <arg name="drain_factor" default="1.0" doc="scales the battery's draw (a quicker battery story)"/>
   <arg name="charge_factor" default="1.0" doc="scales the charging current"/>
@@ -42,7 +43,7 @@
   </include>
 
   <!-- Owns the world and the clock: everything else is meaningless without it. -->
-  <node pkg="mailbot_sim" type="mailbot_sim" name="mailbot_sim" required="true">
+  <node pkg="mailbot_sim" type="mailbot_sim" name="mailbot_sim" required="true" launch-prefix="nice -n $(arg sim_nice)">
     <param name="map" value="$(arg map)"/>
     <param if="$(eval arg('start') != '')" name="start" value="$(arg start)"/>
     <param name="battery" value="$(arg battery)"/>

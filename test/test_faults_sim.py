@@ -8,6 +8,7 @@ with SIGKILL and respawned by roslaunch, the battery translator stopped; mid-tur
 translator killed. The assertions are on what the nodes and roslaunch logged, the post points and
 the milestones, never on how long anything took.
 """
+import os
 import re
 import xmlrpc.client
 
@@ -86,9 +87,23 @@ def test_the_serial_cable_pulled_for_3_s_mid_edge_the_driver_reconnects_and_the_
     assert_route(plan)
 
 
+def _niceness(plan, node):
+    return os.getpriority(os.PRIO_PROCESS, plan.pid_of(node))
+
+
 def test_the_camera_gone_for_5_s_mid_edge_and_the_mail_is_delivered(ros_master, rospy_node):
-    r, plan = mission_with(ros_master, rospy_node, lambda plan: plan.at(
-        "post2", MID_EDGE - 2.0, lambda p: (p.sim_fault("camera", 5.0), p.wait_sim(5.5)), "camera gone"))
+    nice = {}
+
+    def camera_gone(p):
+        # sim.launch's ~sim_nice: the simulator yields the CPU to the robot's nodes (a loaded machine
+        # slows the world down, rather than the robot answering late what the world showed it)
+        nice.update((node, _niceness(p, node)) for node in ("/mailbot_sim", "/sensor_node", "/reasoner"))
+        p.sim_fault("camera", 5.0)
+        p.wait_sim(5.5)
+
+    r, plan = mission_with(ros_master, rospy_node, lambda plan: plan.at("post2", MID_EDGE - 2.0, camera_gone,
+                                                                        "camera gone"))
+    assert nice["/mailbot_sim"] == min(19, nice["/sensor_node"] + 10) and nice["/sensor_node"] == nice["/reasoner"], nice
     assert logged_in_order(plan, ("/mailbot_sim", "camera gone"), ("/sensor_node", "camera: no frame"),
                            ("/mailbot_sim", "camera back"), ("/sensor_node", "camera: frames again")), plan.log
     assert_route(plan)
