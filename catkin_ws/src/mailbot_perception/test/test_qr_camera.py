@@ -162,3 +162,28 @@ def test_zxing_misses_a_dead_ends_code_in_at_most_one_frame_as_the_robot_drives_
     assert len(read) >= 12
     assert read[0] == "mailroom" and read.count(None) <= 1
     assert set(read) <= {"mailroom", None}
+
+
+def test_a_code_zxing_finds_but_cannot_read_in_any_pass_is_read_by_opencv():
+    # make demo: driving onto post5 (a dead end) with the line lost, the sensor missed post5's code for
+    # one frame; the agent, its creeps used up, began a spiral search. zxing had found the symbol in
+    # that frame, with a checksum error in every pass. The pose here is such a frame of the simulator's.
+    from mailbot_perception.maps import default_map_path, load_map
+    from mailbot_perception.qr_camera import ZxingQrDecoder
+    from mailbot_sim.camera import CameraRenderer
+    from mailbot_sim.kinematics import Pose
+    post = load_map(str(default_map_path())).posts["post5"]
+    pose = Pose(1.493, 3.049, 0.028)
+    frame = CameraRenderer(seed=1).render(pose, post).copy()
+    passes = [ZxingQrDecoder._read(frame, binarizer) for binarizer in ("LocalAverage", "GlobalHistogram")]
+    passes.append(ZxingQrDecoder._read(cv2.resize(frame, None, fx=0.5, fy=0.5, interpolation=cv2.INTER_AREA)))
+    assert all(code is None for code, _ in passes)         # the case itself: no zxing pass reads it...
+    assert passes[0][1] and passes[1][1]                   # ...though each full-size pass finds a symbol
+    zxing = ZxingQrDecoder()
+    assert zxing.decode(CameraRenderer(seed=1).render(Pose(post.x, post.y - 0.02, 0.0), post).copy()).text == "post5"
+    decoded = zxing.decode(frame)
+    assert decoded.text == "post5" and len(decoded.corners) == 4
+    # bare floor after a code: no symbol found, so no OpenCV pass (its 9 ms are for the rare frame)
+    floor = CameraRenderer(seed=1).render(pose, None).copy()
+    assert ZxingQrDecoder._read(floor) == (None, False)
+    assert zxing.decode(floor).text is None

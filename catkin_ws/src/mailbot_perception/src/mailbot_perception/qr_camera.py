@@ -124,10 +124,11 @@ class ZxingQrDecoder:
     def __init__(self) -> None:
         import zxingcpp  # noqa: F401 (fails here, at start-up, when it is missing)
         self._had_code = False
+        self._last_resort: Optional[QrDecoder] = None
 
     def decode(self, grey: np.ndarray) -> Decoded:
         start = time.perf_counter()
-        code = self._read(grey)
+        code, unread = self._read(grey)
         scale = 1.0
         if code is None and self._had_code:
             # its local binarizer misses a sharp code in some warps, frame after frame while the robot
@@ -136,11 +137,14 @@ class ZxingQrDecoder:
             # half-size one all but 16 of those (half size alone: all but 62, which left a dead
             # end's code out of view as the robot drove onto its post). Only right after a code was
             # read, so that frames of bare floor (most of them) cost one pass
-            code = self._read(grey, binarizer="GlobalHistogram")
+            code, unread_global = self._read(grey, binarizer="GlobalHistogram")
+            unread = unread or unread_global
             if code is None:
                 import cv2
                 scale = 0.5
-                code = self._read(cv2.resize(grey, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA))
+                code, _ = self._read(cv2.resize(grey, None, fx=scale, fy=scale, interpolation=cv2.INTER_AREA))
+            if code is None and unread:
+                return self._read_by_opencv(grey, start)
         self._had_code = code is not None
         ms = (time.perf_counter() - start) * 1000.0
         if code is None:
@@ -149,12 +153,26 @@ class ZxingQrDecoder:
         corners = tuple((c.x / scale, c.y / scale) for c in (p.top_left, p.top_right, p.bottom_right, p.bottom_left))
         return Decoded(code.text, ms, corners)
 
+    def _read_by_opencv(self, grey: np.ndarray, start: float) -> Decoded:
+        """A code zxing found but could not read (a checksum error in every pass): OpenCV's detector
+        reads it. 5 of 3000 rendered frames with a code fully in view, both maps, came to this; one
+        of them lost post5 for a tick in `make demo` as the robot drove onto that dead end, its
+        creeps used up, and the agent began a spiral search. About 9 ms, on those frames only."""
+        if self._last_resort is None:
+            self._last_resort = QrDecoder()
+        found = self._last_resort.decode(grey)
+        self._had_code = found.text is not None
+        return Decoded(found.text, (time.perf_counter() - start) * 1000.0, found.corners)
+
     @staticmethod
     def _read(grey: np.ndarray, binarizer: str = "LocalAverage"):
+        """(the code read or None, whether a QR symbol was found that did not read)."""
         import zxingcpp
         found = zxingcpp.read_barcodes(grey, formats=zxingcpp.BarcodeFormat.QRCode, try_rotate=False,
-                                       try_invert=False, binarizer=getattr(zxingcpp.Binarizer, binarizer))
-        return next((b for b in found if b.valid and b.text), None)
+                                       try_invert=False, binarizer=getattr(zxingcpp.Binarizer, binarizer),
+                                       return_errors=True)
+        code = next((b for b in found if b.valid and b.text), None)
+        return code, code is None and bool(found)
 
 
 DECODERS = ("zxing", "opencv")
