@@ -62,11 +62,11 @@ trials-docs: build
 	  --seed 0 --jobs $(or $(JOBS),1) --out docs/trials --quiet
 
 # The committed full matrix, docs/trials-full/: 200 clean missions a map, the issue's two noisy target
-# cells (flicker 0.03 + 30 % missed QR, flicker 0.05 + 50 %) and garbage battery readings, at one
-# job under nice (about 35 min of one core).
+# cells (flicker 0.03 + 30 % missed QR, flicker 0.05 + 50 %), garbage battery readings and a loaded
+# computer's latency, at one job under nice (about 35 min of one core).
 trials-full: build
 	@$(ENV); nice -n 19 python3 scripts/trials.py --check --missions 200 --target-missions 100 --grid-missions 0 \
-	  --flicker 0 0.03 0.05 --missed-qr 0 0.3 0.5 --faults garbage_battery --fault-missions 10 \
+	  --flicker 0 0.03 0.05 --missed-qr 0 0.3 0.5 --faults garbage_battery latency --fault-missions 10 \
 	  --seed 0 --jobs $(or $(JOBS),1) --out docs/trials-full --quiet
 
 # Regenerate the golden bags of the replay tests (test/bags/*.bag) from simulator missions: make bags [BAGS="name ..."]
