@@ -2,8 +2,9 @@
 
 Frames come as raw `sensor_msgs/Image` fields (`frame_from_image`, plain numpy, no cv_bridge needed)
 or from a V4L2 device (`V4l2Camera`, a grabber thread that reopens a vanished device with backoff).
-Decoding is zxing-cpp's (`ZxingQrDecoder`, the default: about 0.2 ms a 320x240 frame here) or OpenCV's
-QRCodeDetector (`QrDecoder`, about 9 ms; it needs the PyPI opencv build, Debian's cv2 has no QUIRC);
+Decoding is zxing-cpp's (`ZxingQrDecoder`, the default: about 0.2 ms a 320x240 frame here; a code it
+finds but cannot read goes to OpenCV's) or OpenCV's QRCodeDetector (`QrDecoder`, about 9 ms; it needs
+the PyPI opencv build, Debian's cv2 has no QUIRC);
 both read every frame the simulated camera renders (bench/bench_qr_decoders.py measures them).
 """
 from __future__ import annotations
