@@ -187,3 +187,18 @@ def test_a_code_zxing_finds_but_cannot_read_in_any_pass_is_read_by_opencv():
     floor = CameraRenderer(seed=1).render(pose, None).copy()
     assert ZxingQrDecoder._read(floor) == (None, False)
     assert zxing.decode(floor).text is None
+
+
+def test_a_code_coming_into_view_that_zxing_finds_but_cannot_read_is_read_on_its_first_frame():
+    # tunnels trials: driving west onto t25, the code came into view three frames (6 cm) before it
+    # was read, as only frames right after a read got the extra passes; the robot stopped past the
+    # post and the code left the view as it turned there (a spiral search in a clean mission)
+    from mailbot_perception.maps import load_map, maps_dir
+    from mailbot_perception.qr_camera import ZxingQrDecoder
+    from mailbot_sim.camera import CameraRenderer
+    from mailbot_sim.kinematics import Pose
+    post = load_map(str(maps_dir() / "tunnels.yaml")).posts["t25"]
+    frame = CameraRenderer(seed=1).render(Pose(10.05, 3.9918, -3.1235), post).copy()
+    assert ZxingQrDecoder._read(frame) == (None, True)       # the case: a symbol found, not read
+    decoded = ZxingQrDecoder().decode(frame)                 # a decoder that has read no code yet
+    assert decoded.text == "t25" and len(decoded.corners) == 4

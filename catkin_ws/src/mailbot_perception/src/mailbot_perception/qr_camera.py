@@ -131,13 +131,15 @@ class ZxingQrDecoder:
         start = time.perf_counter()
         code, unread = self._read(grey)
         scale = 1.0
-        if code is None and self._had_code:
+        if code is None and (self._had_code or unread):
             # its local binarizer misses a sharp code in some warps, frame after frame while the robot
             # stands on the post (seen in trials). Of 2058 rendered frames of codes in view (7 posts,
             # 8 headings, +-6 cm), it missed 89; a global-histogram pass then reads all but 18, a
             # half-size one all but 16 of those (half size alone: all but 62, which left a dead
             # end's code out of view as the robot drove onto its post). Only right after a code was
-            # read, so that frames of bare floor (most of them) cost one pass
+            # read, or where a symbol was found (a code coming into view: read three frames late,
+            # 6 cm, the robot stopped past its post, and the code left the view in the turn), so
+            # that frames of bare floor (most of them) cost one pass
             code, unread_global = self._read(grey, binarizer="GlobalHistogram")
             unread = unread or unread_global
             if code is None:
