@@ -655,3 +655,21 @@ def test_dock_after_a_turn_on_an_earlier_post_docks_at_once_on_the_tape_it_came_
     t.tick(8.3)
     assert t.on_action("station(dock)", 8.5) == [STOP, Dock()]
     assert not any("back to the tape" in m for _, m in logs)
+
+
+def test_a_correction_under_way_on_arrival_keeps_to_the_line_until_the_robot_is_over_the_post():
+    # tunnels mission 143, westward onto t25: the branch south lit the left diode, the agent sent
+    # drive(left); the line then showed on the right with the code in view, and the drive(stop),
+    # waiting for the drive under way, let it go on correcting left: stopped 16 degrees off the tape
+    t, _ = make()
+    t.on_perceptions("line(left)", 0.0)
+    assert t.on_action("drive(left)", 0.0) == [Velocity(S.correct_linear, S.correct_angular)]
+    t.on_perceptions("line(right) postPoint(t25,t26)", 0.1)          # arriving: the code in view
+    assert t.on_action("drive(stop)", 0.1) == []                      # the drive ends over the post...
+    assert t.on_perceptions("line(right) postPoint(t25,t26)", 0.15) == [Velocity(S.correct_linear, -S.correct_angular)]
+    assert t.on_perceptions("line(center) postPoint(t25,t26)", 0.2) == [Velocity(S.forward, 0.0)]
+    assert t.tick(0.1 + S.post_lead / S.forward) == [STOP]           # ...and no later
+    # off a post, a drive(left) is the agent's to correct: it is not steered
+    t2, _ = make()
+    t2.on_action("drive(left)", 0.0)
+    assert t2.on_line("right", 0.1) == []

@@ -334,6 +334,10 @@ class Translator:
         return {"center": Velocity(s.forward, 0.0), "left": Velocity(s.correct_linear, s.correct_angular),
                 "right": Velocity(s.correct_linear, -s.correct_angular)}.get(state)
 
+    def _corrections(self) -> Tuple[Velocity, Velocity]:
+        """drive(left|right)'s velocities."""
+        return self._along("left"), self._along("right")
+
     def _recover(self, now: float) -> Optional[Velocity]:
         """Forward while the line is lost: curving back toward the side it went out on, if it was
         off-centre there (for recover_min_off) within recover_time (None: nothing known, straight on). Not with a post's
@@ -531,6 +535,9 @@ class Translator:
                 # arriving: the drive under way ends over the post, not a short distance past it
                 # (at a tape's end the bar and the camera would lose the line and the code)
                 self._drive_until = min(self._drive_until, now + left / s.forward)
+                # ...keeping to the line: a correction under way went on to the side the line had
+                # left (tunnels t25: stopped 16 degrees off the tape, the line lost, a spiral search)
+                self._along_line = self._along_line or self._drive in self._corrections()
             if self._drive is not None and now < self._drive_until:
                 self.log("debug", f"ignored {lit}: the current drive completes first "
                                   f"({self._drive_until - now:.2f} s left)")
