@@ -125,7 +125,8 @@ class Speeds:
     # than drive(left|right) follows): the drive(forward)s the agent creeps on with curve that way
     # instead of straight on, where the spiral search began 5 cm off (tunnels mission 43)
     recover_linear: float = 0.1
-    recover_angular: float = 0.8   # rad/s
+    recover_angular: float = 1.0   # rad/s (0.8 found the line past the sharp bend of tunnels' t33-t34 tape
+                                   # a tick after the creeps were used up: a spiral search, mission 43)
     recover_time: float = 0.6      # s
     # ...if it was off to that side this long before it was lost: at a corner the side diode crosses
     # the tape across for one sample (0.1 s), then the line is lost before the post's code is in view,

@@ -25,7 +25,7 @@ either line sensor backend), not from the simulator's raw topic.
         meanwhile turns on the post after it. 0 where the driver turns the robot round itself (robot.launch).
     ~search_found_time (float, 0.3): s the line must stay in view to end a spiral search (a blip of a
         flickering diode goes on with the same spiral instead of starting a new one where the robot is).
-    ~recover_linear, ~recover_angular, ~recover_time (float, 0.1, 0.8, 0.6): a line lost within
+    ~recover_linear, ~recover_angular, ~recover_time (float, 0.1, 1.0, 0.6): a line lost within
         recover_time s of being seen off to one side (a bend sharper than drive(left|right) follows) is
         looked for on that side first: drive(forward) curves that way (m/s, rad/s) meanwhile, not with a
         post's code in view (a corner: its centre is straight on).
