@@ -43,6 +43,27 @@ def test_a_process_that_stops_on_sigint_gets_nothing_harder():
     assert proc.returncode == -signal.SIGINT          # Python ends on an unhandled Ctrl-C so; not SIGKILL
 
 
+def test_a_run_started_with_sigint_ignored_stops_on_it_and_so_does_what_it_starts():
+    # a background job of a non-interactive shell (`make test &` in a script) has SIGINT ignored,
+    # and so, inherited, had every process it started: a test's SIGINT to its demo did nothing
+    code = textwrap.dedent("""
+        import subprocess, sys, time
+        from mailbot_sim.processes import terminate_as_interrupt
+        terminate_as_interrupt()
+        child = subprocess.run([sys.executable, "-c", "import signal; print(signal.getsignal(signal.SIGINT))"],
+                               capture_output=True, text=True)
+        print(child.stdout.strip(), flush=True)
+        print('up', flush=True)
+        time.sleep(60)
+    """)
+    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, start_new_session=True, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
+    assert proc.stdout.readline().strip() == str(signal.default_int_handler)   # its child: Ctrl-C as by default
+    assert proc.stdout.readline() == "up\n"
+    stop_process(proc, grace=5.0)
+    assert proc.returncode == -signal.SIGINT          # it stopped on SIGINT, not on the SIGKILL after
+
+
 def test_still_running_tells_a_new_process_on_a_reused_pid_from_the_old_one():
     # it runs until killed (not on input(): under CI stdin may be /dev/null, and it would end at once)
     proc = start("import time\nprint('up', flush=True)\ntime.sleep(60)")

@@ -137,9 +137,17 @@ Handlers = Dict[int, object]
 
 def terminate_as_interrupt() -> Handlers:
     """SIGTERM and SIGHUP raise KeyboardInterrupt as Ctrl-C does, so that a run stops through its
-    clean-up instead of ending at once and orphaning what it started; returns the old handlers."""
+    clean-up instead of ending at once and orphaning what it started; returns the old handlers.
+
+    Ctrl-C itself does too when the run was started with SIGINT ignored (a background job of a
+    non-interactive shell, `cmd &` in a script, nohup's way): an ignored signal stays ignored in
+    every process started from it, so neither the run nor roslaunch's nodes nor a test's demo would
+    stop on SIGINT (a test run started so failed three tests that interrupt what they start)."""
     previous = {s: signal.getsignal(s) for s in STOP_SIGNALS}
-    set_handlers({signal.SIGTERM: _raise_interrupt, signal.SIGHUP: _raise_interrupt})
+    handlers = {signal.SIGTERM: _raise_interrupt, signal.SIGHUP: _raise_interrupt}
+    if previous[signal.SIGINT] == signal.SIG_IGN:
+        handlers[signal.SIGINT] = signal.default_int_handler
+    set_handlers(handlers)
     return previous
 
 
