@@ -204,7 +204,8 @@ def test_sigint_stops_within_seconds_with_every_action_delivered(nodes, wait, gr
     proc = start_reasoner(nodes, wait, graph, asl)
     for i in range(1, 51):
         graph.perceptions.publish(String(f"go({i})"))
-        assert wait(lambda: len(graph.perf) >= i, 10)
+        assert wait(lambda: len(graph.perf) >= i, 10), (i, len(graph.perf), len(graph.actions),
+                                                        proc.log_path.read_text()[-2000:])
     # the agent is now blocked waiting for perceptions: SIGINT must wake it (a loop that slept
     # until the next perception would never stop: none comes)
     os.killpg(proc.pid, signal.SIGINT)
